@@ -1,0 +1,209 @@
+// trackdyn command line: run scenarios, list and describe plugins, analyse results.
+#include "analysis/signal.hpp"
+#include "engine/simulation.hpp"
+#include "plugin/registry.hpp"
+#include "runner/run_study.hpp"
+#include "scenario/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#ifndef TRACKDYN_VERSION
+#define TRACKDYN_VERSION "0.1.0"
+#endif
+
+namespace fs = std::filesystem;
+using namespace trackdyn;
+
+namespace {
+
+extern "C" void on_signal(int) { runner::interrupt_flag().store(true); }
+
+std::string join_args(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(argv[i]);
+  return s;
+}
+
+std::vector<std::string> split_choices(const char* c) {
+  std::vector<std::string> out;
+  std::stringstream ss(c ? c : "");
+  std::string item;
+  while (std::getline(ss, item, '|')) out.push_back(item);
+  return out;
+}
+
+std::string fmt_num(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+int cmd_plugins_list(const plugin::Registry& reg) {
+  std::cout << "Foundation laws (search path:";
+  for (const auto& f : reg.folders()) std::cout << " " << f.string();
+  std::cout << ")\n";
+  for (const auto& law : reg.laws())
+    std::cout << "  " << law.name() << "  [" << law.plugin().id << " " << law.plugin().version << ", "
+              << law.plugin().file.filename().string() << "]\n      " << law.summary() << "\n";
+  for (const auto& r : reg.rejected()) std::cout << "  rejected " << r.file.string() << ": " << r.reason << "\n";
+  return 0;
+}
+
+int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
+  const plugin::Law& law = reg.find(name);
+  std::cout << law.name() << " — " << law.summary() << "\n"
+            << "plugin: " << law.plugin().id << " " << law.plugin().version << " (ABI " << law.plugin().abi_major
+            << "." << law.plugin().abi_minor << ", " << law.plugin().file.string() << ")\n"
+            << "complex stiffness K*(w; P): " << (law.has_complex_stiffness() ? "yes" : "no") << "\n\n"
+            << "Equations:\n";
+  std::stringstream eq(law.equations());
+  std::string line;
+  while (std::getline(eq, line)) std::cout << "  " << line << "\n";
+  std::cout << "\nParameters ([foundation.parameters]):\n";
+  for (const auto& p : law.schema()) {
+    std::cout << "  " << p.name;
+    if (p.kind == TD_PARAM_CHOICE) {
+      const auto words = split_choices(p.choices);
+      std::cout << "  one of:";
+      for (const auto& w : words) std::cout << " \"" << w << "\"";
+      std::cout << "  default \"" << words[static_cast<std::size_t>(p.default_value)] << "\"";
+    } else {
+      std::cout << "  [" << p.unit << "]  " << (p.required ? "required" : "default " + fmt_num(p.default_value))
+                << "  range [" << fmt_num(p.lower) << ", " << fmt_num(p.upper) << "]";
+    }
+    std::cout << "\n      " << p.doc << "\n";
+  }
+  return 0;
+}
+
+int cmd_spectrogram(const std::string& file, const std::string& column, double window, double overlap,
+                    double fmax, const std::string& out) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read " + file);
+  std::string header;
+  std::getline(in, header);
+  std::stringstream hs(header);
+  std::string cell;
+  int col = -1, time_col = -1, idx = 0;
+  while (std::getline(hs, cell, ',')) {
+    if (cell == column) col = idx;
+    if (cell == "time_s") time_col = idx;
+    ++idx;
+  }
+  if (col < 0) throw std::runtime_error(file + ":1: no column '" + column + "' in header '" + header + "'");
+  if (time_col < 0) throw std::runtime_error(file + ":1: no column 'time_s'");
+  std::vector<double> t, x;
+  std::string line;
+  std::size_t row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    std::stringstream ss(line);
+    int c = 0;
+    while (std::getline(ss, cell, ',')) {
+      try {
+        if (c == col) x.push_back(std::stod(cell));
+        if (c == time_col) t.push_back(std::stod(cell));
+      } catch (const std::exception&) {
+        throw std::runtime_error(file + ":" + std::to_string(row) + ": not a number: '" + cell + "'");
+      }
+      ++c;
+    }
+  }
+  if (t.size() < 3) throw std::runtime_error(file + ": too few rows");
+  const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
+  const auto spec = analysis::spectrogram(x, dt, t.front(), window, overlap);
+  analysis::write_spectrogram_csv(spec, out, fmax);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"trackdyn " TRACKDYN_VERSION " — railway wheelset-track dynamics with plugin foundation laws"};
+  app.set_version_flag("--version", TRACKDYN_VERSION);
+  app.require_subcommand(1);
+  std::vector<std::string> plugin_dirs;
+  app.add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins (after TRACKDYN_PLUGIN_PATH)");
+
+  auto* run = app.add_subcommand("run", "run a scenario (or all its [[variants]]) into a results folder");
+  std::string scenario_file, out_dir;
+  unsigned jobs = 0;
+  bool quiet = false, keep_partial = false;
+  run->add_option("FILE", scenario_file, "scenario TOML file")->required();
+  run->add_option("--out", out_dir, "results folder (written atomically)")->required();
+  run->add_option("--jobs", jobs, "variants run in parallel (default: one per core)");
+  run->add_flag("--quiet", quiet, "no progress output");
+  run->add_flag("--keep-partial", keep_partial, "on failure keep what was written as OUT.partial");
+  run->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");
+
+  auto* plugins = app.add_subcommand("plugins", "list the foundation laws found, or describe one");
+  plugins->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");
+  auto* describe = plugins->add_subcommand("describe", "print a law's equations and parameter schema");
+  std::string law_name;
+  describe->add_option("NAME", law_name, "law name")->required();
+
+  auto* keys = app.add_subcommand("scenario-keys", "list every scenario key with its unit and default");
+
+  auto* spec = app.add_subcommand("spectrogram", "short-time spectrum of a CSV column (Hann windows)");
+  std::string spec_in, spec_col = "acceleration_m_per_s2", spec_out;
+  double spec_window = 0.1, spec_overlap = 0.5, spec_fmax = 1000.0;
+  spec->add_option("FILE", spec_in, "CSV with a time_s column")->required();
+  spec->add_option("--column", spec_col, "column to analyse");
+  spec->add_option("--window", spec_window, "window length, s")->check(CLI::PositiveNumber);
+  spec->add_option("--overlap", spec_overlap, "overlap fraction")->check(CLI::Range(0.0, 0.95));
+  spec->add_option("--fmax", spec_fmax, "highest frequency written, Hz")->check(CLI::PositiveNumber);
+  spec->add_option("--out", spec_out, "output CSV (time_s,frequency_Hz,magnitude)")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_pattern("[%H:%M:%S] %v");
+
+  try {
+    std::vector<fs::path> extra(plugin_dirs.begin(), plugin_dirs.end());
+    if (*keys) {
+      std::cout << scenario::describe_keys();
+      return 0;
+    }
+    if (*spec) return cmd_spectrogram(spec_in, spec_col, spec_window, spec_overlap, spec_fmax, spec_out);
+    const plugin::Registry registry(plugin::Registry::default_folders(extra));
+    if (*plugins) {
+      if (*describe) return cmd_plugins_describe(registry, law_name);
+      return cmd_plugins_list(registry);
+    }
+    if (*run) {
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      const scenario::Study study = scenario::load_study(scenario_file, registry);
+      runner::RunOptions options;
+      options.out = out_dir;
+      options.jobs = jobs;
+      options.quiet = quiet;
+      options.keep_partial = keep_partial;
+      options.command_line = join_args(argc, argv);
+      const auto result = runner::run_study(study, options);
+      std::cout << runner::format_table(result);
+      if (!quiet) spdlog::info("results in {}", out_dir);
+      return 0;
+    }
+  } catch (const scenario::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const plugin::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 3;
+  } catch (const engine::NumericalFailure& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,34 @@
+# trackdyn core: one library, one folder per module (see DESIGN §3).
+set(TRACKDYN_ANALYSIS_SOURCES "")
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
+  add_subdirectory(analysis)
+endif()
+
+add_library(trackdyn_core STATIC
+  solver/band_matrix.cpp
+  solver/spd_solver.cpp
+  track/beam.cpp
+  plugin/registry.cpp
+  foundation/law_host.cpp
+  integrator/newmark.cpp
+  recorder/recorder.cpp
+  engine/simulation.cpp
+  scenario/input_error.cpp
+  scenario/reader.cpp
+  scenario/scenario.cpp
+  model/build.cpp
+  io/csv_writer.cpp
+  io/atomic_dir.cpp
+  recorder/standard.cpp
+  runner/run_study.cpp
+  ${TRACKDYN_CORE_EXTRA_SOURCES}
+  ${TRACKDYN_ANALYSIS_SOURCES})
+add_library(trackdyn::core ALIAS trackdyn_core)
+target_include_directories(trackdyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(trackdyn_core PUBLIC
+  trackdyn::sdk Eigen3::Eigen Boost::filesystem spdlog::spdlog tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARIES} ${CMAKE_DL_LIBS})
+target_compile_definitions(trackdyn_core PRIVATE
+  TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}"
+  TRACKDYN_INSTALLED_PLUGIN_SUBDIR="${TRACKDYN_PLUGIN_INSTALL_DIR}"
+  TRACKDYN_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,448 @@
+#include "engine/simulation.hpp"
+
+#include "foundation/law_host.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+namespace trackdyn::engine {
+
+namespace {
+std::string fmt(const char* f, double a) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, a);
+  return b;
+}
+double max_abs(std::span<const double> x) {
+  double m = 0.0;
+  for (double v : x) m = std::max(m, std::abs(v));
+  return m;
+}
+}  // namespace
+
+struct Simulation::Impl {
+  // sizes
+  std::size_t n = 0, nv = 0, nc = 0, nodes = 0;
+  // linear rail matrices
+  solver::SymmetricBandMatrix K, M, C, Khat, A;
+  solver::BandOperator M_op, C_op;  // fast row-wise products for the history terms
+  std::vector<char> constrained;
+  std::vector<std::size_t> constrained_list;
+  std::unique_ptr<solver::SpdSolver> solver;
+  integrator::Newmark newmark{1.0};
+  // nodal supports
+  std::optional<foundation::LawHost> host;
+  std::vector<double> kref;   // tangent used in A (per node)
+  // rail state and work vectors
+  std::vector<double> u, v, a, uk, d0, rhs_hist, rhs, hm, hc, tmp;
+  // vehicle
+  Eigen::MatrixXd Mv, Cv, Kv, Avv, Avv_inv;
+  Eigen::VectorXd Q, z, zd, zdd, zk, rv, z_new;
+  // contacts
+  std::vector<vehicle::ContactPoint> points;
+  std::vector<std::size_t> contact_dof;
+  std::vector<std::size_t> base;            // first rail DOF of the element under each wheel
+  std::vector<std::array<double, 4>> shape;  // B_j entries on that element (constraints zeroed)
+  std::vector<char> on_rail;
+  std::vector<std::vector<double>> Y;        // A^{-1} B_j
+  Eigen::MatrixXd G, H, S;
+  Eigen::VectorXd lambda, cvec, bvec, w0, delta, kt, fc;
+  std::vector<double> contact_force, contact_position, contact_rail_w;
+  std::vector<double> support_force;
+
+  double dot_B(std::size_t j, std::span<const double> x) const {
+    const auto& s = shape[j];
+    const std::size_t b = base[j];
+    return s[0] * x[b] + s[1] * x[b + 1] + s[2] * x[b + 2] + s[3] * x[b + 3];
+  }
+  void fill_B(std::size_t j) {
+    auto& y = Y[j];
+    std::fill(y.begin(), y.end(), 0.0);
+    if (!on_rail[j]) return;
+    for (std::size_t q = 0; q < 4; ++q) y[base[j] + q] = shape[j][q];
+  }
+  /// Solve A d = rhs (in place in `d`) and, when `with_Y`, A Y_j = B_j for every wheel; the first
+  /// wheel's solve is fused with d's.
+  void solve(std::vector<double>& d, bool with_Y) {
+    if (!with_Y) {
+      solver->solve_in_place(d);
+      return;
+    }
+    for (std::size_t j = 0; j < nc; ++j) fill_B(j);
+    if (nc == 0) {
+      solver->solve_in_place(d);
+    } else {
+      solver->solve_in_place(d, Y[0]);
+      for (std::size_t j = 1; j < nc; ++j) solver->solve_in_place(Y[j]);
+    }
+    for (std::size_t i = 0; i < nc; ++i)
+      for (std::size_t j = 0; j < nc; ++j)
+        G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = on_rail[i] ? dot_B(i, Y[j]) : 0.0;
+  }
+};
+
+Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  const auto& tm = setup_.track;
+  const auto& mesh = tm.mesh;
+  if (!setup_.vehicle) throw std::invalid_argument("simulation: no vehicle");
+  s.n = mesh.dofs();
+  s.nodes = mesh.nodes();
+  s.newmark = integrator::Newmark(setup_.dt, setup_.newmark_beta, setup_.newmark_gamma);
+
+  auto rail = track::assemble_rail(mesh, tm.rail, tm.left, tm.right);
+  s.K = rail.stiffness;
+  s.M = rail.mass;
+  s.C = solver::SymmetricBandMatrix(s.n, 3);
+  s.C.add_scaled(tm.rayleigh_alpha, s.M);
+  s.C.add_scaled(tm.rayleigh_beta, s.K);
+  track::add_winkler_foundation(mesh, tm.winkler_stiffness, tm.winkler_damping, s.K, s.C);
+  s.constrained.assign(s.n, 0);
+  s.constrained_list = rail.constrained;
+  for (auto d : rail.constrained) s.constrained[d] = 1;
+
+  s.M_op = solver::BandOperator(s.M);
+  s.C_op = solver::BandOperator(s.C);
+  s.Khat = s.K;
+  s.Khat.add_scaled(s.newmark.mass_factor(), s.M);
+  s.Khat.add_scaled(s.newmark.damping_factor(), s.C);
+
+  s.kref.assign(s.nodes, 0.0);
+  if (tm.nodal_law) {
+    std::vector<double> lengths(s.nodes);
+    for (std::size_t i = 0; i < s.nodes; ++i) lengths[i] = mesh.tributary_length(i);
+    s.host.emplace(tm.nodal_law, lengths);
+    // Reference tangent: the law at rest from its virgin state.
+    std::fill(s.host->u().begin(), s.host->u().end(), 0.0);
+    std::fill(s.host->v().begin(), s.host->v().end(), 0.0);
+    if (s.host->evaluate(setup_.dt) != TD_OK)
+      throw NumericalFailure("law '" + tm.nodal_law->law().name() +
+                                 "' failed at rest (t = 0): " + s.host->message(),
+                             0.0, 0);
+    for (std::size_t i = 0; i < s.nodes; ++i)
+      s.kref[i] = std::max(0.0, s.host->dfdu()[i] + s.newmark.damping_factor() * s.host->dfdv()[i]);
+    s.support_force.assign(s.nodes, 0.0);
+  }
+  s.A = s.Khat;
+  for (std::size_t i = 0; i < s.nodes; ++i) s.A.add(2 * i, 2 * i, s.kref[i]);
+  for (auto d : s.constrained_list) s.A.set_identity_row(d);
+  s.solver = solver::make_spd_solver(setup_.solver.linear_solver);
+  s.solver->factor(s.A);
+
+  for (auto* vec : {&s.u, &s.v, &s.a, &s.uk, &s.d0, &s.rhs_hist, &s.rhs, &s.hm, &s.hc, &s.tmp})
+    vec->assign(s.n, 0.0);
+
+  const auto& veh = *setup_.vehicle;
+  s.nv = veh.dofs();
+  s.Mv = veh.mass();
+  s.Cv = veh.damping();
+  s.Kv = veh.stiffness();
+  s.Q = veh.external_force();
+  s.Avv = s.Kv + s.newmark.mass_factor() * s.Mv + s.newmark.damping_factor() * s.Cv;
+  s.Avv_inv = s.Avv.inverse();
+  s.z = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.nv));
+  s.zd = s.z;
+  s.zdd = s.Mv.ldlt().solve(s.Q);  // at rest, no contact compression: Mv z'' = Q
+  s.zk = s.z;
+  s.rv = s.z;
+  s.z_new = s.z;
+
+  s.points = veh.contact_points();
+  s.nc = s.points.size();
+  const auto nci = static_cast<Eigen::Index>(s.nc);
+  s.contact_dof.resize(s.nc);
+  for (std::size_t j = 0; j < s.nc; ++j) s.contact_dof[j] = s.points[j].dof;
+  s.base.assign(s.nc, 0);
+  s.shape.assign(s.nc, {0, 0, 0, 0});
+  s.on_rail.assign(s.nc, 0);
+  s.Y.assign(s.nc, std::vector<double>(s.n, 0.0));
+  s.G = Eigen::MatrixXd::Zero(nci, nci);
+  s.H = Eigen::MatrixXd::Zero(nci, nci);
+  for (std::size_t i = 0; i < s.nc; ++i)
+    for (std::size_t j = 0; j < s.nc; ++j)
+      s.H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          s.Avv_inv(static_cast<Eigen::Index>(s.contact_dof[i]), static_cast<Eigen::Index>(s.contact_dof[j]));
+  s.S = s.G;
+  for (auto* vec : {&s.lambda, &s.cvec, &s.bvec, &s.w0, &s.delta, &s.kt, &s.fc})
+    *vec = Eigen::VectorXd::Zero(nci);
+  s.contact_force.assign(s.nc, 0.0);
+  s.contact_position.assign(s.nc, 0.0);
+  s.contact_rail_w.assign(s.nc, 0.0);
+  for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
+}
+
+Simulation::~Simulation() = default;
+
+RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
+                              const std::function<void(double)>& progress) {
+  Impl& s = *impl_;
+  const auto& mesh = setup_.track.mesh;
+  const double dt = setup_.dt;
+  const double speed = setup_.vehicle->speed();
+  const auto& opt = setup_.solver;
+  const bool nonlinear_supports = s.host.has_value();
+  const auto& nw = s.newmark;
+  const double a0 = nw.mass_factor(), a1 = nw.damping_factor();
+  (void)a0;
+  RunStatistics stats;
+  const auto t_start = std::chrono::steady_clock::now();
+
+  recorder::StepView view;
+  view.mesh = &mesh;
+  view.u = s.u;
+  view.v = s.v;
+  view.a = s.a;
+  view.z = {s.z.data(), s.nv};
+  view.zd = {s.zd.data(), s.nv};
+  view.zdd = {s.zdd.data(), s.nv};
+  view.contact_force = s.contact_force;
+  view.contact_position = s.contact_position;
+  view.contact_rail_deflection = s.contact_rail_w;
+  view.contact_dof = s.contact_dof;
+  view.support_force = s.support_force;
+  view.winkler_stiffness = setup_.track.winkler_stiffness;
+  view.winkler_damping = setup_.track.winkler_damping;
+  for (auto* r : recorders) r->record(view);
+
+  std::vector<double> zvec(s.nv), zdvec(s.nv), zddvec(s.nv), zhm(s.nv), zhc(s.nv);
+  const std::size_t progress_every = std::max<std::size_t>(1, setup_.steps / 100);
+  const std::string law_name = nonlinear_supports ? setup_.track.nodal_law->law().name() : "";
+
+  for (std::size_t step = 1; step <= setup_.steps; ++step) {
+    const double t1 = static_cast<double>(step) * dt;
+    auto where = [&]() {
+      std::string w = "at t = " + fmt("%.6g", t1) + " s (step " + std::to_string(step);
+      if (s.nc > 0) w += ", wheel at x = " + fmt("%.4g", s.points[0].start_position + speed * t1) + " m";
+      return w + ")";
+    };
+    // Contact geometry at t_{n+1}.
+    for (std::size_t j = 0; j < s.nc; ++j) {
+      const double x = s.points[j].start_position + speed * t1;
+      s.contact_position[j] = x;
+      s.on_rail[j] = (x >= 0.0 && x <= mesh.length) ? 1 : 0;
+      std::size_t e = 0;
+      double xi = 0.0;
+      mesh.locate(x, e, xi);
+      s.base[j] = 2 * e;
+      const auto sh = track::hermite_shape(xi, mesh.h);
+      for (int q = 0; q < 4; ++q)
+        s.shape[j][q] = (s.on_rail[j] && !s.constrained[2 * e + q]) ? sh.n[q] : 0.0;
+    }
+    bool y_ready = false;  // Y = A^{-1} B for this step's wheel positions
+
+    // History terms.
+    nw.history(s.u, s.v, s.a, s.hm, s.hc);
+    std::fill(s.rhs_hist.begin(), s.rhs_hist.end(), 0.0);
+    s.M_op.multiply_add(1.0, s.hm, s.rhs_hist);
+    s.C_op.multiply_add(1.0, s.hc, s.rhs_hist);
+    for (std::size_t i = 0; i < s.nv; ++i) {
+      zvec[i] = s.z[static_cast<Eigen::Index>(i)];
+      zdvec[i] = s.zd[static_cast<Eigen::Index>(i)];
+      zddvec[i] = s.zdd[static_cast<Eigen::Index>(i)];
+    }
+    nw.history(zvec, zdvec, zddvec, zhm, zhc);
+    {
+      const Eigen::Map<const Eigen::VectorXd> mh(zhm.data(), static_cast<Eigen::Index>(s.nv));
+      const Eigen::Map<const Eigen::VectorXd> ch(zhc.data(), static_cast<Eigen::Index>(s.nv));
+      s.rv = s.Q + s.Mv * mh + s.Cv * ch;
+    }
+    const Eigen::VectorXd zfree = s.Avv_inv * s.rv;  // vehicle response with no contact force
+
+    // Predictor.
+    for (std::size_t i = 0; i < s.n; ++i) s.uk[i] = s.constrained[i] ? 0.0 : nw.predict(s.u[i], s.v[i], s.a[i]);
+    for (std::size_t i = 0; i < s.nv; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      s.zk[ii] = nw.predict(s.z[ii], s.zd[ii], s.zdd[ii]);
+    }
+
+    bool converged = false;
+    int it = 0;
+    double last_correction = 0.0;
+    for (it = 1; it <= opt.max_iterations; ++it) {
+      // Supports: evaluate the law at the iterate.
+      if (nonlinear_supports) {
+        auto hu = s.host->u();
+        auto hv = s.host->v();
+        for (std::size_t i = 0; i < s.nodes; ++i) {
+          const std::size_t d = 2 * i;
+          hu[i] = s.uk[d];
+          hv[i] = nw.trial_velocity(s.uk[d], s.u[d], s.v[d], s.a[d]);
+        }
+        ++stats.law_evaluations;
+        if (s.host->evaluate(dt) != TD_OK) {
+          const long long idx = s.host->failed_index();
+          std::string msg = "numerical failure " + where() + ": law '" + law_name + "' (plugin " +
+                            setup_.track.nodal_law->law().plugin().id + " " +
+                            setup_.track.nodal_law->law().plugin().version + ")";
+          if (idx >= 0)
+            msg += " failed at node " + std::to_string(idx) + " (x = " +
+                   fmt("%.4g", mesh.node_position(static_cast<std::size_t>(idx))) + " m)";
+          throw NumericalFailure(msg + ": " + s.host->message(), t1, step);
+        }
+        if (opt.full_newton) {
+          s.A = s.Khat;
+          for (std::size_t i = 0; i < s.nodes; ++i) {
+            s.kref[i] = s.host->dfdu()[i] + a1 * s.host->dfdv()[i];
+            s.A.add(2 * i, 2 * i, s.kref[i]);
+          }
+          for (auto d : s.constrained_list) s.A.set_identity_row(d);
+          s.solver->factor(s.A);
+          ++stats.factorisations;
+          y_ready = false;
+        }
+      }
+
+      // Rail right-hand side and solve with the fixed matrix.
+      std::copy(s.rhs_hist.begin(), s.rhs_hist.end(), s.d0.begin());
+      if (nonlinear_supports) {
+        const auto f = s.host->force();
+        for (std::size_t i = 0; i < s.nodes; ++i) s.d0[2 * i] += s.kref[i] * s.uk[2 * i] - f[i];
+      }
+      for (auto d : s.constrained_list) s.d0[d] = 0.0;
+      s.solve(s.d0, !y_ready);
+      y_ready = true;
+
+      // Contacts: linearise at the iterate, solve the small system for lambda.
+      const auto nci = static_cast<Eigen::Index>(s.nc);
+      for (std::size_t j = 0; j < s.nc; ++j) {
+        const auto jj = static_cast<Eigen::Index>(j);
+        if (!s.on_rail[j]) {
+          s.delta[jj] = 0.0;
+          s.fc[jj] = s.kt[jj] = s.cvec[jj] = 0.0;
+          s.w0[jj] = 0.0;
+          continue;
+        }
+        s.delta[jj] = s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk);
+        const auto r = setup_.contact.evaluate(s.delta[jj]);
+        s.fc[jj] = r.force;
+        s.kt[jj] = r.tangent;
+        s.cvec[jj] = r.force - r.tangent * s.delta[jj];
+        s.w0[jj] = s.dot_B(j, s.d0);
+      }
+      for (Eigen::Index i = 0; i < nci; ++i) {
+        s.bvec[i] = s.cvec[i] + s.kt[i] * (zfree[static_cast<Eigen::Index>(s.contact_dof[static_cast<std::size_t>(i)])] - s.w0[i]);
+        for (Eigen::Index j = 0; j < nci; ++j)
+          s.S(i, j) = (i == j ? 1.0 : 0.0) + s.kt[i] * (s.H(i, j) + s.G(i, j));
+      }
+      if (s.nc == 1)
+        s.lambda[0] = s.bvec[0] / s.S(0, 0);
+      else if (s.nc > 1)
+        s.lambda = s.S.partialPivLu().solve(s.bvec);
+      for (std::size_t j = 0; j < s.nc; ++j) {
+        const double l = s.lambda[static_cast<Eigen::Index>(j)];
+        if (l == 0.0) continue;
+        const auto& y = s.Y[j];
+        for (std::size_t i = 0; i < s.n; ++i) s.d0[i] += l * y[i];
+      }
+      s.z_new = zfree;
+      for (std::size_t j = 0; j < s.nc; ++j)
+        s.z_new -= s.lambda[static_cast<Eigen::Index>(j)] *
+                   s.Avv_inv.col(static_cast<Eigen::Index>(s.contact_dof[j]));
+
+      // Convergence.
+      double du = 0.0, uscale = 1e-6;
+      for (std::size_t i = 0; i < s.n; ++i) {
+        du = std::max(du, std::abs(s.d0[i] - s.uk[i]));
+        uscale = std::max(uscale, std::abs(s.uk[i]));
+      }
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i) {
+        du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
+        uscale = std::max(uscale, std::abs(s.zk[i]));
+      }
+      if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
+      bool same_set = true;
+      bool contact_exact = true;
+      for (std::size_t j = 0; j < s.nc; ++j) {
+        if (!s.on_rail[j]) continue;
+        const auto jj = static_cast<Eigen::Index>(j);
+        const double dn = s.z_new[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.d0);
+        if ((dn > 0.0) != (s.delta[jj] > 0.0)) same_set = false;
+        if (setup_.contact.kind != contact::ContactKind::linear) contact_exact = false;
+      }
+      last_correction = du;
+      const bool small = du <= opt.rtol * uscale;
+      if (nonlinear_supports) {
+        if (small && same_set) {
+          converged = true;  // commit the iterate uk, at which the laws were evaluated
+          for (std::size_t j = 0; j < s.nc; ++j) s.contact_force[j] = s.fc[static_cast<Eigen::Index>(j)];
+          break;
+        }
+      } else if (same_set && (contact_exact || small)) {
+        // Linear supports: d0 solves the step exactly for this contact linearisation.
+        std::swap(s.uk, s.d0);
+        s.zk = s.z_new;
+        for (std::size_t j = 0; j < s.nc; ++j) {
+          if (!s.on_rail[j]) {
+            s.contact_force[j] = 0.0;
+            continue;
+          }
+          const double dn = s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk);
+          s.contact_force[j] = setup_.contact.evaluate(dn).force;
+        }
+        converged = true;
+        break;
+      }
+      std::swap(s.uk, s.d0);
+      s.zk = s.z_new;
+    }
+    if (!converged)
+      throw NumericalFailure("nonlinear solve did not converge in " + std::to_string(opt.max_iterations) +
+                                 " iterations " + where() + ": last correction " +
+                                 fmt("%.3g", last_correction) + " m, tolerance rtol = " +
+                                 fmt("%.3g", opt.rtol) +
+                                 " (reduce the time step or raise [integrator] max_iterations)",
+                             t1, step);
+    stats.iterations += static_cast<std::size_t>(it);
+    stats.max_iterations = std::max(stats.max_iterations, it);
+
+    // Commit.
+    nw.finish(s.uk, s.u, s.v, s.a);
+    std::swap(s.u, s.uk);
+    for (std::size_t i = 0; i < s.nv; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      zvec[i] = s.zk[ii];
+      zdvec[i] = s.zd[ii];
+      zddvec[i] = s.zdd[ii];
+      zhm[i] = s.z[ii];
+    }
+    nw.finish(zvec, zhm, zdvec, zddvec);
+    for (std::size_t i = 0; i < s.nv; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      s.z[ii] = zvec[i];
+      s.zd[ii] = zdvec[i];
+      s.zdd[ii] = zddvec[i];
+    }
+    if (nonlinear_supports) {
+      s.host->commit();
+      const auto f = s.host->force();
+      std::copy(f.begin(), f.end(), s.support_force.begin());
+    }
+    for (std::size_t j = 0; j < s.nc; ++j) s.contact_rail_w[j] = s.on_rail[j] ? s.dot_B(j, s.u) : 0.0;
+    const double umax = std::max(max_abs(s.u), s.z.cwiseAbs().maxCoeff());
+    if (!(umax <= opt.max_deflection))
+      throw NumericalFailure("diverging response " + where() + ": max |displacement| = " + fmt("%.3g", umax) +
+                                 " m exceeds max_deflection = " + fmt("%.3g", opt.max_deflection) +
+                                 " m (time step too large or parameters unstable?)",
+                             t1, step);
+
+    view.step = step;
+    view.time = t1;
+    view.iterations = it;
+    view.u = s.u;
+    view.v = s.v;
+    view.a = s.a;
+    for (auto* r : recorders) r->record(view);
+    if (progress && (step % progress_every == 0 || step == setup_.steps))
+      progress(static_cast<double>(step) / static_cast<double>(setup_.steps));
+  }
+  for (auto* r : recorders) r->finish();
+  stats.steps = setup_.steps;
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return stats;
+}
+
+}  // namespace trackdyn::engine

@@ -1,0 +1,112 @@
+// The time loop: rail (Euler-Bernoulli beam on a foundation) + vehicle + contact, integrated
+// with an implicit scheme and a nonlinear iteration.
+//
+// Equations (rail DOFs d, vehicle DOFs z; w and z positive downward):
+//   M d'' + C d' + K d + f_s(d, d') = sum_j B_j lambda_j
+//   Mv z'' + Cv z' + Kv z            = Q - sum_j e_j lambda_j
+//   lambda_j = F_c(z_{dof j} - B_j^T d)                      (contact law, >= 0)
+// with C = alpha M + beta K_rail (+ Winkler damping), f_s the nodal supports' law forces and
+// B_j the Hermite shape vector at the wheel's position.
+//
+// Nonlinear solve at each step (modified Newton, DESIGN §4):
+//   A = K_hat + diag(k_ref), with k_ref the supports' tangent at rest, factorised once;
+//   iterate  A d0 = r_hat - f_s(d^k) + k_ref d^k,  d^{k+1} = d0 + Y lambda,  Y = A^{-1} B,
+//   lambda from the small (contacts x contacts) system of the contact law linearised at d^k
+//   (a rank-one update per wheel: exact for a linear contact in one iteration).
+// Convergence test: ||d^{k+1} - d^k||_inf <= rtol * max(||d^k||_inf, 1e-6 m) and the same for z,
+// and the contact set unchanged; the step then commits d^k, at which every law was evaluated,
+// so the committed law state matches the committed displacement. `full_newton` refactorises A
+// with the current tangents every iteration (reference solution for tests).
+#pragma once
+
+#include "contact/contact_law.hpp"
+#include "integrator/newmark.hpp"
+#include "plugin/registry.hpp"
+#include "recorder/recorder.hpp"
+#include "solver/spd_solver.hpp"
+#include "track/beam.hpp"
+#include "vehicle/vehicle.hpp"
+
+#include <functional>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace trackdyn::engine {
+
+struct TrackModel {
+  track::Mesh mesh;
+  track::RailProperties rail;
+  track::EndCondition left = track::EndCondition::pinned;
+  track::EndCondition right = track::EndCondition::pinned;
+  double rayleigh_alpha = 0.0;  ///< 1/s, on the rail mass
+  double rayleigh_beta = 0.0;   ///< s, on the rail stiffness
+  double winkler_stiffness = 0.0;  ///< continuous Kelvin-Voigt foundation, N/m^2
+  double winkler_damping = 0.0;    ///< N s/m^2
+  /// Nodal supports: one law point per node, length = tributary length (null: none).
+  std::shared_ptr<const plugin::LawInstance> nodal_law;
+};
+
+struct SolverOptions {
+  double rtol = 1e-9;        ///< relative tolerance of the iteration (see header comment)
+  int max_iterations = 30;
+  bool full_newton = false;  ///< refactorise every iteration (reference / tests)
+  solver::SolverKind linear_solver = solver::SolverKind::banded;
+  double max_deflection = 1.0;  ///< m; a larger |w| or |z| is reported as a diverging response
+};
+
+struct SimulationSetup {
+  TrackModel track;
+  std::shared_ptr<const vehicle::Vehicle> vehicle;
+  contact::ContactLaw contact;
+  double dt = 2e-5;       ///< s
+  std::size_t steps = 0;  ///< number of steps
+  double newmark_beta = 0.25;
+  double newmark_gamma = 0.5;
+  SolverOptions solver;
+};
+
+/// A step could not be completed. what() names time, step, wheel position and the cause/law.
+class NumericalFailure : public std::runtime_error {
+ public:
+  NumericalFailure(const std::string& what, double time, std::size_t step)
+      : std::runtime_error(what), time_(time), step_(step) {}
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::size_t step() const { return step_; }
+
+ private:
+  double time_;
+  std::size_t step_;
+};
+
+struct RunStatistics {
+  std::size_t steps = 0;
+  std::size_t iterations = 0;  ///< total nonlinear iterations
+  int max_iterations = 0;      ///< worst step
+  std::size_t law_evaluations = 0;
+  std::size_t factorisations = 0;
+  double seconds = 0.0;  ///< wall time of the time loop
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationSetup setup);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// Run all steps; recorders see step 0 (initial state) and every step after. `progress` (may
+  /// be empty) is called with the completed fraction about 100 times per run.
+  RunStatistics run(std::span<recorder::Recorder* const> recorders,
+                    const std::function<void(double)>& progress = {});
+
+  [[nodiscard]] const SimulationSetup& setup() const { return setup_; }
+
+ private:
+  struct Impl;
+  SimulationSetup setup_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace trackdyn::engine

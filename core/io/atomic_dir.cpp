@@ -1,0 +1,87 @@
+#include "io/atomic_dir.hpp"
+
+#include <mutex>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+namespace trackdyn::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+std::mutex live_mutex;
+std::set<std::string>& live() {
+  static std::set<std::string> s;
+  return s;
+}
+}  // namespace
+
+AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
+  std::error_code ec;
+  if (fs::exists(target_, ec)) {
+    if (!fs::is_directory(target_, ec))
+      throw std::runtime_error("output " + target_.string() + " exists and is not a directory");
+    const bool ours = fs::exists(target_ / "run.json") || fs::exists(target_ / "study.json") || fs::is_empty(target_, ec);
+    if (!ours)
+      throw std::runtime_error("output directory " + target_.string() +
+                               " exists and does not hold trackdyn results; choose another --out or remove it");
+  }
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
+  temporary_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  fs::remove_all(temporary_, ec);
+  fs::create_directory(temporary_, ec);
+  if (ec) throw std::runtime_error("cannot create output directory in " + parent.string() + ": " + ec.message());
+  std::lock_guard<std::mutex> lock(live_mutex);
+  live().insert(temporary_.string());
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  if (done_) return;
+  std::error_code ec;
+  fs::remove_all(temporary_, ec);
+  std::lock_guard<std::mutex> lock(live_mutex);
+  live().erase(temporary_.string());
+}
+
+void AtomicDirectory::commit() {
+  std::error_code ec;
+  fs::path old;
+  if (fs::exists(target_, ec)) {
+    old = target_.parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+    fs::remove_all(old, ec);
+    fs::rename(target_, old, ec);
+    if (ec) throw std::runtime_error("cannot replace " + target_.string() + ": " + ec.message());
+  }
+  fs::rename(temporary_, target_, ec);
+  if (ec) throw std::runtime_error("cannot move results to " + target_.string() + ": " + ec.message());
+  if (!old.empty()) fs::remove_all(old, ec);
+  done_ = true;
+  std::lock_guard<std::mutex> lock(live_mutex);
+  live().erase(temporary_.string());
+}
+
+fs::path AtomicDirectory::keep_as_partial() {
+  const fs::path partial = target_.string() + ".partial";
+  std::error_code ec;
+  fs::remove_all(partial, ec);
+  fs::rename(temporary_, partial, ec);
+  if (ec) throw std::runtime_error("cannot keep partial results: " + ec.message());
+  done_ = true;
+  std::lock_guard<std::mutex> lock(live_mutex);
+  live().erase(temporary_.string());
+  return partial;
+}
+
+void AtomicDirectory::remove_all_live() noexcept {
+  // Called from a signal handler path (after the flag is seen), not inside the handler itself.
+  std::error_code ec;
+  for (const auto& p : live()) fs::remove_all(p, ec);
+  live().clear();
+}
+
+}  // namespace trackdyn::io

@@ -1,0 +1,36 @@
+// Results appear atomically: everything is written into a hidden temporary sibling of the
+// target directory, which is renamed onto the target only by commit(). If the object is
+// destroyed without commit() (error, exception), the temporary is removed and the target is
+// untouched. A target that exists is replaced only if it looks like a trackdyn result
+// (contains run.json or study.json) or is empty; anything else is refused.
+#pragma once
+
+#include <filesystem>
+
+namespace trackdyn::io {
+
+class AtomicDirectory {
+ public:
+  explicit AtomicDirectory(std::filesystem::path target);
+  ~AtomicDirectory();
+  AtomicDirectory(const AtomicDirectory&) = delete;
+  AtomicDirectory& operator=(const AtomicDirectory&) = delete;
+
+  /// Where to write now.
+  [[nodiscard]] const std::filesystem::path& path() const { return temporary_; }
+  [[nodiscard]] const std::filesystem::path& target() const { return target_; }
+  /// Move the finished results into place.
+  void commit();
+  /// Keep the temporary as DIR.partial (for --keep-partial) instead of deleting it.
+  std::filesystem::path keep_as_partial();
+
+  /// Paths of all live temporaries (for signal handlers that must clean up).
+  static void remove_all_live() noexcept;
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temporary_;
+  bool done_ = false;
+};
+
+}  // namespace trackdyn::io

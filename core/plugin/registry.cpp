@@ -1,0 +1,272 @@
+#include "plugin/registry.hpp"
+
+#include <boost/dll/library_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+#ifndef TRACKDYN_BUILTIN_PLUGIN_DIR
+#define TRACKDYN_BUILTIN_PLUGIN_DIR ""
+#endif
+#ifndef TRACKDYN_INSTALLED_PLUGIN_SUBDIR
+#define TRACKDYN_INSTALLED_PLUGIN_SUBDIR "lib/trackdyn/plugins"
+#endif
+
+namespace trackdyn::plugin {
+
+namespace fs = std::filesystem;
+
+class LoadedLibrary {
+ public:
+  explicit LoadedLibrary(boost::dll::shared_library lib) : lib_(std::move(lib)) {}
+  boost::dll::shared_library lib_;
+};
+
+namespace {
+
+std::string file_hash(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ULL;
+  char buf[65536];
+  while (in) {
+    in.read(buf, sizeof buf);
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buf[i]);
+      h *= 1099511628211ULL;
+    }
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+std::vector<std::string> split_choices(const char* choices) {
+  std::vector<std::string> out;
+  if (choices == nullptr) return out;
+  std::stringstream ss(choices);
+  std::string item;
+  while (std::getline(ss, item, '|')) out.push_back(item);
+  return out;
+}
+
+/// A schema that contradicts itself is refused at load time, so every later error message can
+/// trust it.
+void check_schema(const fs::path& file, const td_law& law) {
+  auto fail = [&](const std::string& what) {
+    throw PluginError("plugin " + file.string() + ": law '" + law.name + "' has an invalid schema: " +
+                      what);
+  };
+  if (law.param_count < 0 || (law.param_count > 0 && law.params == nullptr))
+    fail("param_count " + std::to_string(law.param_count) + " with no table");
+  std::set<std::string> names;
+  for (int i = 0; i < law.param_count; ++i) {
+    const td_param_spec& p = law.params[i];
+    if (p.name == nullptr || *p.name == '\0') fail("parameter " + std::to_string(i) + " has no name");
+    const std::string n = p.name;
+    if (!names.insert(n).second) fail("parameter '" + n + "' is declared twice");
+    if (p.unit == nullptr || p.doc == nullptr) fail("parameter '" + n + "' has no unit or doc");
+    if (p.kind == TD_PARAM_REAL) {
+      if (std::isnan(p.lower) || std::isnan(p.upper) || p.lower > p.upper)
+        fail("parameter '" + n + "' has bounds [" + std::to_string(p.lower) + ", " +
+             std::to_string(p.upper) + "]");
+      if (!p.required && !(p.default_value >= p.lower && p.default_value <= p.upper))
+        fail("parameter '" + n + "' default " + std::to_string(p.default_value) +
+             " lies outside its bounds [" + std::to_string(p.lower) + ", " + std::to_string(p.upper) +
+             "]");
+    } else if (p.kind == TD_PARAM_CHOICE) {
+      const auto words = split_choices(p.choices);
+      if (words.empty()) fail("choice parameter '" + n + "' lists no choices");
+      const double d = p.default_value;
+      if (!(d >= 0 && d < static_cast<double>(words.size())) || d != std::floor(d))
+        fail("choice parameter '" + n + "' default index " + std::to_string(d) + " out of range");
+    } else {
+      fail("parameter '" + n + "' has unknown kind " + std::to_string(p.kind));
+    }
+  }
+  if (law.create == nullptr || law.destroy == nullptr || law.state_size == nullptr ||
+      law.init_state == nullptr || law.evaluate == nullptr)
+    fail("a required function pointer is NULL");
+}
+
+}  // namespace
+
+std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(const fs::path& file) {
+  const std::string f = file.string();
+  boost::dll::shared_library lib;
+  try {
+    lib.load(boost::dll::fs::path(f), boost::dll::load_mode::rtld_now | boost::dll::load_mode::rtld_local);
+  } catch (const std::exception& e) {
+    throw PluginError("cannot load plugin file " + f + ": " + e.what() +
+                      " (expected a shared library built with the trackdyn SDK)");
+  }
+  if (!lib.has(TRACKDYN_ENTRY_SYMBOL)) {
+    // Look for an entry of another ABI major to say what was found.
+    std::string found;
+    try {
+      boost::dll::library_info info(boost::dll::fs::path(f), false);
+      for (const auto& s : info.symbols())
+        if (s.rfind(TRACKDYN_ENTRY_PREFIX, 0) == 0) found = s;
+    } catch (const std::exception&) {
+    }
+    if (!found.empty())
+      throw PluginError("plugin " + f + " has ABI major " + found.substr(std::string(TRACKDYN_ENTRY_PREFIX).size()) +
+                        " (entry '" + found + "'); this trackdyn expects ABI major " +
+                        std::to_string(TRACKDYN_ABI_MAJOR) + " (entry '" TRACKDYN_ENTRY_SYMBOL
+                        "'): rebuild the plugin against this trackdyn's SDK");
+    throw PluginError("file " + f + " is not a trackdyn plugin: it does not export '" TRACKDYN_ENTRY_SYMBOL "'");
+  }
+  const td_plugin* desc = lib.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
+  if (desc == nullptr) throw PluginError("plugin " + f + ": entry point returned NULL");
+  auto mismatch = [&](const std::string& what, const std::string& found, const std::string& expected) {
+    return PluginError("plugin " + f + ": " + what + " is " + found + ", expected " + expected +
+                       ": rebuild the plugin against this trackdyn's SDK");
+  };
+  if (desc->abi_major != TRACKDYN_ABI_MAJOR)
+    throw mismatch("ABI major", std::to_string(desc->abi_major), std::to_string(TRACKDYN_ABI_MAJOR));
+  if (desc->abi_minor > TRACKDYN_ABI_MINOR)
+    throw mismatch("ABI minor", std::to_string(desc->abi_minor),
+                   "<= " + std::to_string(TRACKDYN_ABI_MINOR) + " (the plugin is newer than trackdyn)");
+  if (desc->struct_size != sizeof(td_plugin))
+    throw mismatch("td_plugin struct size", std::to_string(desc->struct_size) + " bytes",
+                   std::to_string(sizeof(td_plugin)) + " bytes");
+  if (desc->law_struct_size != sizeof(td_law))
+    throw mismatch("td_law struct size", std::to_string(desc->law_struct_size) + " bytes",
+                   std::to_string(sizeof(td_law)) + " bytes");
+  if (desc->plugin_id == nullptr || desc->plugin_version == nullptr)
+    throw PluginError("plugin " + f + ": missing plugin id or version");
+  if (desc->law_count < 1 || desc->laws == nullptr)
+    throw PluginError("plugin " + f + " (" + desc->plugin_id + ") declares no laws");
+  for (int i = 0; i < desc->law_count; ++i) {
+    const td_law& law = desc->laws[i];
+    if (law.struct_size != sizeof(td_law))
+      throw mismatch("td_law[" + std::to_string(i) + "] struct size", std::to_string(law.struct_size),
+                     std::to_string(sizeof(td_law)));
+    if (law.name == nullptr || *law.name == '\0')
+      throw PluginError("plugin " + f + ": law " + std::to_string(i) + " has no name");
+    check_schema(file, law);
+  }
+  PluginInfo info;
+  info.file = fs::absolute(file);
+  info.id = desc->plugin_id;
+  info.version = desc->plugin_version;
+  info.description = desc->description ? desc->description : "";
+  info.abi_major = desc->abi_major;
+  info.abi_minor = desc->abi_minor;
+  info.file_hash = file_hash(file);
+  return {std::make_shared<const LoadedLibrary>(std::move(lib)), std::move(info)};
+}
+
+fs::path Registry::builtin_folder() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / TRACKDYN_INSTALLED_PLUGIN_SUBDIR;
+    if (fs::is_directory(installed, ec)) return installed;
+  }
+  return fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR);
+}
+
+std::vector<fs::path> Registry::default_folders(const std::vector<fs::path>& extra) {
+  std::vector<fs::path> out{builtin_folder()};
+  if (const char* env = std::getenv("TRACKDYN_PLUGIN_PATH")) {
+    std::stringstream ss(env);
+    std::string item;
+    while (std::getline(ss, item, ':'))
+      if (!item.empty()) out.emplace_back(item);
+  }
+  out.insert(out.end(), extra.begin(), extra.end());
+  return out;
+}
+
+Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders)) {
+  std::set<std::string> seen_files;
+  for (const auto& folder : folders_) {
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(folder, ec)) {
+      const std::string n = entry.path().filename().string();
+      if (n.rfind("trackdyn_", 0) == 0 && entry.path().extension() == ".so") files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& file : files) {
+      const std::string canon = fs::weakly_canonical(file, ec).string();
+      if (!seen_files.insert(canon).second) continue;
+      try {
+        auto [lib, info] = load_file(file);
+        infos_.push_back(std::make_unique<PluginInfo>(std::move(info)));
+        const PluginInfo* pi = infos_.back().get();
+        const td_plugin* desc = lib->lib_.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
+        for (int i = 0; i < desc->law_count; ++i) {
+          const td_law* law = &desc->laws[i];
+          const bool duplicate = std::any_of(laws_.begin(), laws_.end(),
+                                             [&](const Law& l) { return l.name() == law->name; });
+          if (!duplicate) laws_.emplace_back(lib, law, pi);
+        }
+      } catch (const PluginError& e) {
+        rejected_.push_back({file, e.what()});
+      }
+    }
+  }
+}
+
+const Law& Registry::find(const std::string& name) const {
+  for (const auto& law : laws_)
+    if (law.name() == name) return law;
+  std::string msg = "unknown foundation law '" + name + "'; available:";
+  if (laws_.empty()) msg += " (none)";
+  for (const auto& law : laws_) msg += " " + law.name();
+  msg += "; searched:";
+  for (const auto& f : folders_) msg += " " + f.string();
+  for (const auto& r : rejected_) msg += "; rejected " + r.file.string() + ": " + r.reason;
+  msg += " (add a folder with TRACKDYN_PLUGIN_PATH or --plugin-dir)";
+  throw PluginError(msg);
+}
+
+std::shared_ptr<LawInstance> Law::create(std::span<const double> values) const {
+  td_message message{};
+  void* instance = nullptr;
+  const int32_t status = law_->create(values.data(), &instance, &message);
+  if (status != TD_OK || instance == nullptr)
+    throw PluginError("law '" + name() + "' (plugin " + info_->id + " " + info_->version +
+                      ") refused its parameters: " + message.text);
+  return std::make_shared<LawInstance>(*this, instance,
+                                       std::vector<double>(values.begin(), values.end()));
+}
+
+LawInstance::~LawInstance() {
+  if (instance_ != nullptr) law_.raw().destroy(instance_);
+}
+
+int LawInstance::state_size() const { return law_.raw().state_size(instance_); }
+
+void LawInstance::init_state(std::span<const double> lengths, std::span<double> state) const {
+  td_message message{};
+  const int32_t status = law_.raw().init_state(instance_, static_cast<int64_t>(lengths.size()),
+                                               lengths.data(), state.data(), &message);
+  if (status != TD_OK)
+    throw PluginError("law '" + law_.name() + "' (plugin " + law_.plugin().id +
+                      "): init_state failed: " + message.text);
+}
+
+std::optional<std::complex<double>> LawInstance::complex_stiffness(double omega, double static_force,
+                                                                   double length) const {
+  if (law_.raw().complex_stiffness == nullptr) return std::nullopt;
+  td_message message{};
+  double re = 0, im = 0;
+  const int32_t status =
+      law_.raw().complex_stiffness(instance_, omega, static_force, length, &re, &im, &message);
+  if (status != TD_OK)
+    throw PluginError("law '" + law_.name() + "' (plugin " + law_.plugin().id +
+                      "): complex stiffness failed: " + message.text);
+  return std::complex<double>(re, im);
+}
+
+}  // namespace trackdyn::plugin

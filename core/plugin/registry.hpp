@@ -1,0 +1,132 @@
+// Loading foundation-law plugins (shared libraries) with Boost.DLL, checking their ABI, and
+// finding laws by name.
+//
+// Search order: the built-in plugin folder, then each folder of TRACKDYN_PLUGIN_PATH
+// (':'-separated), then folders named on the command line. Only files named trackdyn_*.so in
+// those folders are considered: a scenario names a law, never a path, so it cannot make
+// trackdyn load a library of its choosing. The first folder that provides a law name wins.
+//
+// Ownership: every Law and LawInstance holds a shared_ptr to its library, so the library stays
+// loaded as long as anything it made is alive.
+#pragma once
+
+#include <trackdyn/abi.h>
+
+#include <complex>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace trackdyn::plugin {
+
+/// A plugin could not be loaded, or a law could not be found or created. what() is the whole
+/// user-facing message (file, what was found, what was expected).
+class PluginError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class LoadedLibrary;  // opaque: the Boost.DLL handle
+
+/// A plugin file that passed every check.
+struct PluginInfo {
+  std::filesystem::path file;
+  std::string id;
+  std::string version;
+  std::string description;
+  unsigned abi_major = 0, abi_minor = 0;
+  std::string file_hash;  ///< FNV-1a 64 of the file bytes, hex
+};
+
+class LawInstance;
+
+/// A law offered by a loaded plugin (cheap to copy).
+class Law {
+ public:
+  Law(std::shared_ptr<const LoadedLibrary> library, const td_law* law, const PluginInfo* info)
+      : library_(std::move(library)), law_(law), info_(info) {}
+  [[nodiscard]] std::string name() const { return law_->name; }
+  [[nodiscard]] std::string summary() const { return law_->summary ? law_->summary : ""; }
+  [[nodiscard]] std::string equations() const { return law_->equations ? law_->equations : ""; }
+  [[nodiscard]] std::span<const td_param_spec> schema() const {
+    return {law_->params, static_cast<std::size_t>(law_->param_count)};
+  }
+  [[nodiscard]] bool has_complex_stiffness() const { return law_->complex_stiffness != nullptr; }
+  [[nodiscard]] const PluginInfo& plugin() const { return *info_; }
+  [[nodiscard]] const td_law& raw() const { return *law_; }
+  /// Create an instance from values in schema order; throws PluginError naming plugin and law.
+  [[nodiscard]] std::shared_ptr<LawInstance> create(std::span<const double> values) const;
+
+ private:
+  std::shared_ptr<const LoadedLibrary> library_;
+  const td_law* law_;
+  const PluginInfo* info_;
+};
+
+/// An instance of a law with fixed parameter values. Thread safe for concurrent evaluate().
+class LawInstance {
+ public:
+  LawInstance(Law law, void* instance, std::vector<double> values)
+      : law_(std::move(law)), instance_(instance), values_(std::move(values)) {}
+  ~LawInstance();
+  LawInstance(const LawInstance&) = delete;
+  LawInstance& operator=(const LawInstance&) = delete;
+
+  [[nodiscard]] const Law& law() const { return law_; }
+  [[nodiscard]] std::span<const double> values() const { return values_; }
+  [[nodiscard]] int state_size() const;
+  /// Virgin state for points of the given lengths; throws PluginError.
+  void init_state(std::span<const double> lengths, std::span<double> state) const;
+  /// One batch update; returns the plugin's status and fills `message` on failure.
+  int32_t evaluate(td_batch& batch, td_message& message) const {
+    return law_.raw().evaluate(instance_, &batch, &message);
+  }
+  /// K*(omega) of one support of `length` about `static_force`; nullopt if the law lacks it.
+  [[nodiscard]] std::optional<std::complex<double>> complex_stiffness(double omega,
+                                                                      double static_force,
+                                                                      double length) const;
+
+ private:
+  Law law_;
+  void* instance_;
+  std::vector<double> values_;
+};
+
+class Registry {
+ public:
+  /// Scan `folders` in order. Files that fail the checks are kept as `rejected` entries.
+  explicit Registry(std::vector<std::filesystem::path> folders);
+
+  /// Built-in folder, then TRACKDYN_PLUGIN_PATH, then `extra`.
+  [[nodiscard]] static std::vector<std::filesystem::path> default_folders(
+      const std::vector<std::filesystem::path>& extra = {});
+  /// The built-in plugin folder (next to the executable when installed, else the build tree).
+  [[nodiscard]] static std::filesystem::path builtin_folder();
+
+  /// Load one file and check it; throws PluginError with the documented message.
+  [[nodiscard]] static std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> load_file(
+      const std::filesystem::path& file);
+
+  /// The law named `name`; throws PluginError listing what is available and what was rejected.
+  [[nodiscard]] const Law& find(const std::string& name) const;
+  [[nodiscard]] const std::vector<Law>& laws() const { return laws_; }
+  [[nodiscard]] const std::vector<std::filesystem::path>& folders() const { return folders_; }
+  struct Rejected {
+    std::filesystem::path file;
+    std::string reason;
+  };
+  [[nodiscard]] const std::vector<Rejected>& rejected() const { return rejected_; }
+
+ private:
+  std::vector<std::filesystem::path> folders_;
+  std::vector<std::unique_ptr<PluginInfo>> infos_;
+  std::vector<Law> laws_;
+  std::vector<Rejected> rejected_;
+};
+
+}  // namespace trackdyn::plugin

@@ -1,0 +1,114 @@
+#include "recorder/standard.hpp"
+
+#include "analysis/signal.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace trackdyn::recorder {
+
+namespace fs = std::filesystem;
+
+ProbeRecorder::ProbeRecorder(const fs::path& dir, std::string name, double position, std::size_t every)
+    : position_(position),
+      every_(every),
+      csv_(dir / ("probe_" + name + ".csv"),
+           {"time_s", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2", "foundation_force_N"}) {}
+
+void ProbeRecorder::record(const StepView& v) {
+  if (v.step % every_ != 0) return;
+  const auto node = static_cast<std::size_t>(std::llround(position_ / v.mesh->h));
+  csv_.row({v.time, v.rail_field(v.u, position_), v.rail_field(v.v, position_), v.rail_field(v.a, position_),
+            v.foundation_force(node)});
+}
+
+WheelsetRecorder::WheelsetRecorder(const fs::path& dir, std::size_t contact, std::size_t every)
+    : contact_(contact),
+      every_(every),
+      csv_(dir / ("wheelset_" + std::to_string(contact) + ".csv"),
+           {"time_s", "position_m", "displacement_m", "velocity_m_per_s", "contact_force_N"}) {}
+
+void WheelsetRecorder::record(const StepView& v) {
+  if (v.step % every_ != 0) return;
+  const std::size_t dof = v.contact_dof[contact_];
+  csv_.row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_]});
+}
+
+namespace {
+std::vector<std::string> node_columns(const track::Mesh& mesh) {
+  std::vector<std::string> cols{"time_s"};
+  for (std::size_t i = 0; i < mesh.nodes(); ++i) {
+    char b[48];
+    std::snprintf(b, sizeof b, "x_%.4f_m_N", mesh.node_position(i));
+    cols.emplace_back(b);
+  }
+  return cols;
+}
+}  // namespace
+
+FoundationRecorder::FoundationRecorder(const fs::path& dir, const track::Mesh& mesh, std::size_t every)
+    : every_(every),
+      csv_holder_(std::make_unique<io::CsvWriter>(dir / "foundation_forces.csv", node_columns(mesh))),
+      csv_(*csv_holder_),
+      row_(mesh.nodes() + 1) {}
+
+void FoundationRecorder::record(const StepView& v) {
+  if (v.step % every_ != 0) return;
+  row_[0] = v.time;
+  for (std::size_t i = 0; i < v.mesh->nodes(); ++i) row_[i + 1] = v.foundation_force(i);
+  csv_.row(row_);
+}
+
+SummaryRecorder::SummaryRecorder(double rail_length, double duration, double dt)
+    : xm_(0.5 * rail_length), duration_(duration), dt_(dt) {
+  entry_a_.reserve(static_cast<std::size_t>(duration / 3.0 / dt) + 2);
+}
+
+void SummaryRecorder::record(const StepView& v) {
+  const double w = v.rail_field(v.u, xm_);
+  const double acc = v.rail_field(v.a, xm_);
+  max_w_ = std::max(max_w_, w);
+  if (arrival_ < 0.0 && std::abs(acc) > 1e-3) arrival_ = v.time;
+  const double t_entry = duration_ / 3.0;
+  if (v.time <= t_entry + 0.5 * dt_) entry_a_.push_back(acc);
+  if (!v.contact_position.empty()) {
+    const double xw = v.contact_position[0];
+    if (std::abs(xw - xm_) <= 14.0) {
+      sum_contact_w_ += v.contact_rail_deflection[0];
+      ++n_contact_;
+    }
+    if (std::abs(xw - xm_) <= 5.6) max_a_passage_ = std::max(max_a_passage_, std::abs(acc));
+    const double z = v.z[v.contact_dof[0]];
+    if (v.time >= 0.05 - 0.5 * dt_ && v.time <= t_entry - 0.01 + 0.5 * dt_) {
+      if (wheel_t0_ < 0.0) wheel_t0_ = v.time;
+      wheel_z_.push_back(z);
+    }
+    if (v.step > 0) {
+      max_fc_ = std::max(max_fc_, v.contact_force[0]);
+      min_fc_ = std::min(min_fc_, v.contact_force[0]);
+    }
+    max_z_ = std::max(max_z_, z);
+  }
+}
+
+nlohmann::json SummaryRecorder::metrics() const {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json j;
+  j["max_midspan_deflection_m"] = finite_or_null(max_w_);
+  j["mean_contact_deflection_m"] = n_contact_ ? finite_or_null(sum_contact_w_ / static_cast<double>(n_contact_)) : nullptr;
+  j["max_midspan_acceleration_passage_m_per_s2"] = finite_or_null(max_a_passage_);
+  j["entry_arrival_time_s"] = arrival_ >= 0.0 ? nlohmann::json(arrival_) : nlohmann::json(nullptr);
+  const double fmax = 0.25 / dt_;
+  j["entry_frequency_Hz"] = finite_or_null(
+      entry_a_.size() > 16 ? analysis::dominant_frequency(entry_a_, dt_, 2.0, std::min(fmax, 2000.0), false) : nan);
+  j["wheelset_frequency_Hz"] = finite_or_null(
+      wheel_z_.size() > 16 ? analysis::dominant_frequency(wheel_z_, dt_, 2.0, std::min(fmax, 2000.0), true) : nan);
+  j["max_contact_force_N"] = finite_or_null(max_fc_);
+  j["min_contact_force_N"] = finite_or_null(min_fc_ < 1e299 ? min_fc_ : nan);
+  j["max_wheelset_displacement_m"] = finite_or_null(max_z_);
+  return j;
+}
+
+}  // namespace trackdyn::recorder

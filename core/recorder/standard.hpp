@@ -1,0 +1,83 @@
+// The standard recorders of a run:
+//   ProbeRecorder      probe_<name>.csv: time_s, deflection_m, velocity_m_per_s,
+//                      acceleration_m_per_s2, foundation_force_N (force on the tributary length of
+//                      the node nearest the probe)
+//   WheelsetRecorder   wheelset_<i>.csv: time_s, position_m, displacement_m, velocity_m_per_s,
+//                      contact_force_N
+//   FoundationRecorder foundation_forces.csv: time_s, then one column per node x_<position>_N
+//   SummaryRecorder    the metrics of summary.json (see metrics())
+// All displacements positive downward. CSV recorders stream to disk (bounded memory).
+#pragma once
+
+#include "io/csv_writer.hpp"
+#include "recorder/recorder.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace trackdyn::recorder {
+
+class ProbeRecorder final : public Recorder {
+ public:
+  ProbeRecorder(const std::filesystem::path& dir, std::string name, double position, std::size_t every);
+  void record(const StepView& view) override;
+  void finish() override { csv_.close(); }
+
+ private:
+  double position_;
+  std::size_t every_;
+  io::CsvWriter csv_;
+};
+
+class WheelsetRecorder final : public Recorder {
+ public:
+  WheelsetRecorder(const std::filesystem::path& dir, std::size_t contact, std::size_t every);
+  void record(const StepView& view) override;
+  void finish() override { csv_.close(); }
+
+ private:
+  std::size_t contact_, every_;
+  io::CsvWriter csv_;
+};
+
+class FoundationRecorder final : public Recorder {
+ public:
+  FoundationRecorder(const std::filesystem::path& dir, const track::Mesh& mesh, std::size_t every);
+  void record(const StepView& view) override;
+  void finish() override { csv_.close(); }
+
+ private:
+  std::size_t every_;
+  std::unique_ptr<io::CsvWriter> csv_holder_;
+  io::CsvWriter& csv_;
+  std::vector<double> row_;
+};
+
+/// Summary metrics about the rail's mid-span (x_m = L/2) and wheel 0:
+///   max_midspan_deflection_m                   max w(x_m, t)
+///   mean_contact_deflection_m                  mean rail w under the wheel while |x_w - x_m| <= 14 m
+///   max_midspan_acceleration_passage_m_per_s2  max |a(x_m)| while |x_w - x_m| <= 5.6 m
+///   entry_arrival_time_s                       first t with |a(x_m)| > 1e-3 m/s^2
+///   entry_frequency_Hz                         dominant frequency of a(x_m) in [0, T/3]
+///   wheelset_frequency_Hz                      dominant frequency of the detrended wheel
+///                                              displacement in [0.05 s, T/3 - 0.01 s]
+/// plus max/min contact force, max wheel displacement and the final time.
+class SummaryRecorder final : public Recorder {
+ public:
+  SummaryRecorder(double rail_length, double duration, double dt);
+  void record(const StepView& view) override;
+  [[nodiscard]] nlohmann::json metrics() const;
+
+ private:
+  double xm_, duration_, dt_;
+  double max_w_ = -1e300, sum_contact_w_ = 0.0, max_a_passage_ = 0.0, arrival_ = -1.0;
+  double max_fc_ = 0.0, min_fc_ = 1e300, max_z_ = -1e300;
+  std::size_t n_contact_ = 0;
+  std::vector<double> entry_a_, wheel_z_;
+  double wheel_t0_ = -1.0;
+};
+
+}  // namespace trackdyn::recorder

@@ -1,0 +1,263 @@
+#include "runner/run_study.hpp"
+
+#include "analysis/signal.hpp"
+#include "engine/simulation.hpp"
+#include "io/atomic_dir.hpp"
+#include "model/build.hpp"
+#include "recorder/standard.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+#ifndef TRACKDYN_VERSION
+#define TRACKDYN_VERSION "0.0.0"
+#endif
+
+namespace trackdyn::runner {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool>& interrupt_flag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+namespace {
+
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted() : std::runtime_error("interrupted by a signal: no results were kept") {}
+};
+
+void write_json(const fs::path& file, const nlohmann::json& j) {
+  std::ofstream out(file);
+  out << std::setw(2) << j << '\n';
+  out.close();
+  if (!out) throw std::runtime_error("write failed for " + file.string() + " (disk full or not writable?)");
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return b;
+}
+
+std::string host_name() {
+  char b[256] = {0};
+  if (::gethostname(b, sizeof b - 1) != 0) return "unknown";
+  return b;
+}
+
+/// Spectrogram of the mid-span acceleration (0.1 s Hann windows, 50 % overlap), when a probe
+/// named "midspan" exists: the seed study's Fig. 9 input.
+void write_midspan_spectrogram(const fs::path& dir, const scenario::Scenario& s) {
+  const fs::path probe = dir / "probe_midspan.csv";
+  if (!fs::exists(probe)) return;
+  std::ifstream in(probe);
+  std::string line;
+  std::getline(in, line);
+  std::vector<double> acc;
+  acc.reserve(s.steps / s.record_every + 2);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    for (int c = 0; c < 4 && std::getline(ss, cell, ','); ++c)
+      if (c == 3) acc.push_back(std::strtod(cell.c_str(), nullptr));  // stod throws on subnormals
+  }
+  const double dt = s.dt * static_cast<double>(s.record_every);
+  if (acc.size() < static_cast<std::size_t>(0.2 / dt)) return;
+  const auto spec = analysis::spectrogram(acc, dt, 0.0, 0.1, 0.5);
+  analysis::write_spectrogram_csv(spec, (dir / "spectrogram_midspan.csv").string(), 1000.0);
+}
+
+nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
+                       std::mutex& log_mutex) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  engine::SimulationSetup setup = model::build_setup(s);
+  engine::Simulation sim(setup);
+  const auto& mesh = setup.track.mesh;
+
+  std::vector<std::unique_ptr<recorder::Recorder>> owned;
+  for (const auto& p : s.probes)
+    owned.push_back(std::make_unique<recorder::ProbeRecorder>(dir, p.name, p.position, s.record_every));
+  owned.push_back(std::make_unique<recorder::WheelsetRecorder>(dir, 0, s.record_every));
+  if (s.foundation_forces) owned.push_back(std::make_unique<recorder::FoundationRecorder>(dir, mesh, s.foundation_every));
+  auto summary_owned = std::make_unique<recorder::SummaryRecorder>(s.length, s.duration, s.dt);
+  recorder::SummaryRecorder* summary = summary_owned.get();
+  owned.push_back(std::move(summary_owned));
+  std::vector<recorder::Recorder*> recorders;
+  for (auto& r : owned) recorders.push_back(r.get());
+
+  const std::string label = s.name.empty() ? s.file.filename().string() : s.name;
+  int last_decile = -1;
+  auto progress = [&](double fraction) {
+    if (interrupt_flag().load()) throw Interrupted();
+    const int decile = static_cast<int>(fraction * 10.0 + 1e-9);
+    if (!options.quiet && decile != last_decile) {
+      last_decile = decile;
+      std::lock_guard<std::mutex> lock(log_mutex);
+      spdlog::info("{}: {:3.0f} % ({:.3f} of {:.3f} s simulated)", label, 100.0 * fraction, fraction * s.duration,
+                   s.duration);
+    }
+  };
+  const engine::RunStatistics stats = sim.run(recorders, progress);
+  nlohmann::json metrics = summary->metrics();
+  write_json(dir / "summary.json", metrics);
+  write_midspan_spectrogram(dir, s);
+
+  nlohmann::json run;
+  run["trackdyn_version"] = TRACKDYN_VERSION;
+  run["scenario_file"] = fs::absolute(s.file).string();
+  run["variant"] = s.name;
+  run["scenario"] = s.resolved;
+  run["scenario_hash"] = s.hash();
+  if (s.law_instance) {
+    const auto& info = s.law_instance->law().plugin();
+    run["plugins"] = nlohmann::json::array({{{"law", s.law},
+                                             {"id", info.id},
+                                             {"version", info.version},
+                                             {"abi", std::to_string(info.abi_major) + "." + std::to_string(info.abi_minor)},
+                                             {"file", info.file.string()},
+                                             {"file_hash_fnv1a64", info.file_hash}}});
+  } else {
+    run["plugins"] = nlohmann::json::array();
+  }
+  run["mesh"] = {{"elements", mesh.elements}, {"element_length_m", mesh.h}, {"dofs", mesh.dofs()}};
+  run["steps"] = stats.steps;
+  run["statistics"] = {{"nonlinear_iterations", stats.iterations},
+                       {"max_iterations_in_a_step", stats.max_iterations},
+                       {"law_evaluations", stats.law_evaluations},
+                       {"factorisations", stats.factorisations}};
+  run["timings_s"] = {{"time_loop", stats.seconds},
+                      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+  run["command_line"] = options.command_line;
+  run["host"] = host_name();
+  run["finished_utc"] = utc_now();
+  run["conventions"] = "deflections and displacements positive downward; forces in N; SI units throughout";
+  write_json(dir / "run.json", run);
+  if (!options.quiet) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    spdlog::info("{}: done in {:.2f} s ({} steps, {:.2f} iterations/step)", label, stats.seconds, stats.steps,
+                 static_cast<double>(stats.iterations) / static_cast<double>(std::max<std::size_t>(1, stats.steps)));
+  }
+  return metrics;
+}
+
+}  // namespace
+
+StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
+  io::AtomicDirectory out(options.out);
+  StudyResult result;
+  const std::size_t n = study.runs.size();
+  result.names.resize(n);
+  result.metrics.resize(n);
+  std::vector<std::exception_ptr> errors(n);
+  std::mutex log_mutex;
+  unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
+  jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= n) return;
+      const auto& s = study.runs[i];
+      result.names[i] = s.name.empty() ? "run" : s.name;
+      try {
+        const fs::path dir = study.has_variants ? out.path() / s.name : out.path();
+        fs::create_directories(dir);
+        result.metrics[i] = run_one(s, dir, options, log_mutex);
+      } catch (...) {
+        errors[i] = std::current_exception();
+        interrupt_flag().store(true);  // stop the other variants early: the study failed
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (unsigned k = 1; k < jobs; ++k) threads.emplace_back(worker);
+  worker();
+  for (auto& t : threads) t.join();
+  // Report the first real error (not the interruption it caused in the others).
+  std::exception_ptr first_interrupt;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!errors[i]) continue;
+    try {
+      std::rethrow_exception(errors[i]);
+    } catch (const Interrupted&) {
+      if (!first_interrupt) first_interrupt = errors[i];
+    } catch (...) {
+      if (options.keep_partial) {
+        std::ofstream(out.path() / "PARTIAL_RESULTS_README.txt")
+            << "These results are PARTIAL: the run failed. See the error printed by trackdyn.\n";
+        const fs::path p = out.keep_as_partial();
+        spdlog::warn("partial results kept in {}", p.string());
+      }
+      throw;
+    }
+  }
+  if (first_interrupt) std::rethrow_exception(first_interrupt);
+
+  if (study.has_variants) {
+    nlohmann::json sj;
+    sj["scenario_file"] = fs::absolute(study.file).string();
+    sj["variants"] = result.names;
+    sj["trackdyn_version"] = TRACKDYN_VERSION;
+    sj["finished_utc"] = utc_now();
+    write_json(out.path() / "study.json", sj);
+    // summary_table.csv: metric, then one column per variant.
+    std::ofstream csv(out.path() / "summary_table.csv");
+    csv << "metric";
+    for (const auto& name : result.names) csv << "," << name;
+    csv << "\n";
+    for (const auto& [key, value] : result.metrics.front().items()) {
+      csv << key;
+      for (const auto& m : result.metrics) {
+        csv << ",";
+        if (m.contains(key) && m[key].is_number()) csv << std::setprecision(10) << m[key].get<double>();
+      }
+      csv << "\n";
+    }
+    csv.close();
+    if (!csv) throw std::runtime_error("write failed for summary_table.csv");
+  }
+  out.commit();
+  return result;
+}
+
+std::string format_table(const StudyResult& result) {
+  std::ostringstream s;
+  s << std::left << std::setw(44) << "metric";
+  for (const auto& n : result.names) s << std::right << std::setw(16) << n;
+  if (result.names.size() == 2) s << std::setw(12) << "ratio";
+  s << "\n";
+  if (result.metrics.empty()) return s.str();
+  for (const auto& [key, value] : result.metrics.front().items()) {
+    s << std::left << std::setw(44) << key;
+    std::vector<double> vals;
+    for (const auto& m : result.metrics) {
+      if (m.contains(key) && m[key].is_number()) {
+        vals.push_back(m[key].get<double>());
+        s << std::right << std::setw(16) << std::setprecision(6) << vals.back();
+      } else {
+        s << std::right << std::setw(16) << "-";
+      }
+    }
+    if (vals.size() == 2 && vals[0] != 0.0)
+      s << std::right << std::setw(12) << std::setprecision(4) << vals[1] / vals[0];
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace trackdyn::runner

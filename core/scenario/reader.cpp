@@ -1,0 +1,253 @@
+#include "scenario/reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <regex>
+#include <sstream>
+
+namespace trackdyn::scenario {
+
+std::string where(const toml::node& node, const std::string& fallback_file) {
+  const auto& src = node.source();
+  const std::string file = src.path ? *src.path : fallback_file;
+  return location(file, static_cast<long>(src.begin.line), static_cast<long>(src.begin.column));
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+namespace {
+std::string num(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+std::string render(const toml::node& n) {
+  std::ostringstream s;
+  if (auto* str = n.as_string())
+    s << '"' << str->get() << '"';
+  else if (n.is_table())
+    s << "{...}";
+  else if (n.is_array())
+    s << "[...]";
+  else
+    n.visit([&](auto&& v) { s << v; });
+  return s.str();
+}
+}  // namespace
+
+Reader::Reader(std::vector<const toml::table*> layers, std::string key_path, std::string file)
+    : resolved(nlohmann::json::object()),
+      layers_(std::move(layers)),
+      key_path_(std::move(key_path)),
+      file_(std::move(file)) {}
+
+std::string Reader::path(std::string_view key) const {
+  return key_path_.empty() ? std::string(key) : key_path_ + "." + std::string(key);
+}
+
+const toml::node* Reader::node(std::string_view key) const {
+  for (const auto* t : layers_)
+    if (const toml::node* n = t->get(key)) return n;
+  return nullptr;
+}
+
+bool Reader::has(std::string_view key) const { return node(key) != nullptr; }
+
+std::string Reader::where_table() const {
+  for (const auto* t : layers_)
+    if (t->source().begin.line > 0) return scenario::where(*t, file_);
+  return location(file_, 0, 0);
+}
+
+std::string Reader::where(std::string_view key) const {
+  if (const toml::node* n = node(key)) return scenario::where(*n, file_);
+  return where_table();
+}
+
+void Reader::fail(std::string_view key, const std::string& what) const {
+  throw InputError(where(key) + "key '" + path(key) + "': " + what);
+}
+
+double Reader::real(std::string_view key, std::string_view unit, std::string_view doc,
+                    std::optional<double> fallback, double lower, double upper) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  double value;
+  const std::string range = "[" + num(lower) + ", " + num(upper) + "] " + std::string(unit);
+  if (n == nullptr) {
+    if (!fallback)
+      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) +
+                       ", " + std::string(unit) + ", allowed " + range + ")");
+    value = *fallback;
+  } else {
+    if (!n->is_number())
+      fail(key, "expected a number in " + std::string(unit) + " (" + std::string(doc) + "), found " +
+                    type_name(*n) + " " + render(*n));
+    value = n->value<double>().value_or(0.0);
+    if (!std::isfinite(value)) fail(key, "value " + render(*n) + " is not finite; allowed " + range);
+    if (value < lower || value > upper)
+      fail(key, "value " + num(value) + " " + std::string(unit) + " is outside the allowed range " + range +
+                    " (" + std::string(doc) + ")");
+  }
+  resolved[std::string(key)] = value;
+  return value;
+}
+
+long long Reader::integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
+                          long long lower, long long upper) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  long long value;
+  if (n == nullptr) {
+    if (!fallback)
+      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) + ")");
+    value = *fallback;
+  } else {
+    if (!n->is_integer())
+      fail(key, "expected an integer (" + std::string(doc) + "), found " + type_name(*n) + " " + render(*n));
+    value = n->value<long long>().value_or(0);
+    if (value < lower || value > upper)
+      fail(key, "value " + std::to_string(value) + " is outside the allowed range [" + std::to_string(lower) +
+                    ", " + std::to_string(upper) + "]");
+  }
+  resolved[std::string(key)] = value;
+  return value;
+}
+
+std::string Reader::word(std::string_view key, std::string_view doc, const std::vector<std::string>& allowed,
+                         std::optional<std::string> fallback) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+  std::string value;
+  if (n == nullptr) {
+    if (!fallback)
+      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) +
+                       "; one of " + list + ")");
+    value = *fallback;
+  } else {
+    if (!n->is_string())
+      fail(key, "expected a string, one of " + list + ", found " + type_name(*n) + " " + render(*n));
+    value = n->as_string()->get();
+    if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+      const std::string guess = closest(value, allowed);
+      fail(key, "\"" + value + "\" is not allowed; use one of " + list +
+                    (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)"));
+    }
+  }
+  resolved[std::string(key)] = value;
+  return value;
+}
+
+std::string Reader::text(std::string_view key, std::string_view doc, std::optional<std::string> fallback,
+                         bool identifier) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  std::string value;
+  if (n == nullptr) {
+    if (!fallback)
+      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) + ")");
+    value = *fallback;
+  } else {
+    if (!n->is_string()) fail(key, "expected a string (" + std::string(doc) + "), found " + type_name(*n));
+    value = n->as_string()->get();
+    static const std::regex id("[A-Za-z0-9_.-]+");
+    if (identifier && !std::regex_match(value, id))
+      fail(key, "\"" + value + "\" is not a valid name: use letters, digits, '_', '-' and '.'");
+  }
+  resolved[std::string(key)] = value;
+  return value;
+}
+
+bool Reader::flag(std::string_view key, std::string_view doc, bool fallback) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  bool value = fallback;
+  if (n != nullptr) {
+    if (!n->is_boolean())
+      fail(key, "expected true or false (" + std::string(doc) + "), found " + type_name(*n) + " " + render(*n));
+    value = n->as_boolean()->get();
+  }
+  resolved[std::string(key)] = value;
+  return value;
+}
+
+std::optional<Reader> Reader::table(std::string_view key, bool required, std::string_view doc) {
+  used_.insert(std::string(key));
+  std::vector<const toml::table*> sub;
+  for (const auto* t : layers_) {
+    if (const toml::node* n = t->get(key)) {
+      if (!n->is_table()) {
+        if (sub.empty()) fail(key, "expected a table (" + std::string(doc) + "), found " + type_name(*n));
+        break;  // a value in a lower layer is hidden by the table above
+      }
+      sub.push_back(n->as_table());
+    }
+  }
+  if (sub.empty()) {
+    if (required)
+      throw InputError(where_table() + "missing required table [" + path(key) + "] (" + std::string(doc) + ")");
+    return std::nullopt;
+  }
+  return Reader(sub, path(key), file_);
+}
+
+std::vector<Reader> Reader::tables(std::string_view key) {
+  used_.insert(std::string(key));
+  std::vector<Reader> out;
+  const toml::node* n = node(key);
+  if (n == nullptr) return out;
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr) fail(key, "expected an array of tables, found " + type_name(*n));
+  std::size_t i = 0;
+  for (const auto& item : *arr) {
+    if (!item.is_table())
+      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "[" + std::to_string(i) +
+                       "]': expected a table, found " + type_name(item));
+    out.emplace_back(std::vector<const toml::table*>{item.as_table()}, path(key) + "[" + std::to_string(i) + "]",
+                     file_);
+    ++i;
+  }
+  return out;
+}
+
+std::vector<std::string> Reader::keys() const {
+  std::vector<std::string> out;
+  for (const auto* t : layers_)
+    for (const auto& [k, v] : *t)
+      if (std::find(out.begin(), out.end(), std::string(k.str())) == out.end()) out.emplace_back(k.str());
+  return out;
+}
+
+void Reader::finish(const std::vector<std::string>& known) {
+  const std::vector<std::string> candidates = known.empty() ? std::vector<std::string>(used_.begin(), used_.end()) : known;
+  for (const auto* t : layers_) {
+    for (const auto& [k, v] : *t) {
+      const std::string key(k.str());
+      if (used_.count(key)) continue;
+      const std::string guess = closest(key, candidates);
+      std::string allowed;
+      for (const auto& c : candidates) allowed += (allowed.empty() ? "" : ", ") + c;
+      throw InputError(scenario::where(v, file_) + "unknown key '" + path(key) + "'" +
+                       (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; allowed here: " + allowed);
+    }
+  }
+}
+
+}  // namespace trackdyn::scenario

@@ -1,0 +1,317 @@
+#include "scenario/scenario.hpp"
+
+#include "scenario/reader.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace trackdyn::scenario {
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+track::EndCondition end_condition(const std::string& w) {
+  if (w == "clamped") return track::EndCondition::clamped;
+  if (w == "free") return track::EndCondition::free;
+  return track::EndCondition::pinned;
+}
+
+std::vector<std::string> split(const char* choices) {
+  std::vector<std::string> out;
+  std::stringstream ss(choices ? choices : "");
+  std::string item;
+  while (std::getline(ss, item, '|')) out.push_back(item);
+  return out;
+}
+
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+void read_track(Reader& root, Scenario& s) {
+  auto t = root.table("track", true, "the rail: length, mesh, properties, ends");
+  s.length = t->real("length", "m", "rail length", std::nullopt, 1e-3, 1e5);
+  s.element_size = t->real("element_size", "m", "target beam element length", 0.1, 1e-4, 100.0);
+  s.bending_stiffness =
+      t->real("bending_stiffness", "N m^2", "rail bending stiffness EI (default UIC60: 210e9 x 30.55e-6)",
+              210e9 * 30.55e-6, 1e-6, inf);
+  s.mass_per_length = t->real("mass_per_length", "kg/m", "rail mass per length (default UIC60)", 60.21, 1e-6, inf);
+  s.rayleigh_alpha = t->real("rayleigh_alpha", "1/s", "Rayleigh damping on the rail mass", 0.0, 0.0, inf);
+  s.rayleigh_beta = t->real("rayleigh_beta", "s", "Rayleigh damping on the rail stiffness", 0.0, 0.0, inf);
+  const std::vector<std::string> ends{"pinned", "clamped", "free"};
+  const std::string both = t->word("boundary", "condition at both rail ends", ends, "pinned");
+  s.left = end_condition(t->word("boundary_left", "condition at x = 0 (overrides boundary)", ends, both));
+  s.right = end_condition(t->word("boundary_right", "condition at x = length (overrides boundary)", ends, both));
+  if (s.element_size > s.length)
+    throw InputError(t->where("element_size") + "key 'track.element_size': " + num(s.element_size) +
+                     " m is longer than the rail (" + num(s.length) + " m)");
+  t->finish();
+  root.resolved["track"] = t->resolved;
+}
+
+void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
+  auto f = root.table("foundation", true, "the rail support: continuous Kelvin-Voigt or nodal law");
+  const std::string type =
+      f->word("type", "continuous Kelvin-Voigt (Winkler) foundation or a law at every node",
+              {"continuous", "nodal"}, std::nullopt);
+  if (type == "continuous") {
+    s.foundation = FoundationType::continuous;
+    s.winkler_stiffness = f->real("stiffness", "N/m^2", "foundation stiffness per unit length", std::nullopt, 0.0, inf);
+    s.winkler_damping = f->real("damping", "N s/m^2", "foundation damping per unit length", 0.0, 0.0, inf);
+    f->finish({"type", "stiffness", "damping"});
+  } else {
+    s.foundation = FoundationType::nodal;
+    s.law = f->text("law", "foundation law plugin name (see `trackdyn plugins`)", std::nullopt, true);
+    const plugin::Law* law = nullptr;
+    try {
+      law = &registry.find(s.law);
+    } catch (const plugin::PluginError& e) {
+      throw InputError(f->where("law") + "key 'foundation.law': " + e.what());
+    }
+    const auto schema = law->schema();
+    auto p = f->table("parameters", false, "the law's parameters");
+    std::vector<const toml::table*> none;
+    static const toml::table empty;
+    Reader params = p ? *p : Reader({&empty}, "foundation.parameters", root.file());
+    std::vector<std::string> names;
+    s.law_values.clear();
+    for (const auto& spec : schema) {
+      names.emplace_back(spec.name);
+      if (spec.kind == TD_PARAM_CHOICE) {
+        const auto words = split(spec.choices);
+        const std::string w = params.word(spec.name, spec.doc, words,
+                                          words[static_cast<std::size_t>(spec.default_value)]);
+        s.law_values.push_back(static_cast<double>(std::find(words.begin(), words.end(), w) - words.begin()));
+      } else {
+        const std::optional<double> def = spec.required ? std::nullopt : std::optional<double>(spec.default_value);
+        if (spec.required && !params.has(spec.name))
+          throw InputError(params.where_table() + "missing required law parameter 'foundation.parameters." +
+                           spec.name + "' of law '" + s.law + "' (" + spec.doc + ", " + spec.unit + ")");
+        s.law_values.push_back(params.real(spec.name, spec.unit, spec.doc, def, spec.lower, spec.upper));
+      }
+    }
+    params.finish(names);
+    try {
+      s.law_instance = law->create(s.law_values);
+    } catch (const plugin::PluginError& e) {
+      throw InputError(f->where("parameters") + "key 'foundation.parameters': " + e.what());
+    }
+    f->resolved["parameters"] = params.resolved;
+    f->resolved["plugin"] = {{"id", law->plugin().id},
+                             {"version", law->plugin().version},
+                             {"file_hash", law->plugin().file_hash}};
+    f->finish({"type", "law", "parameters"});
+  }
+  root.resolved["foundation"] = f->resolved;
+}
+
+void read_vehicle(Reader& root, Scenario& s) {
+  auto v = root.table("vehicle", true, "the moving wheelset");
+  v->word("type", "vehicle model", {"wheelset"}, "wheelset");
+  s.vehicle_mass = v->real("mass", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, inf);
+  s.static_load = v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
+  s.speed = v->real("speed", "m/s", "constant speed along +x", std::nullopt, 1e-6, 300.0);
+  s.start_position = v->real("start_position", "m", "wheel position at t = 0", 0.0, -inf, inf);
+  if (s.start_position < 0.0 || s.start_position > s.length)
+    throw InputError(v->where("start_position") + "key 'vehicle.start_position': " + num(s.start_position) +
+                     " m is not on the rail [0, " + num(s.length) + "] m");
+  v->finish({"type", "mass", "static_load", "speed", "start_position"});
+  root.resolved["vehicle"] = v->resolved;
+}
+
+void read_contact(Reader& root, Scenario& s) {
+  auto c = root.table("contact", false, "wheel-rail contact law");
+  static const toml::table empty;
+  Reader r = c ? *c : Reader({&empty}, "contact", root.file());
+  const std::string law = r.word("law", "contact law", {"linear", "hertz"}, "linear");
+  if (law == "linear") {
+    s.contact.kind = contact::ContactKind::linear;
+    s.contact.coefficient = r.real("stiffness", "N/m", "contact spring stiffness", 1e9, 1.0, inf);
+    r.finish({"law", "stiffness"});
+  } else {
+    s.contact.kind = contact::ContactKind::hertz;
+    s.contact.coefficient = r.real("coefficient", "N/m^1.5", "Hertz constant C in F = C delta^1.5", std::nullopt, 1.0, inf);
+    r.finish({"law", "coefficient"});
+  }
+  root.resolved["contact"] = r.resolved;
+}
+
+void read_integrator(Reader& root, Scenario& s) {
+  auto c = root.table("integrator", false, "time integration and nonlinear solve");
+  static const toml::table empty;
+  Reader r = c ? *c : Reader({&empty}, "integrator", root.file());
+  r.word("scheme", "time integrator", {"newmark"}, "newmark");
+  s.dt = r.real("time_step", "s", "time step", 2e-5, 1e-9, 1.0);
+  const double travel = (s.length - s.start_position) / s.speed;
+  s.duration = r.real("duration", "s", "simulated time (default: until the wheel reaches the rail end)", travel, 1e-9, 1e6);
+  s.beta = r.real("beta", "-", "Newmark beta", 0.25, 1e-6, 1.0);
+  s.gamma = r.real("gamma", "-", "Newmark gamma", 0.5, 0.0, 1.5);
+  s.rtol = r.real("tolerance", "-", "relative tolerance of the nonlinear iteration on the displacement correction", 1e-9, 1e-15, 1e-2);
+  s.max_iterations = static_cast<int>(r.integer("max_iterations", "nonlinear iterations per step", 30, 1, 1000));
+  s.full_newton = r.word("newton", "modified (fixed matrix) or full (refactorise every iteration)",
+                         {"modified", "full"}, "modified") == "full";
+  s.sparse_solver = r.word("linear_solver", "banded LAPACK or general sparse CHOLMOD", {"banded", "sparse"}, "banded") == "sparse";
+  s.max_deflection = r.real("max_deflection", "m", "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
+  r.finish({"scheme", "time_step", "duration", "beta", "gamma", "tolerance", "max_iterations", "newton",
+            "linear_solver", "max_deflection"});
+  if (!(s.gamma >= 0.5 && 2.0 * s.beta >= s.gamma))
+    throw InputError(r.where("beta") + "keys 'integrator.beta', 'integrator.gamma': beta = " + num(s.beta) +
+                     ", gamma = " + num(s.gamma) +
+                     " is only conditionally stable; trackdyn needs 2 beta >= gamma >= 1/2 (e.g. 0.25, 0.5)");
+  if (s.duration > travel * (1.0 + 1e-9))
+    throw InputError(r.where("duration") + "key 'integrator.duration': " + num(s.duration) +
+                     " s would run the wheel past the rail end (it arrives at " + num(travel) + " s)");
+  // Accuracy limits the integrator can state: the wheel must not cross more than a quarter of an
+  // element per step, and the wheel-on-contact-spring period needs >= 20 steps.
+  const double h = s.length / std::max(1.0, std::round(s.length / s.element_size));
+  const double dt_mesh = h / (4.0 * s.speed);
+  double dt_contact = inf;
+  if (s.contact.kind == contact::ContactKind::linear)
+    dt_contact = 2.0 * M_PI * std::sqrt(s.vehicle_mass / s.contact.coefficient) / 20.0;
+  const double dt_max = std::min(dt_mesh, dt_contact);
+  if (s.dt > dt_max)
+    throw InputError(r.where("time_step") + "key 'integrator.time_step': " + num(s.dt) +
+                     " s is larger than the accuracy limit " + num(dt_max) + " s (" +
+                     (dt_mesh < dt_contact ? "the wheel must cross at most h/4 = " + num(h / 4) + " m per step"
+                                           : "20 steps per wheel-on-contact-spring period") +
+                     "); use time_step <= " + num(dt_max));
+  const double steps = std::round(s.duration / s.dt);
+  s.steps = static_cast<std::size_t>(steps);
+  root.resolved["integrator"] = r.resolved;
+}
+
+void read_output(Reader& root, Scenario& s) {
+  auto o = root.table("output", false, "recorders");
+  static const toml::table empty;
+  Reader r = o ? *o : Reader({&empty}, "output", root.file());
+  s.probes.clear();
+  nlohmann::json probes = nlohmann::json::array();
+  std::set<std::string> names;
+  for (auto& p : r.tables("probes")) {
+    Probe pr;
+    pr.name = p.text("name", "probe name (file probe_<name>.csv)", std::nullopt, true);
+    pr.position = p.real("position", "m", "position along the rail", std::nullopt, -inf, inf);
+    if (pr.position < 0.0 || pr.position > s.length)
+      throw InputError(p.where("position") + "key '" + p.path("position") + "': " + num(pr.position) +
+                       " m is outside the rail [0, " + num(s.length) + "] m");
+    if (!names.insert(pr.name).second)
+      throw InputError(p.where("name") + "key '" + p.path("name") + "': probe name \"" + pr.name + "\" is used twice");
+    p.finish({"name", "position"});
+    probes.push_back(p.resolved);
+    s.probes.push_back(pr);
+  }
+  r.resolved["probes"] = probes;
+  s.record_every = static_cast<std::size_t>(r.integer("record_every", "write every n-th step", 1, 1, 1000000));
+  s.foundation_forces = r.flag("foundation_forces", "write foundation_forces.csv (all nodes)", false);
+  s.foundation_every = static_cast<std::size_t>(
+      r.integer("foundation_every", "steps between foundation_forces.csv rows", 100, 1, 1000000));
+  r.finish({"probes", "record_every", "foundation_forces", "foundation_every"});
+  root.resolved["output"] = r.resolved;
+}
+
+Scenario read_scenario(Reader& root, const std::filesystem::path& file, const plugin::Registry& registry,
+                       const std::string& variant) {
+  Scenario s;
+  s.file = file;
+  s.name = variant;
+  root.consume("variants");
+  if (!variant.empty()) root.consume("name");
+  root.text("description", "free text", "", false);
+  read_track(root, s);
+  read_foundation(root, s, registry);
+  read_vehicle(root, s);
+  read_contact(root, s);
+  read_integrator(root, s);
+  read_output(root, s);
+  root.finish({"description", "track", "foundation", "vehicle", "contact", "integrator", "output", "variants"});
+  s.resolved = root.resolved;
+  if (!variant.empty()) s.resolved["variant"] = variant;
+  return s;
+}
+
+}  // namespace
+
+std::string Scenario::hash() const {
+  const std::string text = resolved.dump();
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+Study load_study(const std::filesystem::path& file, const plugin::Registry& registry) {
+  const std::string f = file.string();
+  toml::table doc;
+  try {
+    doc = toml::parse_file(f);
+  } catch (const toml::parse_error& e) {
+    throw InputError(location(f, static_cast<long>(e.source().begin.line), static_cast<long>(e.source().begin.column)) +
+                     "TOML syntax error: " + std::string(e.description()));
+  } catch (const std::exception& e) {
+    throw InputError(f + ": cannot read scenario: " + e.what());
+  }
+  Study study;
+  study.file = file;
+  const toml::node* variants = doc.get("variants");
+  if (variants == nullptr) {
+    Reader root({&doc}, "", f);
+    study.runs.push_back(read_scenario(root, file, registry, ""));
+    return study;
+  }
+  study.has_variants = true;
+  const toml::array* arr = variants->as_array();
+  if (arr == nullptr || arr->empty())
+    throw InputError(where(*variants, f) + "key 'variants': expected [[variants]] tables, each with a name");
+  std::set<std::string> names;
+  std::size_t i = 0;
+  for (const auto& item : *arr) {
+    const toml::table* vt = item.as_table();
+    if (vt == nullptr)
+      throw InputError(where(item, f) + "key 'variants[" + std::to_string(i) + "]': expected a table");
+    Reader root({vt, &doc}, "", f);
+    const toml::node* nn = vt->get("name");
+    if (nn == nullptr)
+      throw InputError(where(*vt, f) + "key 'variants[" + std::to_string(i) +
+                       "].name': missing; every variant needs a name (its result folder)");
+    Reader name_reader({vt}, "variants[" + std::to_string(i) + "]", f);
+    const std::string name = name_reader.text("name", "variant name", std::nullopt, true);
+    if (!names.insert(name).second)
+      throw InputError(where(*nn, f) + "key 'variants[" + std::to_string(i) + "].name': \"" + name +
+                       "\" is used by an earlier variant");
+    study.runs.push_back(read_scenario(root, file, registry, name));
+    ++i;
+  }
+  return study;
+}
+
+std::string describe_keys() {
+  return R"(Scenario keys (SI units). Required keys have no default.
+[track]       length (m, required), element_size (m, 0.1), bending_stiffness (N m^2, UIC60 6.4155e6),
+              mass_per_length (kg/m, 60.21), rayleigh_alpha (1/s, 0), rayleigh_beta (s, 0),
+              boundary / boundary_left / boundary_right ("pinned" | "clamped" | "free", "pinned")
+[foundation]  type ("continuous" | "nodal", required)
+              continuous: stiffness (N/m^2, required), damping (N s/m^2, 0)
+              nodal: law (plugin name, required), [foundation.parameters] (see `trackdyn plugins describe LAW`)
+[vehicle]     type ("wheelset"), mass (kg, required), static_load (N, required), speed (m/s, required),
+              start_position (m, 0)
+[contact]     law ("linear" | "hertz", "linear"); linear: stiffness (N/m, 1e9); hertz: coefficient (N/m^1.5, required)
+[integrator]  scheme ("newmark"), time_step (s, 2e-5), duration (s, until the wheel reaches the end),
+              beta (0.25), gamma (0.5), tolerance (1e-9), max_iterations (30),
+              newton ("modified" | "full"), linear_solver ("banded" | "sparse"), max_deflection (m, 1)
+[output]      [[output.probes]] name, position (m); record_every (1); foundation_forces (false);
+              foundation_every (100)
+[[variants]]  name (required) + any keys above, overriding the base scenario
+)";
+}
+
+}  // namespace trackdyn::scenario

@@ -1,0 +1,93 @@
+// Scenario files: TOML -> validated, SI-unit structs with every default filled in.
+//
+// One table per part: [track], [foundation], [vehicle], [contact], [integrator], [output];
+// optional [[variants]] (each with a `name`) override only the keys they name. Every key, its
+// unit, default and range is listed by `trackdyn scenario-keys` (and in README.md).
+#pragma once
+
+#include "contact/contact_law.hpp"
+#include "plugin/registry.hpp"
+#include "scenario/input_error.hpp"
+#include "track/beam.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trackdyn::scenario {
+
+struct Probe {
+  std::string name;
+  double position = 0.0;  ///< m along the rail
+};
+
+enum class FoundationType { continuous, nodal };
+
+struct Scenario {
+  std::string name;  ///< variant name ("" for a single scenario)
+  std::filesystem::path file;
+
+  // [track]
+  double length = 0.0;           ///< m
+  double element_size = 0.0;     ///< m (target; the mesh uses length / round(length / element_size))
+  double bending_stiffness = 0;  ///< EI, N m^2
+  double mass_per_length = 0;    ///< kg/m
+  double rayleigh_alpha = 0.0;   ///< 1/s
+  double rayleigh_beta = 0.0;    ///< s
+  track::EndCondition left = track::EndCondition::pinned, right = track::EndCondition::pinned;
+
+  // [foundation]
+  FoundationType foundation = FoundationType::continuous;
+  double winkler_stiffness = 0.0;  ///< N/m^2
+  double winkler_damping = 0.0;    ///< N s/m^2
+  std::string law;                 ///< nodal law name
+  std::vector<double> law_values;  ///< schema order
+  std::shared_ptr<const plugin::LawInstance> law_instance;
+
+  // [vehicle]
+  double vehicle_mass = 0.0;   ///< kg
+  double static_load = 0.0;    ///< N
+  double speed = 0.0;          ///< m/s
+  double start_position = 0.0; ///< m
+
+  // [contact]
+  contact::ContactLaw contact;
+
+  // [integrator]
+  double dt = 0.0;        ///< s
+  double duration = 0.0;  ///< s
+  std::size_t steps = 0;
+  double beta = 0.25, gamma = 0.5;
+  double rtol = 1e-9;
+  int max_iterations = 30;
+  bool full_newton = false;
+  bool sparse_solver = false;
+  double max_deflection = 1.0;  ///< m
+
+  // [output]
+  std::vector<Probe> probes;
+  std::size_t record_every = 1;
+  bool foundation_forces = false;  ///< write foundation_forces.csv (all nodes, decimated)
+  std::size_t foundation_every = 100;
+
+  nlohmann::json resolved;  ///< the scenario with defaults, as read
+  [[nodiscard]] std::string hash() const;  ///< FNV-1a 64 of resolved.dump()
+};
+
+struct Study {
+  std::filesystem::path file;
+  bool has_variants = false;
+  std::vector<Scenario> runs;  ///< one per variant, or the single scenario
+};
+
+/// Parse and validate a scenario file. Laws are looked up in `registry` and instantiated, so
+/// every error — syntax, key, type, range, unknown law, bad plugin — is raised here.
+[[nodiscard]] Study load_study(const std::filesystem::path& file, const plugin::Registry& registry);
+
+/// Human-readable list of the scenario keys (for `trackdyn scenario-keys`).
+[[nodiscard]] std::string describe_keys();
+
+}  // namespace trackdyn::scenario

@@ -1,0 +1,37 @@
+// Factorisation and solution of symmetric positive definite systems A x = b.
+//
+// Two implementations behind one interface (a virtual call per solve, never per entry):
+//   - BandedCholesky: LAPACK dpbtrf factorises the band storage (the track's natural structure,
+//     O(n kd^2)); the O(n kd) substitutions run in a kernel specialised for the rail's kd = 3
+//     (reference BLAS dtbsv costs ~3x more here), with two right-hand sides fused;
+//   - SparseCholesky: CHOLMOD (SuiteSparse) through Eigen, for topologies that are not banded.
+// factor() copies what it needs; the matrix may change afterwards. Not thread safe.
+#pragma once
+
+#include "solver/band_matrix.hpp"
+
+#include <memory>
+#include <span>
+#include <string>
+
+namespace trackdyn::solver {
+
+class SpdSolver {
+ public:
+  virtual ~SpdSolver() = default;
+  /// Factorise A; throws std::runtime_error naming the failing pivot if A is not SPD.
+  virtual void factor(const SymmetricBandMatrix& a) = 0;
+  /// b <- A^{-1} b.
+  virtual void solve_in_place(std::span<double> b) const = 0;
+  /// b1 <- A^{-1} b1, b2 <- A^{-1} b2 (fused where the implementation can).
+  virtual void solve_in_place(std::span<double> b1, std::span<double> b2) const {
+    solve_in_place(b1);
+    solve_in_place(b2);
+  }
+  [[nodiscard]] virtual std::string name() const = 0;
+};
+
+enum class SolverKind { banded, sparse };
+[[nodiscard]] std::unique_ptr<SpdSolver> make_spd_solver(SolverKind kind);
+
+}  // namespace trackdyn::solver

@@ -1,0 +1,136 @@
+/* trackdyn foundation-law plugin ABI, version 1.0.
+ *
+ * This plain-C header is the whole binary contract between trackdyn and a plugin. A plugin is a
+ * shared library exporting one function, TRACKDYN_ENTRY_SYMBOL, that returns a pointer to a static
+ * td_plugin descriptor. trackdyn checks abi_major (must equal), abi_minor (plugin's must be <= the
+ * host's), struct_size and law_struct_size before it touches anything else.
+ *
+ * Conventions every law follows:
+ *   - u   : deflection of the support, m, positive = compression (the rail moves down).
+ *   - v   : rate of u, m/s.
+ *   - F   : force of the support on the rail, N, positive = compressive (pushes the rail up).
+ *   - laws are written per unit length; the host passes each support's length (tributary length on
+ *     a track, sample length on a lab bench), so a law scales its unit-length parameters by it.
+ *   - complex stiffness uses the e^{+i w t} convention: F = K* u, Im K* >= 0 for a dissipative law.
+ *
+ * Ownership: the plugin owns every string and table it returns (static storage); trackdyn owns all
+ * state arrays and never frees plugin memory except through td_law::destroy. The library stays
+ * loaded as long as any object it made is alive.
+ *
+ * Errors cross as a status code plus a message written into a caller-provided td_message buffer.
+ * C++ exceptions never cross this boundary (the C++ SDK layer catches them).
+ */
+#ifndef TRACKDYN_ABI_H
+#define TRACKDYN_ABI_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TRACKDYN_ABI_MAJOR 1
+#define TRACKDYN_ABI_MINOR 0
+/* The entry point carries the ABI major in its name, so a host never calls an incompatible one. */
+#define TRACKDYN_ENTRY_SYMBOL "trackdyn_plugin_abi1"
+#define TRACKDYN_ENTRY_PREFIX "trackdyn_plugin_abi"
+
+/* Status codes returned by every plugin function. */
+enum {
+  TD_OK = 0,
+  TD_ERROR_INVALID_PARAMETER = 1, /* a parameter value or combination is not allowed */
+  TD_ERROR_NUMERICAL = 2,         /* the update failed (NaN, no local convergence, blow-up) */
+  TD_ERROR_UNSUPPORTED = 3,       /* an optional capability is not available for these values */
+  TD_ERROR_INTERNAL = 4           /* anything else, including a caught C++ exception */
+};
+
+#define TD_MESSAGE_CAPACITY 512
+typedef struct td_message {
+  char text[TD_MESSAGE_CAPACITY]; /* NUL-terminated, written by the plugin on error */
+} td_message;
+
+/* Kind of a schema entry. */
+enum {
+  TD_PARAM_REAL = 0,  /* a real number in SI units with inclusive bounds [lower, upper] */
+  TD_PARAM_CHOICE = 1 /* one of the '|'-separated words in `choices`; passed as its index */
+};
+
+/* One entry of a law's parameter schema. The schema drives scenario validation, error messages,
+ * `trackdyn plugins describe`, fitting bounds and the contract tests. */
+typedef struct td_param_spec {
+  const char* name;     /* key in the scenario, e.g. "k1" */
+  const char* unit;     /* SI unit, e.g. "N/m^2" (per unit length of support) */
+  const char* doc;      /* one line */
+  int32_t kind;         /* TD_PARAM_REAL or TD_PARAM_CHOICE */
+  int32_t required;     /* 1: no default, the scenario must give it */
+  double default_value; /* REAL: default value; CHOICE: default index */
+  double lower;         /* REAL: inclusive lower bound (may be -HUGE_VAL) */
+  double upper;         /* REAL: inclusive upper bound (may be +HUGE_VAL) */
+  const char* choices;  /* CHOICE: "a|b|c"; REAL: NULL */
+} td_param_spec;
+
+/* One batch evaluation: the host calls evaluate once per law group and Newton iteration, for all
+ * points of the group. Arrays are contiguous; state arrays hold state_size doubles per point. */
+typedef struct td_batch {
+  int64_t count;          /* number of points */
+  int32_t state_size;     /* doubles of state per point (as returned by state_size) */
+  int32_t reserved;       /* zero */
+  const double* committed; /* [count*state_size] state at t_n, read only */
+  double* trial;          /* [count*state_size] state at t_n+1, written */
+  const double* u;        /* [count] trial deflection, m */
+  const double* v;        /* [count] trial velocity, m/s */
+  const double* length;   /* [count] support length, m */
+  double dt;              /* time step t_n+1 - t_n, s (> 0) */
+  double* force;          /* [count] out: force, N */
+  double* dfdu;           /* [count] out: consistent tangent dF/du of the discrete update, N/m */
+  double* dfdv;           /* [count] out: dF/dv, N s/m */
+  int64_t failed_index;   /* out: first failing point when the status is not TD_OK, else -1 */
+} td_batch;
+
+/* One foundation law. Function pointers marked optional may be NULL. */
+typedef struct td_law {
+  uint32_t struct_size; /* sizeof(td_law) of the plugin's build */
+  uint32_t reserved;
+  const char* name;      /* scenario name, e.g. "zener_preload" */
+  const char* summary;   /* one line */
+  const char* equations; /* a short plain-text summary of the equations, units and options */
+  int32_t param_count;
+  const td_param_spec* params;
+
+  /* Make an instance from values[param_count] (schema order; CHOICE entries as index). */
+  int32_t (*create)(const double* values, void** instance, td_message* message);
+  void (*destroy)(void* instance);
+  /* Doubles of state per point (>= 0); constant for an instance. */
+  int32_t (*state_size)(const void* instance);
+  /* Initial (virgin, unloaded) state for count points. */
+  int32_t (*init_state)(const void* instance, int64_t count, const double* length, double* state,
+                        td_message* message);
+  /* The pure update: (committed, u, v, length, dt) -> (trial, force, dfdu, dfdv). */
+  int32_t (*evaluate)(const void* instance, td_batch* batch, td_message* message);
+  /* Optional: small-amplitude complex stiffness K*(omega) of one support of `length`, linearised
+   * about a static force `static_force` (N) on that support. N/m, e^{+i w t}. */
+  int32_t (*complex_stiffness)(const void* instance, double omega, double static_force,
+                               double length, double* real_part, double* imag_part,
+                               td_message* message);
+} td_law;
+
+/* The plugin descriptor returned by the entry point. */
+typedef struct td_plugin {
+  uint32_t abi_major;       /* TRACKDYN_ABI_MAJOR of the plugin's build */
+  uint32_t abi_minor;       /* TRACKDYN_ABI_MINOR of the plugin's build */
+  uint32_t struct_size;     /* sizeof(td_plugin) of the plugin's build */
+  uint32_t law_struct_size; /* sizeof(td_law) of the plugin's build */
+  const char* plugin_id;    /* e.g. "trackdyn.zener_preload" */
+  const char* plugin_version; /* semantic version of the plugin, e.g. "1.0.0" */
+  const char* description;
+  int32_t law_count;
+  const td_law* laws;
+} td_plugin;
+
+typedef const td_plugin* (*td_entry_fn)(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TRACKDYN_ABI_H */

@@ -1,0 +1,237 @@
+// trackdyn C++ SDK: write a foundation law as a small C++ class, get the C ABI for free.
+//
+// A law class `L` provides (see plugins/kelvin_voigt for a 60-line example):
+//
+//   static constexpr const char* name;       // scenario name, e.g. "kelvin_voigt"
+//   static constexpr const char* summary;    // one line
+//   static constexpr const char* equations;  // plain-text equations, units, options
+//   static constexpr std::array<td_param_spec, N> schema;  // parameters, SI units, bounds
+//   explicit L(const trackdyn::sdk::Values& values);  // may throw trackdyn::sdk::InvalidParameter
+//   int state_size() const;                           // doubles of history per point
+//   void init_state(double length, double* state) const;   // virgin state of one point
+//   bool evaluate(const trackdyn::sdk::Point& p) const;    // the pure per-point update
+//   // optional:
+//   std::complex<double> complex_stiffness(double omega, double static_force, double length) const;
+//
+// evaluate() is called from a loop the SDK generates (one C call per batch, no virtual call and
+// no allocation per point). It must read only p.committed and write only p.trial and the outputs:
+// the host may call it many times from the same committed state (Newton iterations). It returns
+// false on a numerical failure; the SDK reports it with the point index. Non-finite outputs are
+// turned into a failure by the SDK as well.
+//
+// Thread safety: a law object is immutable after construction; evaluate() is const and may run
+// concurrently on disjoint batches.
+#pragma once
+
+#include <trackdyn/abi.h>
+
+#include <array>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+namespace trackdyn::sdk {
+
+/// Thrown by a law constructor when parameters are inconsistent; becomes TD_ERROR_INVALID_PARAMETER.
+class InvalidParameter : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Parameter values in schema order (CHOICE entries hold their index).
+class Values {
+ public:
+  constexpr explicit Values(const double* values) : values_(values) {}
+  [[nodiscard]] constexpr double operator[](std::size_t i) const { return values_[i]; }
+  [[nodiscard]] constexpr int choice(std::size_t i) const { return static_cast<int>(values_[i]); }
+  [[nodiscard]] constexpr const double* data() const { return values_; }
+
+ private:
+  const double* values_;
+};
+
+/// One support point during an update. Units: m, m/s, s, N, N/m, N s/m (see abi.h conventions).
+struct Point {
+  const double* committed;  ///< state at t_n (state_size doubles), read only
+  double* trial;            ///< state at t_n+1, to be written
+  double u;                 ///< trial deflection, m (positive = compression)
+  double v;                 ///< trial velocity, m/s
+  double length;            ///< support length, m
+  double dt;                ///< time step, s
+  double force = 0.0;       ///< out: N
+  double dfdu = 0.0;        ///< out: consistent tangent of the discrete update, N/m
+  double dfdv = 0.0;        ///< out: N s/m
+};
+
+/// Schema helpers (constexpr, so a law's schema is a compile-time table).
+constexpr td_param_spec real_param(const char* name, const char* unit, const char* doc,
+                                   double default_value, double lower, double upper) {
+  return td_param_spec{name, unit, doc, TD_PARAM_REAL, 0, default_value, lower, upper, nullptr};
+}
+constexpr td_param_spec required_real(const char* name, const char* unit, const char* doc,
+                                      double lower, double upper) {
+  return td_param_spec{name, unit, doc, TD_PARAM_REAL, 1, 0.0, lower, upper, nullptr};
+}
+constexpr td_param_spec choice_param(const char* name, const char* doc, const char* choices,
+                                     int default_index) {
+  return td_param_spec{name,  "-",  doc, TD_PARAM_CHOICE, 0, static_cast<double>(default_index),
+                       0.0,   0.0,  choices};
+}
+inline constexpr double unbounded = HUGE_VAL;
+
+/// Concatenate schema tables at compile time (e.g. a law's own entries + a shared block).
+template <std::size_t A, std::size_t B>
+constexpr std::array<td_param_spec, A + B> concat(const std::array<td_param_spec, A>& a,
+                                                  const std::array<td_param_spec, B>& b) {
+  std::array<td_param_spec, A + B> out{};
+  for (std::size_t i = 0; i < A; ++i) out[i] = a[i];
+  for (std::size_t i = 0; i < B; ++i) out[A + i] = b[i];
+  return out;
+}
+
+namespace detail {
+
+inline void write_message(td_message* message, const char* text) {
+  if (message == nullptr) return;
+  std::snprintf(message->text, TD_MESSAGE_CAPACITY, "%s", text);
+}
+
+template <class L>
+concept HasComplexStiffness = requires(const L& law) {
+  { law.complex_stiffness(1.0, 0.0, 1.0) } -> std::convertible_to<std::complex<double>>;
+};
+
+template <class L>
+struct Adapter {
+  static int32_t create(const double* values, void** instance, td_message* message) noexcept {
+    try {
+      *instance = new L(Values(values));
+      return TD_OK;
+    } catch (const InvalidParameter& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INVALID_PARAMETER;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    } catch (...) {
+      write_message(message, "unknown exception in law constructor");
+      return TD_ERROR_INTERNAL;
+    }
+  }
+  static void destroy(void* instance) noexcept { delete static_cast<L*>(instance); }
+  static int32_t state_size(const void* instance) noexcept {
+    return static_cast<int32_t>(static_cast<const L*>(instance)->state_size());
+  }
+  static int32_t init_state(const void* instance, int64_t count, const double* length,
+                            double* state, td_message* message) noexcept {
+    try {
+      const L& law = *static_cast<const L*>(instance);
+      const int64_t s = law.state_size();
+      for (int64_t i = 0; i < count; ++i) law.init_state(length[i], state + i * s);
+      return TD_OK;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    }
+  }
+  static int32_t evaluate(const void* instance, td_batch* b, td_message* message) noexcept {
+    const L& law = *static_cast<const L*>(instance);
+    const int64_t s = b->state_size;
+    b->failed_index = -1;
+    try {
+      for (int64_t i = 0; i < b->count; ++i) {
+        Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
+        const bool ok = law.evaluate(p);
+        if (!ok || !std::isfinite(p.force) || !std::isfinite(p.dfdu) || !std::isfinite(p.dfdv))
+            [[unlikely]] {
+          b->failed_index = i;
+          char text[TD_MESSAGE_CAPACITY];
+          std::snprintf(text, sizeof text,
+                        "%s: update failed at point %lld (u = %.6g m, v = %.6g m/s, length = "
+                        "%.6g m): force = %.6g N, dF/du = %.6g N/m",
+                        L::name, static_cast<long long>(i), p.u, p.v, p.length, p.force, p.dfdu);
+          write_message(message, text);
+          return TD_ERROR_NUMERICAL;
+        }
+        b->force[i] = p.force;
+        b->dfdu[i] = p.dfdu;
+        b->dfdv[i] = p.dfdv;
+      }
+      return TD_OK;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    }
+  }
+  static int32_t complex_stiffness(const void* instance, double omega, double static_force,
+                                   double length, double* re, double* im,
+                                   td_message* message) noexcept {
+    try {
+      const std::complex<double> k =
+          static_cast<const L*>(instance)->complex_stiffness(omega, static_force, length);
+      *re = k.real();
+      *im = k.imag();
+      return TD_OK;
+    } catch (const InvalidParameter& e) {
+      write_message(message, e.what());
+      return TD_ERROR_UNSUPPORTED;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    }
+  }
+};
+
+}  // namespace detail
+
+/// The C descriptor of law class L.
+template <class L>
+constexpr td_law describe_law() {
+  td_law law{};
+  law.struct_size = sizeof(td_law);
+  law.name = L::name;
+  law.summary = L::summary;
+  law.equations = L::equations;
+  law.param_count = static_cast<int32_t>(L::schema.size());
+  law.params = L::schema.data();
+  law.create = &detail::Adapter<L>::create;
+  law.destroy = &detail::Adapter<L>::destroy;
+  law.state_size = &detail::Adapter<L>::state_size;
+  law.init_state = &detail::Adapter<L>::init_state;
+  law.evaluate = &detail::Adapter<L>::evaluate;
+  if constexpr (detail::HasComplexStiffness<L>) {
+    law.complex_stiffness = &detail::Adapter<L>::complex_stiffness;
+  } else {
+    law.complex_stiffness = nullptr;
+  }
+  return law;
+}
+
+template <class... Laws>
+struct LawTable {
+  static constexpr std::array<td_law, sizeof...(Laws)> laws{describe_law<Laws>()...};
+};
+
+}  // namespace trackdyn::sdk
+
+/// Export a plugin made of one or more law classes:
+///   TRACKDYN_PLUGIN("my.lab.my_law", "1.0.0", "What it is", MyLaw)
+#define TRACKDYN_PLUGIN(PLUGIN_ID, PLUGIN_VERSION, DESCRIPTION, ...)                            \
+  extern "C" __attribute__((visibility("default"))) const td_plugin* trackdyn_plugin_abi1(void) { \
+    using table = ::trackdyn::sdk::LawTable<__VA_ARGS__>;                                       \
+    static const td_plugin plugin{TRACKDYN_ABI_MAJOR,                                           \
+                                  TRACKDYN_ABI_MINOR,                                           \
+                                  sizeof(td_plugin),                                            \
+                                  sizeof(td_law),                                               \
+                                  PLUGIN_ID,                                                    \
+                                  PLUGIN_VERSION,                                               \
+                                  DESCRIPTION,                                                  \
+                                  static_cast<int32_t>(table::laws.size()),                     \
+                                  table::laws.data()};                                          \
+    return &plugin;                                                                             \
+  }

@@ -1,0 +1,143 @@
+// trackdyn SDK: the preload dependence g(P) = (1 + P/P0)^x of resilient-component laws, written once.
+//
+// A preload-dependent law is built from a linear *reference* law (per unit length, parameters
+// k_{i,0}, c_{i,0}) whose force per unit length is p_ref. The preload P is the law's own
+// instantaneous load, expressed in a documented measure:
+//
+//   preload_measure = "per_unit_length"      P = p            (force / support length, N/m)
+//                   = "per_support"          P = l * p        (force on the support, N)
+//                   = "per_reference_length" P = l_ref * p    (force on a length l_ref, N)
+//
+// so P = m * p with m = 1, l or l_ref. Only compression stiffens: g uses max(P, 0).
+//
+// Two time-domain forms (DESIGN §6):
+//   form = "incremental" (default): dp = g(P) dp_ref. The ODE dp/dp_ref = g(m p) is autonomous,
+//          so it integrates exactly, with no time-step error, to
+//              p = Psi(p_ref) = (P0/m) [ (1 + (1-x) m p_ref / P0)^(1/(1-x)) - 1 ]  (p_ref >= 0),
+//              p = p_ref                                                       (p_ref <  0),
+//          and dp/dp_ref = g(P). Small-amplitude stiffness about P: g(P) K*_ref(w) — eq. (1).
+//   form = "total": p = g(m p) p_ref, solved for p by a local Newton iteration. Its
+//          small-amplitude stiffness about P is g(P) K*_ref / (1 - x P / (P0 + P)).
+#pragma once
+
+#include <trackdyn/sdk/law.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace trackdyn::sdk {
+
+enum class PreloadMeasure : int { per_unit_length = 0, per_support = 1, per_reference_length = 2 };
+enum class PreloadForm : int { incremental = 0, total = 1 };
+
+struct PreloadDependence {
+  double P0 = 64e3;               ///< reference preload, in the unit of the measure (N/m or N)
+  double x = 0.0;                 ///< exponent, -
+  PreloadMeasure measure = PreloadMeasure::per_unit_length;
+  double reference_length = 1.0;  ///< l_ref, m (per_reference_length only)
+  PreloadForm form = PreloadForm::incremental;
+
+  /// Schema block, appended to a law's own entries with sdk::concat.
+  static constexpr std::array<td_param_spec, 5> schema{
+      real_param("P0", "N/m or N", "reference preload of g(P) = (1 + P/P0)^x, in the preload measure",
+                 64e3, 1e-6, unbounded),
+      real_param("x", "-", "preload exponent of g(P) = (1 + P/P0)^x (0: no preload dependence)", 0.0,
+                 -1.0, 1.0),
+      choice_param("preload_measure",
+                   "what P is: force per unit length (N/m), force on the support (N), or force on "
+                   "reference_length (N)",
+                   "per_unit_length|per_support|per_reference_length", 0),
+      real_param("reference_length", "m", "length l_ref for preload_measure = per_reference_length",
+                 1.0, 1e-6, unbounded),
+      choice_param("form", "time-domain form: dF = g dF_ref (incremental) or F = g F_ref (total)",
+                   "incremental|total", 0)};
+
+  PreloadDependence() = default;
+  /// Read the block from `values` starting at schema index `first`.
+  PreloadDependence(const Values& values, std::size_t first)
+      : P0(values[first]),
+        x(values[first + 1]),
+        measure(static_cast<PreloadMeasure>(values.choice(first + 2))),
+        reference_length(values[first + 3]),
+        form(static_cast<PreloadForm>(values.choice(first + 4))) {
+    if (!(P0 > 0.0)) throw InvalidParameter("P0 must be > 0");
+  }
+
+  /// m in P = m p, for a support of length l (m).
+  [[nodiscard]] double measure_factor(double length) const {
+    switch (measure) {
+      case PreloadMeasure::per_support: return length;
+      case PreloadMeasure::per_reference_length: return reference_length;
+      case PreloadMeasure::per_unit_length: break;
+    }
+    return 1.0;
+  }
+
+  /// g(P) = (1 + max(P,0)/P0)^x.
+  [[nodiscard]] double g(double P) const { return std::pow(1.0 + std::max(P, 0.0) / P0, x); }
+  /// dg/dP (0 for P < 0).
+  [[nodiscard]] double dg(double P) const {
+    if (P <= 0.0) return 0.0;
+    return x / P0 * std::pow(1.0 + P / P0, x - 1.0);
+  }
+
+  struct Mapped {
+    double p;       ///< actual force per unit length, N/m
+    double dp_dref; ///< dp / dp_ref
+    bool ok;
+  };
+
+  /// Map the reference force per unit length p_ref to the actual one. `p_guess` (e.g. the
+  /// committed value) starts the local Newton iteration of the total form.
+  [[nodiscard]] Mapped map(double p_ref, double length, double p_guess) const {
+    if (x == 0.0 || p_ref <= 0.0) return {p_ref, 1.0, true};
+    const double m = measure_factor(length);
+    const double s = m * p_ref / P0;  // reference load in units of P0
+    if (form == PreloadForm::incremental) {
+      // y = 1 + P/P0 = (1 + (1-x) s)^(1/(1-x)); the x -> 1 limit is exp(s). With
+      // base = 1 + (1-x) s: g = y^x = base^(x/(1-x)) and y = base * g (since 1/(1-x) = 1 + x/(1-x)),
+      // so one log and one exp give both.
+      const double e = 1.0 - x;
+      double y, gP;
+      if (std::abs(e) < 1e-12) {
+        y = std::exp(s);
+        gP = y;
+      } else {
+        const double base = 1.0 + e * s;
+        if (!(base > 0.0)) return {0.0, 0.0, false};
+        gP = std::exp((x / e) * std::log(base));
+        y = base * gP;
+      }
+      return {(y - 1.0) * P0 / m, gP, std::isfinite(y)};
+    }
+    // total form: solve h(p) = p - g(m p) p_ref = 0 (h' = 1 - m g'(m p) p_ref).
+    double p = std::max(p_guess, 0.0);
+    for (int it = 0; it < 50; ++it) {
+      const double P = m * p;
+      const double gP = g(P);
+      const double h = p - gP * p_ref;
+      const double dh = 1.0 - m * dg(P) * p_ref;
+      if (!(dh > 0.0)) return {0.0, 0.0, false};
+      const double step = h / dh;
+      p -= step;
+      if (std::abs(step) <= 1e-14 * std::max(std::abs(p), 1e-300)) {
+        const double Pn = m * p;
+        const double gn = g(Pn);
+        // dp/dp_ref from implicit differentiation of h(p, p_ref) = 0.
+        return {p, gn / (1.0 - m * dg(Pn) * p_ref), true};
+      }
+    }
+    return {p, 0.0, false};
+  }
+
+  /// Small-amplitude factor about a static force per unit length p_static: K* = factor * K*_ref.
+  [[nodiscard]] double small_signal_factor(double p_static, double length) const {
+    const double P = measure_factor(length) * p_static;
+    const double gP = g(P);
+    if (form == PreloadForm::incremental || P <= 0.0) return gP;
+    return gP / (1.0 - x * P / (P0 + P));
+  }
+};
+
+}  // namespace trackdyn::sdk
