@@ -1,1 +1,45 @@
+# trackdyn tests (doctest, run by ctest). Every test_*.cpp below tests/ joins the unit-test
+# executable; files under tests/validation/ form the longer "validation" group.
+find_package(doctest REQUIRED)
+include(${doctest_DIR}/doctest.cmake)
 
+file(GLOB_RECURSE TRACKDYN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
+list(FILTER TRACKDYN_UNIT_TESTS EXCLUDE REGEX "/validation/")
+file(GLOB TRACKDYN_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/test_*.cpp)
+
+# Test plugins: deliberately broken ones for the loader tests, built into their own folder so
+# the normal search path never sees them.
+set(TRACKDYN_TEST_PLUGIN_DIR ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/CMakeLists.txt)
+  add_subdirectory(plugins)
+endif()
+
+function(trackdyn_test_executable name)
+  add_executable(${name} main.cpp ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE trackdyn::core doctest::doctest)
+  target_compile_definitions(${name} PRIVATE
+    TRACKDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TRACKDYN_TEST_PLUGIN_DIR="${TRACKDYN_TEST_PLUGIN_DIR}"
+    TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}"
+    TRACKDYN_CLI="$<TARGET_FILE:trackdyn>")
+  add_dependencies(${name} trackdyn ${TRACKDYN_TEST_PLUGIN_TARGETS})
+  foreach(law IN LISTS TRACKDYN_BUILTIN_PLUGINS)
+    add_dependencies(${name} trackdyn_plugin_${law})
+  endforeach()
+endfunction()
+
+trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
+doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
+
+if(TRACKDYN_VALIDATION_TESTS)
+  trackdyn_test_executable(trackdyn_validation ${TRACKDYN_VALIDATION_TESTS})
+  doctest_discover_tests(trackdyn_validation TEST_PREFIX "validation:" PROPERTIES LABELS "validation")
+endif()
+
+# Command-line behaviour (exit codes, messages, no partial results), as a user meets it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh)
+  add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:trackdyn>
+           ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
+  set_tests_properties(cli PROPERTIES LABELS "unit")
+endif()

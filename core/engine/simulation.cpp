@@ -3,9 +3,13 @@
 #include "foundation/law_host.hpp"
 
 #include <algorithm>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <optional>
 #include <vector>
 
@@ -17,9 +21,22 @@ std::string fmt(const char* f, double a) {
   std::snprintf(b, sizeof b, f, a);
   return b;
 }
-double max_abs(std::span<const double> x) {
+// Max-norm reductions with the accumulator in a register (std::max takes references, which
+// made GCC keep it in memory: a store-to-load dependency per element).
+[[gnu::noinline]] double max_abs(std::span<const double> x) {
   double m = 0.0;
-  for (double v : x) m = std::max(m, std::abs(v));
+  for (double v : x) {
+    const double a = std::abs(v);
+    m = a > m ? a : m;
+  }
+  return m;
+}
+[[gnu::noinline]] double max_abs_diff(std::span<const double> x, std::span<const double> y) {
+  double m = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double a = std::abs(x[i] - y[i]);
+    m = a > m ? a : m;
+  }
   return m;
 }
 }  // namespace
@@ -29,7 +46,8 @@ struct Simulation::Impl {
   std::size_t n = 0, nv = 0, nc = 0, nodes = 0;
   // linear rail matrices
   solver::SymmetricBandMatrix K, M, C, Khat, A;
-  solver::BandOperator M_op, C_op;  // fast row-wise products for the history terms
+  // History r_hat = M (a0 u + a2 v + a3 a) + C (a1 u + a4 v + a5 a) = Hu u + Hv v + Ha a.
+  solver::BandOperator Hu, Hv, Ha;
   std::vector<char> constrained;
   std::vector<std::size_t> constrained_list;
   std::unique_ptr<solver::SpdSolver> solver;
@@ -52,6 +70,20 @@ struct Simulation::Impl {
   Eigen::MatrixXd G, H, S;
   Eigen::VectorXd lambda, cvec, bvec, w0, delta, kt, fc;
   std::vector<double> contact_force, contact_position, contact_rail_w;
+  std::vector<std::size_t> y_lo, y_hi;  // non-zero window of each Y_j
+  // Columns of A^{-1} (modified Newton): Y_j = sum_q N_q A^{-1} e_{b+q} assembled from them;
+  // each column is kept between its first and last entry above 1e-17 of its largest, a
+  // truncation below rounding (A is dominated by a0 M, whose inverse decays geometrically).
+  bool local_columns = false;
+  std::vector<std::size_t> col_lo, col_off;
+  std::vector<std::size_t> col_len;
+  std::vector<double> col_val;
+  // A-posteriori acceptance without a solve (see run()).
+  bool bound_test = false;
+  double inv_norm_w = 0.0;       // max_i sum_{j in w-DOFs} |A^{-1}_ij|
+  double contact_factor = 1.0;   // 1 + sum_j ||B_j||_1 bound of the contact coupling
+  std::vector<double> f_prev, u_prev_w;
+  double umax_committed = 0.0;  // max |u|, |z| of the committed state
   std::vector<double> support_force;
 
   double dot_B(std::size_t j, std::span<const double> x) const {
@@ -72,12 +104,41 @@ struct Simulation::Impl {
       solver->solve_in_place(d);
       return;
     }
-    for (std::size_t j = 0; j < nc; ++j) fill_B(j);
-    if (nc == 0) {
+    if (local_columns) {
       solver->solve_in_place(d);
+      for (std::size_t j = 0; j < nc; ++j) {
+        auto& y = Y[j];
+        for (std::size_t i = y_lo[j]; i < y_hi[j]; ++i) y[i] = 0.0;
+        y_lo[j] = n;
+        y_hi[j] = 0;
+        if (!on_rail[j]) {
+          y_lo[j] = 0;
+          continue;
+        }
+        for (std::size_t q = 0; q < 4; ++q) {
+          const double w = shape[j][q];
+          if (w == 0.0) continue;
+          const std::size_t c = base[j] + q;
+          const double* col = col_val.data() + col_off[c];
+          const std::size_t lo = col_lo[c];
+          for (std::size_t i = 0; i < col_len[c]; ++i) y[lo + i] += w * col[i];
+          y_lo[j] = std::min(y_lo[j], lo);
+          y_hi[j] = std::max(y_hi[j], lo + col_len[c]);
+        }
+        if (y_lo[j] > y_hi[j]) y_lo[j] = y_hi[j] = 0;
+      }
     } else {
-      solver->solve_in_place(d, Y[0]);
-      for (std::size_t j = 1; j < nc; ++j) solver->solve_in_place(Y[j]);
+      for (std::size_t j = 0; j < nc; ++j) fill_B(j);
+      if (nc == 0) {
+        solver->solve_in_place(d);
+      } else {
+        solver->solve_in_place(d, Y[0]);
+        for (std::size_t j = 1; j < nc; ++j) solver->solve_in_place(Y[j]);
+      }
+      for (std::size_t j = 0; j < nc; ++j) {
+        y_lo[j] = 0;
+        y_hi[j] = n;
+      }
     }
     for (std::size_t i = 0; i < nc; ++i)
       for (std::size_t j = 0; j < nc; ++j)
@@ -105,8 +166,20 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.constrained_list = rail.constrained;
   for (auto d : rail.constrained) s.constrained[d] = 1;
 
-  s.M_op = solver::BandOperator(s.M);
-  s.C_op = solver::BandOperator(s.C);
+  {
+    const double h_dt = setup_.dt, be = setup_.newmark_beta, ga = setup_.newmark_gamma;
+    const double c0 = 1.0 / (be * h_dt * h_dt), c1 = ga / (be * h_dt), c2 = 1.0 / (be * h_dt);
+    const double c3 = 1.0 / (2.0 * be) - 1.0, c4 = ga / be - 1.0, c5 = 0.5 * h_dt * (ga / be - 2.0);
+    auto combine = [&](double m, double c) {
+      solver::SymmetricBandMatrix x(s.n, 3);
+      x.add_scaled(m, s.M);
+      x.add_scaled(c, s.C);
+      return solver::BandOperator(x);
+    };
+    s.Hu = combine(c0, c1);
+    s.Hv = combine(c2, c4);
+    s.Ha = combine(c3, c5);
+  }
   s.Khat = s.K;
   s.Khat.add_scaled(s.newmark.mass_factor(), s.M);
   s.Khat.add_scaled(s.newmark.damping_factor(), s.C);
@@ -173,6 +246,45 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.contact_position.assign(s.nc, 0.0);
   s.contact_rail_w.assign(s.nc, 0.0);
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
+  s.y_lo.assign(s.nc, 0);
+  s.y_hi.assign(s.nc, s.n);
+
+  if (!setup_.solver.full_newton) {
+    // Columns of A^{-1}: n solves once (A is fixed), kept in their non-negligible windows.
+    s.local_columns = true;
+    s.col_lo.resize(s.n);
+    s.col_off.resize(s.n);
+    s.col_len.resize(s.n);
+    std::vector<double> x(s.n);
+    for (std::size_t c = 0; c < s.n; ++c) {
+      std::fill(x.begin(), x.end(), 0.0);
+      x[c] = 1.0;
+      if (!s.constrained[c]) s.solver->solve_in_place(x);
+      double xmax = 0.0, wsum = 0.0;
+      for (std::size_t i = 0; i < s.n; ++i) {
+        xmax = std::max(xmax, std::abs(x[i]));
+        if (i % 2 == 0 && !s.constrained[i]) wsum += std::abs(x[i]);
+      }
+      // Symmetric A: row sums = column sums. Constrained DOFs carry no residual (R = 0 there).
+      if (!s.constrained[c]) s.inv_norm_w = std::max(s.inv_norm_w, wsum);
+      std::size_t lo = 0, hi = s.n;
+      while (lo < hi && std::abs(x[lo]) <= 1e-17 * xmax) ++lo;
+      while (hi > lo && std::abs(x[hi - 1]) <= 1e-17 * xmax) --hi;
+      s.col_lo[c] = lo;
+      s.col_len[c] = hi - lo;
+      s.col_off[c] = s.col_val.size();
+      s.col_val.insert(s.col_val.end(), x.begin() + static_cast<std::ptrdiff_t>(lo),
+                       x.begin() + static_cast<std::ptrdiff_t>(hi));
+    }
+    s.y_hi.assign(s.nc, 0);
+    if (tm.nodal_law && setup_.contact.kind == contact::ContactKind::linear) {
+      s.bound_test = true;
+      // |B_j . x| <= (|N1| + |N3| + |N2| + |N4|) ||x||_inf <= (1 + h/4) ||x||_inf per wheel.
+      s.contact_factor = 1.0 + static_cast<double>(s.nc) * (1.0 + 0.25 * mesh.h);
+      s.f_prev.assign(s.nodes, 0.0);
+      s.u_prev_w.assign(s.nodes, 0.0);
+    }
+  }
 }
 
 Simulation::~Simulation() = default;
@@ -190,6 +302,16 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   (void)a0;
   RunStatistics stats;
   const auto t_start = std::chrono::steady_clock::now();
+#if defined(__SSE__)
+  // Far from the wheel the response decays into subnormal numbers (< 1e-308), on which x86
+  // arithmetic is ~100x slower. Flush them to zero for the time loop of this thread (restored
+  // on exit); values that small carry no physics.
+  struct FlushDenormals {
+    unsigned saved = _mm_getcsr();
+    FlushDenormals() { _mm_setcsr(saved | 0x8040u); }  // FTZ | DAZ
+    ~FlushDenormals() { _mm_setcsr(saved); }
+  } flush_denormals;
+#endif
 
   recorder::StepView view;
   view.mesh = &mesh;
@@ -235,10 +357,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     bool y_ready = false;  // Y = A^{-1} B for this step's wheel positions
 
     // History terms.
-    nw.history(s.u, s.v, s.a, s.hm, s.hc);
-    std::fill(s.rhs_hist.begin(), s.rhs_hist.end(), 0.0);
-    s.M_op.multiply_add(1.0, s.hm, s.rhs_hist);
-    s.C_op.multiply_add(1.0, s.hc, s.rhs_hist);
+    solver::BandOperator::multiply3(s.Hu, s.u, s.Hv, s.v, s.Ha, s.a, s.rhs_hist);
     for (std::size_t i = 0; i < s.nv; ++i) {
       zvec[i] = s.z[static_cast<Eigen::Index>(i)];
       zdvec[i] = s.zd[static_cast<Eigen::Index>(i)];
@@ -262,7 +381,14 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     bool converged = false;
     int it = 0;
     double last_correction = 0.0;
+    bool set_consistent = false;  // the contact set that produced uk holds at uk
+    // Displacement scale of the tolerance: the largest of the predictor and the last state.
+    // (the committed state's maximum, computed for the divergence check of the last step)
+    double uscale = std::max(1e-6, s.umax_committed);
+    for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i)
+      uscale = std::max(uscale, std::max(std::abs(s.zk[i]), std::abs(s.z[i])));
     for (it = 1; it <= opt.max_iterations; ++it) {
+
       // Supports: evaluate the law at the iterate.
       if (nonlinear_supports) {
         auto hu = s.host->u();
@@ -282,6 +408,33 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
             msg += " failed at node " + std::to_string(idx) + " (x = " +
                    fmt("%.4g", mesh.node_position(static_cast<std::size_t>(idx))) + " m)";
           throw NumericalFailure(msg + ": " + s.host->message(), t1, step);
+        }
+        const auto f = s.host->force();
+        // A-posteriori test without a solve (modified Newton, linear contact): uk solved the step
+        // with the forces f_prev of the previous iterate, so its residual lives on the support
+        // DOFs only, R_i = f_prev_i - f_i + k_ref_i (uk_i - u_prev_i), and the correction it would
+        // cause is bounded by ||dU||_inf <= c_B ||A^{-1}||_{inf,w} ||R||_inf (see header).
+        if (it > 1 && s.bound_test && set_consistent) {
+          double rmax = 0.0;
+          for (std::size_t i = 0; i < s.nodes; ++i) {
+            const double r = s.constrained[2 * i] ? 0.0 : std::abs(s.f_prev[i] - f[i] + s.kref[i] * (s.uk[2 * i] - s.u_prev_w[i]));
+            rmax = r > rmax ? r : rmax;
+          }
+          const double bound = s.contact_factor * s.inv_norm_w * rmax;
+          last_correction = bound;
+          if (bound <= opt.rtol * uscale) {
+            ++stats.bound_accepts;
+            for (std::size_t j = 0; j < s.nc; ++j) {
+              const double dn = s.on_rail[j] ? s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) : 0.0;
+              s.contact_force[j] = setup_.contact.evaluate(dn).force;
+            }
+            converged = true;
+            break;
+          }
+        }
+        if (s.bound_test) {
+          std::copy(f.begin(), f.end(), s.f_prev.begin());
+          for (std::size_t i = 0; i < s.nodes; ++i) s.u_prev_w[i] = s.uk[2 * i];
         }
         if (opt.full_newton) {
           s.A = s.Khat;
@@ -304,6 +457,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       }
       for (auto d : s.constrained_list) s.d0[d] = 0.0;
       s.solve(s.d0, !y_ready);
+      ++stats.linear_solves;
       y_ready = true;
 
       // Contacts: linearise at the iterate, solve the small system for lambda.
@@ -336,33 +490,24 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         const double l = s.lambda[static_cast<Eigen::Index>(j)];
         if (l == 0.0) continue;
         const auto& y = s.Y[j];
-        for (std::size_t i = 0; i < s.n; ++i) s.d0[i] += l * y[i];
+        for (std::size_t i = s.y_lo[j]; i < s.y_hi[j]; ++i) s.d0[i] += l * y[i];
       }
       s.z_new = zfree;
       for (std::size_t j = 0; j < s.nc; ++j)
         s.z_new -= s.lambda[static_cast<Eigen::Index>(j)] *
                    s.Avv_inv.col(static_cast<Eigen::Index>(s.contact_dof[j]));
 
-      // Convergence.
-      double du = 0.0, uscale = 1e-6;
-      for (std::size_t i = 0; i < s.n; ++i) {
-        du = std::max(du, std::abs(s.d0[i] - s.uk[i]));
-        uscale = std::max(uscale, std::abs(s.uk[i]));
-      }
-      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i) {
-        du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
-        uscale = std::max(uscale, std::abs(s.zk[i]));
-      }
+      // Convergence from the size of the correction.
+      double du = max_abs_diff(s.d0, s.uk);
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i) du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
       if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
       bool same_set = true;
-      bool contact_exact = true;
       for (std::size_t j = 0; j < s.nc; ++j) {
         if (!s.on_rail[j]) continue;
-        const auto jj = static_cast<Eigen::Index>(j);
         const double dn = s.z_new[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.d0);
-        if ((dn > 0.0) != (s.delta[jj] > 0.0)) same_set = false;
-        if (setup_.contact.kind != contact::ContactKind::linear) contact_exact = false;
+        if ((dn > 0.0) != (s.delta[static_cast<Eigen::Index>(j)] > 0.0)) same_set = false;
       }
+      const bool contact_exact = setup_.contact.kind == contact::ContactKind::linear;
       last_correction = du;
       const bool small = du <= opt.rtol * uscale;
       if (nonlinear_supports) {
@@ -386,6 +531,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         converged = true;
         break;
       }
+      set_consistent = same_set && contact_exact;
       std::swap(s.uk, s.d0);
       s.zk = s.z_new;
     }
@@ -423,6 +569,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     }
     for (std::size_t j = 0; j < s.nc; ++j) s.contact_rail_w[j] = s.on_rail[j] ? s.dot_B(j, s.u) : 0.0;
     const double umax = std::max(max_abs(s.u), s.z.cwiseAbs().maxCoeff());
+    s.umax_committed = umax;
     if (!(umax <= opt.max_deflection))
       throw NumericalFailure("diverging response " + where() + ": max |displacement| = " + fmt("%.3g", umax) +
                                  " m exceeds max_deflection = " + fmt("%.3g", opt.max_deflection) +

@@ -86,6 +86,8 @@ struct RunStatistics {
   int max_iterations = 0;      ///< worst step
   std::size_t law_evaluations = 0;
   std::size_t factorisations = 0;
+  std::size_t linear_solves = 0;   ///< substitutions with the rail matrix in the time loop
+  std::size_t bound_accepts = 0;   ///< steps accepted by the a-posteriori bound (no extra solve)
   double seconds = 0.0;  ///< wall time of the time loop
 };
 

@@ -139,7 +139,9 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   run["statistics"] = {{"nonlinear_iterations", stats.iterations},
                        {"max_iterations_in_a_step", stats.max_iterations},
                        {"law_evaluations", stats.law_evaluations},
-                       {"factorisations", stats.factorisations}};
+                       {"factorisations", stats.factorisations},
+                       {"linear_solves", stats.linear_solves},
+                       {"steps_accepted_by_residual_bound", stats.bound_accepts}};
   run["timings_s"] = {{"time_loop", stats.seconds},
                       {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   run["command_line"] = options.command_line;

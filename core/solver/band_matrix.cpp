@@ -54,44 +54,68 @@ void SymmetricBandMatrix::add_scaled(double alpha, const SymmetricBandMatrix& ot
 }
 
 BandOperator::BandOperator(const SymmetricBandMatrix& a)
-    : n_(a.size()), kd_(a.bandwidth()), rows_(a.size() * (2 * a.bandwidth() + 1), 0.0) {
-  const std::size_t w = 2 * kd_ + 1;
-  for (std::size_t i = 0; i < n_; ++i)
-    for (std::size_t k = 0; k < w; ++k) {
-      const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + k) - static_cast<std::ptrdiff_t>(kd_);
-      if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_)) rows_[i * w + k] = a(i, static_cast<std::size_t>(j));
+    : n_(a.size()), kd_(a.bandwidth()), diagonals_(a.size() * (2 * a.bandwidth() + 1), 0.0) {
+  for (std::size_t d = 0; d <= 2 * kd_; ++d)
+    for (std::size_t i = 0; i < n_; ++i) {
+      const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + d) - static_cast<std::ptrdiff_t>(kd_);
+      if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_)) diagonals_[d * n_ + i] = a(i, static_cast<std::size_t>(j));
     }
 }
 
 void BandOperator::multiply_add(double alpha, std::span<const double> x, std::span<double> y) const {
-  const std::size_t w = 2 * kd_ + 1;
-  auto row = [&](std::size_t i) {
-    double s = 0.0;
-    for (std::size_t k = 0; k < w; ++k) {
-      const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + k) - static_cast<std::ptrdiff_t>(kd_);
-      if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_)) s += rows_[i * w + k] * x[static_cast<std::size_t>(j)];
-    }
-    return s;
-  };
-  const std::size_t lo = std::min(kd_, n_), hi = n_ > kd_ ? n_ - kd_ : 0;
-  for (std::size_t i = 0; i < lo; ++i) y[i] += alpha * row(i);
-  if (kd_ == 3) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double* r = rows_.data() + i * 7;
-      const double* xp = x.data() + i - 3;
-      y[i] += alpha * (r[0] * xp[0] + r[1] * xp[1] + r[2] * xp[2] + r[3] * xp[3] + r[4] * xp[4] + r[5] * xp[5] +
-                       r[6] * xp[6]);
-    }
-  } else {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const double* r = rows_.data() + i * w;
-      const double* xp = x.data() + i - kd_;
-      double s = 0.0;
-      for (std::size_t k = 0; k < w; ++k) s += r[k] * xp[k];
-      y[i] += alpha * s;
+  for (std::size_t d = 0; d <= 2 * kd_; ++d) {
+    const double* __restrict dg = diagonals_.data() + d * n_;
+    double* __restrict yy = y.data();
+    const double* __restrict xx = x.data();
+    // y_i += alpha A(i, i + d - kd) x_{i + d - kd}, for the rows where that column exists.
+    if (d >= kd_) {
+      const std::size_t off = d - kd_;
+      for (std::size_t i = 0; i + off < n_; ++i) yy[i] += alpha * dg[i] * xx[i + off];
+    } else {
+      const std::size_t off = kd_ - d;
+      for (std::size_t i = off; i < n_; ++i) yy[i] += alpha * dg[i] * xx[i - off];
     }
   }
-  for (std::size_t i = std::max(lo, hi); i < n_; ++i) y[i] += alpha * row(i);
+}
+
+void BandOperator::multiply3(const BandOperator& a, std::span<const double> x, const BandOperator& b,
+                             std::span<const double> u, const BandOperator& c, std::span<const double> w,
+                             std::span<double> y) {
+  const std::size_t n = a.n_, kd = a.kd_, nd = 2 * kd + 1;
+  // Edge rows (fewer neighbours) one by one.
+  auto edge_row = [&](std::size_t i) {
+    double sum = 0.0;
+    for (std::size_t d = 0; d < nd; ++d) {
+      const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + d) - static_cast<std::ptrdiff_t>(kd);
+      if (j < 0 || j >= static_cast<std::ptrdiff_t>(n)) continue;
+      const auto jj = static_cast<std::size_t>(j);
+      sum += a.diagonals_[d * n + i] * x[jj] + b.diagonals_[d * n + i] * u[jj] + c.diagonals_[d * n + i] * w[jj];
+    }
+    y[i] = sum;
+  };
+  const std::size_t lo = std::min(kd, n), hi = n > kd ? n - kd : 0;
+  for (std::size_t i = 0; i < lo; ++i) edge_row(i);
+  for (std::size_t i = std::max(lo, hi); i < n; ++i) edge_row(i);
+  if (kd != 3) {
+    for (std::size_t i = lo; i < hi; ++i) edge_row(i);
+    return;
+  }
+  // Interior rows: one pass, all seven diagonals of the three operators; vectorises over i.
+  const double* __restrict A = a.diagonals_.data();
+  const double* __restrict B = b.diagonals_.data();
+  const double* __restrict C = c.diagonals_.data();
+  const double* __restrict X = x.data();
+  const double* __restrict U = u.data();
+  const double* __restrict W = w.data();
+  double* __restrict Y = y.data();
+  for (std::size_t i = lo; i < hi; ++i) {
+    double sum = 0.0;
+    for (std::size_t d = 0; d < 7; ++d) {
+      const std::size_t j = i + d - 3;
+      sum += A[d * n + i] * X[j] + B[d * n + i] * U[j] + C[d * n + i] * W[j];
+    }
+    Y[i] = sum;
+  }
 }
 
 }  // namespace trackdyn::solver

@@ -38,18 +38,22 @@ class SymmetricBandMatrix {
   std::vector<double> data_;
 };
 
-/// The same matrix held row by row (2 kd + 1 coefficients per row, zero-padded), for a fast,
-/// vectorisable y += alpha A x in the time loop. Build it once from a SymmetricBandMatrix.
+/// The same matrix held diagonal by diagonal (2 kd + 1 arrays of length n, zero-padded), for a
+/// fast, vectorisable y += alpha A x in the time loop. Build it once from a SymmetricBandMatrix.
 class BandOperator {
  public:
   BandOperator() = default;
   explicit BandOperator(const SymmetricBandMatrix& a);
   /// y += alpha * A x.
   void multiply_add(double alpha, std::span<const double> x, std::span<double> y) const;
+  /// y = A x + B u + C w for three operators of the same size and band width (one pass).
+  static void multiply3(const BandOperator& a, std::span<const double> x, const BandOperator& b,
+                        std::span<const double> u, const BandOperator& c, std::span<const double> w,
+                        std::span<double> y);
 
  private:
   std::size_t n_ = 0, kd_ = 0;
-  std::vector<double> rows_;
+  std::vector<double> diagonals_;  ///< diagonal d (offset d - kd) at [d * n, (d + 1) * n)
 };
 
 }  // namespace trackdyn::solver

@@ -17,38 +17,71 @@ void dpbtrs_(const char* uplo, const int* n, const int* kd, const int* nrhs, con
 namespace trackdyn::solver {
 namespace {
 
-/// Forward (L y = b) and backward (L^T x = y) substitution with the band Cholesky factor held
+/// Forward (L y = b) and backward (L^T x = y) substitution for band width 3 with the band Cholesky factor held
 /// pre-scaled by the pivots: lrow[j][k-1] = L(j, j-k) / L(j,j), lcol[j][k-1] = L(j+k, j) / L(j,j),
 /// inv_diag[j] = 1 / L(j,j), k = 1..KD. Pre-scaling leaves one fused multiply-add on the
 /// dependency chain from x[j-1] to x[j], which halves the latency-bound cost of a row.
-template <int KD, int NRHS>
-void band_substitute(std::size_t n, const double* lrow, const double* lcol, const double* inv_diag,
-                     double* const* b) {
-  constexpr auto kd = static_cast<std::size_t>(KD);
-  for (std::size_t j = 0; j < n; ++j) {
-    const double* l = lrow + j * kd;
+template <int NRHS>
+void band3_substitute(std::size_t n, const double* lrow, const double* lcol, const double* inv_diag,
+                      double* const* b) {
+  // The last three unknowns are kept in registers (x1 = x[j-1], ...): through memory, the store
+  // of x[j] and the load of x[j-1] would add the store-forwarding latency to every row.
+  if (n < 4) {
     for (int r = 0; r < NRHS; ++r) {
-      double* __restrict x = b[r];
-      double s = x[j] * inv_diag[j];
-      if (j >= kd) {
-        for (std::size_t k = kd; k >= 1; --k) s -= l[k - 1] * x[j - k];
-      } else {
-        for (std::size_t k = j; k >= 1; --k) s -= l[k - 1] * x[j - k];
+      double* x = b[r];
+      for (std::size_t j = 0; j < n; ++j) {
+        double acc = x[j] * inv_diag[j];
+        for (std::size_t k = j; k >= 1; --k) acc -= lrow[j * 3 + k - 1] * x[j - k];
+        x[j] = acc;
       }
-      x[j] = s;
+      for (std::size_t j = n; j-- > 0;) {
+        double acc = x[j] * inv_diag[j];
+        for (std::size_t k = n - 1 - j; k >= 1; --k) acc -= lcol[j * 3 + k - 1] * x[j + k];
+        x[j] = acc;
+      }
+    }
+    return;
+  }
+  double x1[NRHS], x2[NRHS], x3[NRHS];
+  for (int r = 0; r < NRHS; ++r) {
+    double* x = b[r];
+    x[0] = x[0] * inv_diag[0];
+    x[1] = x[1] * inv_diag[1] - lrow[3] * x[0];
+    x[2] = x[2] * inv_diag[2] - lrow[7] * x[0] - lrow[6] * x[1];
+    x3[r] = x[0];
+    x2[r] = x[1];
+    x1[r] = x[2];
+  }
+  for (std::size_t j = 3; j < n; ++j) {
+    const double* l = lrow + j * 3;
+    const double d = inv_diag[j];
+    for (int r = 0; r < NRHS; ++r) {
+      const double xj = b[r][j] * d - l[2] * x3[r] - l[1] * x2[r] - l[0] * x1[r];
+      b[r][j] = xj;
+      x3[r] = x2[r];
+      x2[r] = x1[r];
+      x1[r] = xj;
     }
   }
-  for (std::size_t jj = n; jj-- > 0;) {
-    const double* l = lcol + jj * kd;
+  for (int r = 0; r < NRHS; ++r) {
+    double* x = b[r];
+    const std::size_t m = n - 1;
+    x[m] = x[m] * inv_diag[m];
+    x[m - 1] = x[m - 1] * inv_diag[m - 1] - lcol[(m - 1) * 3] * x[m];
+    x[m - 2] = x[m - 2] * inv_diag[m - 2] - lcol[(m - 2) * 3 + 1] * x[m] - lcol[(m - 2) * 3] * x[m - 1];
+    x3[r] = x[m];
+    x2[r] = x[m - 1];
+    x1[r] = x[m - 2];
+  }
+  for (std::size_t j = n - 3; j-- > 0;) {
+    const double* l = lcol + j * 3;
+    const double d = inv_diag[j];
     for (int r = 0; r < NRHS; ++r) {
-      double* __restrict x = b[r];
-      double s = x[jj] * inv_diag[jj];
-      if (jj + kd < n) {
-        for (std::size_t k = kd; k >= 1; --k) s -= l[k - 1] * x[jj + k];
-      } else {
-        for (std::size_t k = n - 1 - jj; k >= 1; --k) s -= l[k - 1] * x[jj + k];
-      }
-      x[jj] = s;
+      const double xj = b[r][j] * d - l[2] * x3[r] - l[1] * x2[r] - l[0] * x1[r];
+      b[r][j] = xj;
+      x3[r] = x2[r];
+      x2[r] = x1[r];
+      x1[r] = xj;
     }
   }
 }
@@ -83,7 +116,7 @@ class BandedCholesky final : public SpdSolver {
   void solve_in_place(std::span<double> b) const override {
     if (kd_ == 3) {
       double* rhs[1] = {b.data()};
-      band_substitute<3, 1>(static_cast<std::size_t>(n_), lrow_.data(), lcol_.data(), inv_diag_.data(), rhs);
+      band3_substitute<1>(static_cast<std::size_t>(n_), lrow_.data(), lcol_.data(), inv_diag_.data(), rhs);
       return;
     }
     const int ld = kd_ + 1, nrhs = 1, ldb = n_;
@@ -98,7 +131,7 @@ class BandedCholesky final : public SpdSolver {
       return;
     }
     double* rhs[2] = {b1.data(), b2.data()};
-    band_substitute<3, 2>(static_cast<std::size_t>(n_), lrow_.data(), lcol_.data(), inv_diag_.data(), rhs);
+    band3_substitute<2>(static_cast<std::size_t>(n_), lrow_.data(), lcol_.data(), inv_diag_.data(), rhs);
   }
   [[nodiscard]] std::string name() const override { return "banded (LAPACK dpbtrf)"; }
 

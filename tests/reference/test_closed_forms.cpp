@@ -4,12 +4,9 @@
 // against independent facts (equilibrium, governing equations by finite differences,
 // classical characteristic values, independent numerical integration).
 // No main() here: the shared doctest main of the test suite is used.
-#include "support/closed_forms.hpp"
-
 #include <doctest/doctest.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -17,6 +14,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <vector>
+
+#include "support/closed_forms.hpp"
 
 namespace {
 
@@ -53,9 +52,17 @@ double argmax_golden(const Fn& f, double a, double b, double tol) {
   double f1 = f(x1), f2 = f(x2);
   while (b - a > tol) {
     if (f1 < f2) {
-      a = x1; x1 = x2; f1 = f2; x2 = a + g * (b - a); f2 = f(x2);
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = f(x2);
     } else {
-      b = x2; x2 = x1; f2 = f1; x1 = b - g * (b - a); f1 = f(x1);
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = f(x1);
     }
   }
   return 0.5 * (a + b);
@@ -224,13 +231,23 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     const double e1 = max_err(kC), e_half = max_err(0.5 * kC);
     CHECK(e1 < delta);
     CHECK(e1 / e_half == doctest::Approx(2.0).epsilon(0.05));
-    MESSAGE("v = 1e-3 v_cr: max |w − w_Hetenyi| / w_static = " << e0 << " (c = 0), " << e1
-                                                                << " (c = 1e3, delta = " << delta
-                                                                << ")");
+    MESSAGE("v = 1e-3 v_cr: max |w − w_Hetenyi| / w_static = "
+            << e0 << " (c = 0), " << e1 << " (c = 1e3, delta = " << delta << ")");
+    // Sagging moment −EI w'' as well (same sign convention as hetenyi_moment).
+    const ref::MovingLoadSteadyState slow(kQ, kEI, kM, kK, 0.0, v);
+    for (double bs : {-2.0, -0.5, 0.0, 0.3, 1.0, 4.0}) {
+      const double s = bs / kBeta;
+      CHECK(slow.moment(s) == doctest::Approx(ref::hetenyi_moment(s, kQ, kEI, kK))
+                                  .epsilon(1e-6)
+                                  .scale(kQ / (4.0 * kBeta)));
+      CHECK(ref::moving_load_moment(s, kQ, kEI, kM, kK, 0.0, v) == slow.moment(s));
+      CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, 0.0, v) == slow.deflection(s));
+    }
     // Exactly v = 0 (no mass or damping term) is Hetényi to rounding.
     for (double s : {-3.0, -0.2, 0.0, 0.7, 5.0}) {
-      CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, kC, 0.0) ==
-            doctest::Approx(ref::hetenyi_deflection(s, kQ, kEI, kK)).epsilon(1e-12).scale(kWstatic));
+      CHECK(
+          ref::moving_load_deflection(s, kQ, kEI, kM, kK, kC, 0.0) ==
+          doctest::Approx(ref::hetenyi_deflection(s, kQ, kEI, kK)).epsilon(1e-12).scale(kWstatic));
     }
   }
 
@@ -276,9 +293,11 @@ TEST_SUITE("reference.closed_forms.moving_load") {
   }
 
   TEST_CASE("equilibrium: integral of k w over +-50/beta equals Q") {
-    struct Case { double c, v; };
-    for (const Case cs : {Case{kC, kV}, Case{0.0, kV}, Case{0.0, 0.9 * kVcr}, Case{1e5, 0.95 * kVcr},
-                          Case{2e6, kV}}) {
+    struct Case {
+      double c, v;
+    };
+    for (const Case cs : {Case{kC, kV}, Case{0.0, kV}, Case{0.0, 0.9 * kVcr},
+                          Case{1e5, 0.95 * kVcr}, Case{2e6, kV}}) {
       const Fn w = moving(kQ, kEI, kM, kK, cs.c, cs.v);
       const double F = kK * integrate_split(w, 50.0 / kBeta, 40000);
       CHECK(std::abs(F - kQ) / kQ < 1e-6);
@@ -286,7 +305,9 @@ TEST_SUITE("reference.closed_forms.moving_load") {
   }
 
   TEST_CASE("ODE residual by finite differences (s != 0) and with the analytic derivatives") {
-    struct Case { double c, v; };
+    struct Case {
+      double c, v;
+    };
     for (const Case cs : {Case{kC, kV}, Case{0.0, 0.9 * kVcr}, Case{1e5, 0.7 * kVcr}, Case{2e6, kV},
                           Case{3e5, 1.5 * kVcr}}) {
       const Fn w = moving(kQ, kEI, kM, kK, cs.c, cs.v);
@@ -311,7 +332,9 @@ TEST_SUITE("reference.closed_forms.moving_load") {
   }
 
   TEST_CASE("matching at s = 0: w, w', w'' continuous and EI [w'''] = Q") {
-    struct Case { double c, v; };
+    struct Case {
+      double c, v;
+    };
     for (const Case cs : {Case{kC, kV}, Case{0.0, kV}, Case{1e5, 0.7 * kVcr}, Case{2e6, kV}}) {
       const double eps = 1e-12 / kBeta;
       const auto D = [&](int n, double s) {
@@ -344,8 +367,8 @@ TEST_SUITE("reference.closed_forms.moving_load") {
       CHECK(w(s) == doctest::Approx(w_near).epsilon(1e-6).scale(kWstatic));
       if (bs != 0.0) {
         const double h = 0.02 / max_root_modulus(c, v);
-        const double res = kEI * d4(w, s, h) + kM * v * v * d2(w, s, h) - c * v * d1(w, s, h) +
-                           kK * w(s);
+        const double res =
+            kEI * d4(w, s, h) + kM * v * v * d2(w, s, h) - c * v * d1(w, s, h) + kK * w(s);
         CHECK(std::abs(res) < 1e-6 * kK * kWstatic);
       }
     }
@@ -358,10 +381,12 @@ TEST_SUITE("reference.closed_forms.moving_load") {
   }
 
   TEST_CASE("undamped at or above the critical speed throws; damped above is fine") {
-    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, kVcr), std::domain_error);
+    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, kVcr),
+                    std::domain_error);
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 1.2 * kVcr),
                     std::domain_error);
-    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, -kVcr), std::domain_error);
+    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, -kVcr),
+                    std::domain_error);
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, -1.0, kV), std::domain_error);
     CHECK_NOTHROW(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 0.999 * kVcr));
     const double w = ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 3e5, 1.5 * kVcr);
@@ -406,7 +431,8 @@ TEST_SUITE("reference.closed_forms.newmark") {
     const double ratio = ref::newmark_period_ratio(omega, W / omega, 0.25, 0.5);
     CHECK(std::abs(ratio - (1.0 + W * W / 12.0)) < W * W * W * W / 100.0);
     CHECK(ratio - (1.0 + W * W / 12.0) == doctest::Approx(-std::pow(W, 4) / 180.0).epsilon(1e-2));
-    MESSAGE("Omega = 0.1: T_num/T = " << ratio << " (1 + Omega^2/12 = " << 1.0 + W * W / 12.0 << ")");
+    MESSAGE("Omega = 0.1: T_num/T = " << ratio << " (1 + Omega^2/12 = " << 1.0 + W * W / 12.0
+                                      << ")");
   }
 
   TEST_CASE("spectral radius: 1 for average acceleration, < 1 for gamma > 1/2") {
@@ -432,7 +458,9 @@ TEST_SUITE("reference.closed_forms.newmark") {
 
   TEST_CASE("agrees with the eigenvalues of an amplification matrix built by stepping") {
     const double omega = 7.0;
-    struct Scheme { double beta, gamma; };
+    struct Scheme {
+      double beta, gamma;
+    };
     for (const Scheme sc : {Scheme{0.25, 0.5}, Scheme{1.0 / 6.0, 0.5}, Scheme{0.0, 0.5},
                             Scheme{1.0 / 12.0, 0.5}, Scheme{0.3025, 0.6}, Scheme{0.4, 0.7}}) {
       for (double W : {0.05, 0.3, 1.0, 1.9}) {
@@ -461,8 +489,8 @@ TEST_SUITE("reference.closed_forms.newmark") {
       }
       // Average acceleration conserves x² + (ẋ/ω)² only approximately per step; the
       // amplitude stays bounded by 1 + O(Ω²).
-      max_energy_err = std::max(max_energy_err,
-                                std::abs(y1(0) * y1(0) + y1(1) * y1(1) / (omega * omega) - 1.0));
+      max_energy_err =
+          std::max(max_energy_err, std::abs(y1(0) * y1(0) + y1(1) * y1(1) / (omega * omega) - 1.0));
       y = y1;
     }
     REQUIRE(crossings.size() == 41);
@@ -501,7 +529,9 @@ constexpr double kSpan = 5.0;  // m — simply supported span for the Frýba che
 double rk4_mode(double omega, double Omega, double F, double t_end, int steps) {
   const double h = t_end / static_cast<double>(steps);
   double q = 0.0, p = 0.0, t = 0.0;
-  const auto acc = [&](double tt, double qq) { return F * std::sin(Omega * tt) - omega * omega * qq; };
+  const auto acc = [&](double tt, double qq) {
+    return F * std::sin(Omega * tt) - omega * omega * qq;
+  };
   for (int i = 0; i < steps; ++i) {
     const double k1q = p, k1p = acc(t, q);
     const double k2q = p + 0.5 * h * k1p, k2p = acc(t + 0.5 * h, q + 0.5 * h * k1q);
@@ -524,8 +554,8 @@ TEST_SUITE("reference.closed_forms.fryba") {
     const double w5 = ref::fryba_simply_supported_deflection(0.5 * L, t, kQ, kEI, kM, L, v, 5);
     const double w1 = ref::fryba_simply_supported_deflection(0.5 * L, t, kQ, kEI, kM, L, v, 1);
     const double w99 = ref::fryba_simply_supported_deflection(0.5 * L, t, kQ, kEI, kM, L, v, 99);
-    CHECK(std::abs(w5 - w_static) / w_static < 1e-3);    // "enough modes" = 5 for 0.1 %
-    CHECK(std::abs(w1 - w_static) / w_static > 1e-2);    // one mode: 96/π⁴ − 1 = −1.45 %
+    CHECK(std::abs(w5 - w_static) / w_static < 1e-3);  // "enough modes" = 5 for 0.1 %
+    CHECK(std::abs(w1 - w_static) / w_static > 1e-2);  // one mode: 96/π⁴ − 1 = −1.45 %
     CHECK(w1 / w_static == doctest::Approx(96.0 / std::pow(pi, 4)).epsilon(1e-6));
     CHECK(std::abs(w99 - w_static) / w_static < 1e-6);
     MESSAGE("L = " << L << " m: QL^3/(48EI) = " << w_static * 1e3 << " mm, 5 modes: " << w5 * 1e3
@@ -536,9 +566,9 @@ TEST_SUITE("reference.closed_forms.fryba") {
     const double L = kSpan, v = 1e-4, a = 0.3 * L, b = L - a;
     const double t = a / v;
     for (double x : {0.1 * L, 0.3 * L, 0.55 * L, 0.9 * L}) {
-      const double w_exact = (x <= a) ? kQ * b * x * (L * L - b * b - x * x) / (6.0 * L * kEI)
-                                      : kQ * a * (L - x) * (L * L - a * a - (L - x) * (L - x)) /
-                                            (6.0 * L * kEI);
+      const double w_exact =
+          (x <= a) ? kQ * b * x * (L * L - b * b - x * x) / (6.0 * L * kEI)
+                   : kQ * a * (L - x) * (L * L - a * a - (L - x) * (L - x)) / (6.0 * L * kEI);
       const double w = ref::fryba_simply_supported_deflection(x, t, kQ, kEI, kM, L, v, 200);
       CHECK(w == doctest::Approx(w_exact).epsilon(1e-6));
     }
@@ -549,11 +579,13 @@ TEST_SUITE("reference.closed_forms.fryba") {
     CHECK(ref::fryba_simply_supported_deflection(0.4 * L, 0.0, kQ, kEI, kM, L, kV, 50) == 0.0);
     for (double frac : {0.05, 0.5, 0.95}) {
       const double t = frac * L / kV;
-      CHECK(std::abs(ref::fryba_simply_supported_deflection(0.0, t, kQ, kEI, kM, L, kV, 50)) < 1e-18);
+      CHECK(std::abs(ref::fryba_simply_supported_deflection(0.0, t, kQ, kEI, kM, L, kV, 50)) <
+            1e-18);
       CHECK(std::abs(ref::fryba_simply_supported_deflection(L, t, kQ, kEI, kM, L, kV, 50)) < 1e-15);
     }
-    CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(0.5 * L, 1.01 * L / kV, kQ, kEI, kM, L, kV, 5),
-                    std::domain_error);
+    CHECK_THROWS_AS(
+        ref::fryba_simply_supported_deflection(0.5 * L, 1.01 * L / kV, kQ, kEI, kM, L, kV, 5),
+        std::domain_error);
     CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(0.5 * L, 0.1, kQ, kEI, kM, L, kV, 0),
                     std::domain_error);
     CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(1.1 * L, 0.1, kQ, kEI, kM, L, kV, 5),

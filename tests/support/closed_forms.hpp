@@ -17,14 +17,12 @@
 #pragma once
 
 #include <Eigen/Eigenvalues>
-
 #include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
-#include <string>
 
 namespace trackdyn::reference {
 
@@ -68,7 +66,8 @@ inline double winkler_beta(double EI, double k) {
 ///   w(x) = Qβ/(2k) · e^{-β|x|}(cos β|x| + sin β|x|),  β = (k/(4EI))^{1/4}.
 /// x [m] measured from the load point (either side), EI [N·m²], k [N/m²].
 inline double hetenyi_deflection(double x, double Q, double EI, double k) {
-  detail::require(std::isfinite(x) && std::isfinite(Q), "hetenyi_deflection: x and Q must be finite");
+  detail::require(std::isfinite(x) && std::isfinite(Q),
+                  "hetenyi_deflection: x and Q must be finite");
   const double beta = winkler_beta(EI, k);
   const double bx = beta * std::abs(x);
   return Q * beta / (2.0 * k) * std::exp(-bx) * (std::cos(bx) + std::sin(bx));
@@ -120,7 +119,7 @@ inline double hetenyi_moment(double x, double Q, double EI, double k) {
 //          moving load", J. Appl. Mech. 21 (1954) 359–364;
 //          L. Frýba, "Vibration of Solids and Structures under Moving Loads", 3rd ed.,
 //          Thomas Telford, 1999 (infinite beam on elastic foundation).
-// Known closed-form check (c = 0): w(0) = Qβ/(2k) / √(1 − α²)  (Kenney 1954).
+// Closed-form check (c = 0, follows from the roots above): w(0) = Qβ/(2k) / √(1 − α²).
 
 /// Critical speed [m/s] of a constant load on an undamped infinite Euler–Bernoulli beam
 /// on a Winkler foundation: v_cr = √(2√(k EI)/m) = (4 k EI)^{1/4}/√m.
@@ -152,8 +151,7 @@ inline std::complex<double> sinhc(std::complex<double> z) {
 /// Divided difference (F(a) − F(b)) / (a − b) of F(ρ) = ρⁿ e^{ρ t} / ((ρ − c)(ρ − d)),
 /// evaluated without cancellation; the limit a → b (= F'(a)) is handled exactly.
 inline std::complex<double> pair_divided_difference(int n, std::complex<double> a,
-                                                    std::complex<double> b,
-                                                    std::complex<double> c,
+                                                    std::complex<double> b, std::complex<double> c,
                                                     std::complex<double> d, double t) {
   const std::complex<double> ga = 1.0 / ((a - c) * (a - d));
   const std::complex<double> gb = 1.0 / ((b - c) * (b - d));
@@ -168,9 +166,8 @@ inline std::complex<double> pair_divided_difference(int n, std::complex<double> 
   const std::complex<double> h_dd = an * g_dd + gb * pow_dd;  // (ha − hb)/(a − b)
   const std::complex<double> ea = std::exp(a * t), eb = std::exp(b * t);
   const std::complex<double> half = 0.5 * (a - b) * t;
-  const std::complex<double> e_dd = (std::abs(half) <= 0.5)
-                                        ? t * std::exp(0.5 * (a + b) * t) * sinhc(half)
-                                        : (ea - eb) / (a - b);
+  const std::complex<double> e_dd =
+      (std::abs(half) <= 0.5) ? t * std::exp(0.5 * (a + b) * t) * sinhc(half) : (ea - eb) / (a - b);
   return e_dd * (0.5 * (ha + hb)) + (0.5 * (ea + eb)) * h_dd;
 }
 
@@ -266,7 +263,8 @@ inline double moving_load_eval(const MovingLoadModel& model, int order, double s
   if (s >= 0.0)
     sum = pair_divided_difference(order, model.lhp[0], model.lhp[1], model.rhp[0], model.rhp[1], t);
   else
-    sum = -pair_divided_difference(order, model.rhp[0], model.rhp[1], model.lhp[0], model.lhp[1], t);
+    sum =
+        -pair_divided_difference(order, model.rhp[0], model.rhp[1], model.lhp[0], model.lhp[1], t);
   return model.scale * std::pow(model.beta, order) * sum.real();
 }
 
@@ -315,8 +313,8 @@ inline std::array<std::complex<double>, 4> moving_load_characteristic_roots(doub
 /// d^order w / ds^order [m^{1−order}] of the steady-state moving-load solution (see the
 /// section comment), order >= 0.  At s = 0 the s > 0 branch is used, i.e. order 3
 /// returns w'''(0+) (w, w', w'' are continuous; w''' jumps by Q/EI).
-inline double moving_load_derivative(int order, double s, double Q, double EI, double m,
-                                     double k, double c, double v) {
+inline double moving_load_derivative(int order, double s, double Q, double EI, double m, double k,
+                                     double c, double v) {
   return MovingLoadSteadyState(Q, EI, m, k, c, v).derivative(order, s);
 }
 
@@ -406,7 +404,8 @@ inline NewmarkSpectrum newmark_spectrum(double omega, double h, double beta, dou
 inline double newmark_period_ratio(double omega, double h, double beta, double gamma) {
   const auto sp = detail::newmark_spectrum(omega, h, beta, gamma);
   if (!(sp.q > 0.0))
-    throw std::domain_error("newmark_period_ratio: real amplification eigenvalues (no oscillation)");
+    throw std::domain_error(
+        "newmark_period_ratio: real amplification eigenvalues (no oscillation)");
   const double phi = std::atan2(sp.sqrt_q, sp.half_trace);
   return omega * h / phi;
 }

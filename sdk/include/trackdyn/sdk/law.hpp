@@ -34,6 +34,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace trackdyn::sdk {
 
@@ -139,17 +140,22 @@ struct Adapter {
       return TD_ERROR_INTERNAL;
     }
   }
-  static int32_t evaluate(const void* instance, td_batch* b, td_message* message) noexcept {
-    const L& law = *static_cast<const L*>(instance);
+  static int32_t evaluate(const void* instance, td_batch* batch, td_message* message) noexcept {
+    // Local copies (of a small law and of the batch header) tell the compiler that the output
+    // stores cannot change them, so per-batch constants are hoisted out of the loop.
+    using LawCopy = std::conditional_t<std::is_trivially_copyable_v<L> && sizeof(L) <= 512, const L, const L&>;
+    LawCopy law = *static_cast<const L*>(instance);
+    const td_batch bb = *batch;
+    const td_batch* b = &bb;
     const int64_t s = b->state_size;
-    b->failed_index = -1;
+    batch->failed_index = -1;
     try {
       for (int64_t i = 0; i < b->count; ++i) {
         Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
         const bool ok = law.evaluate(p);
         if (!ok || !std::isfinite(p.force) || !std::isfinite(p.dfdu) || !std::isfinite(p.dfdv))
             [[unlikely]] {
-          b->failed_index = i;
+          batch->failed_index = i;
           char text[TD_MESSAGE_CAPACITY];
           std::snprintf(text, sizeof text,
                         "%s: update failed at point %lld (u = %.6g m, v = %.6g m/s, length = "
