@@ -1,0 +1,52 @@
+/* Shared pieces of the hand-written (raw C) test plugins: one trivially valid law, so that each
+ * broken plugin is broken in exactly one documented way. Not a trackdyn SDK header. */
+#ifndef TRACKDYN_TEST_COMMON_LAW_H
+#define TRACKDYN_TEST_COMMON_LAW_H
+
+#include <trackdyn/abi.h>
+
+#include <math.h>
+#include <stddef.h>
+
+static int32_t td_test_create(const double* values, void** instance, td_message* message) {
+  static int token = 0;
+  (void)values;
+  (void)message;
+  *instance = &token;
+  return TD_OK;
+}
+static void td_test_destroy(void* instance) { (void)instance; }
+static int32_t td_test_state_size(const void* instance) {
+  (void)instance;
+  return 0;
+}
+static int32_t td_test_init_state(const void* instance, int64_t count, const double* length,
+                                  double* state, td_message* message) {
+  (void)instance;
+  (void)count;
+  (void)length;
+  (void)state;
+  (void)message;
+  return TD_OK;
+}
+static int32_t td_test_evaluate(const void* instance, td_batch* batch, td_message* message) {
+  int64_t i;
+  (void)instance;
+  (void)message;
+  for (i = 0; i < batch->count; ++i) {
+    batch->force[i] = 1e6 * batch->length[i] * batch->u[i];
+    batch->dfdu[i] = 1e6 * batch->length[i];
+    batch->dfdv[i] = 0.0;
+  }
+  batch->failed_index = -1;
+  return TD_OK;
+}
+
+/* A td_law with the given name and schema and valid function pointers. */
+#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                       \
+  {                                                                                          \
+    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create,       \
+        td_test_destroy, td_test_state_size, td_test_init_state, td_test_evaluate, NULL      \
+  }
+
+#endif

@@ -1,0 +1,98 @@
+// Banded (LAPACK + specialised substitution) and sparse (CHOLMOD) factorisations solve the same
+// SPD band systems; the band products agree with the reference product.
+#include "solver/spd_solver.hpp"
+#include "track/beam.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace trackdyn;
+
+namespace {
+solver::SymmetricBandMatrix rail_like(std::size_t elements, double mass_factor) {
+  const auto mesh = track::Mesh::uniform(static_cast<double>(elements) * 0.1, 0.1);
+  auto r = track::assemble_rail(mesh, {6.4155e6, 60.21}, track::EndCondition::pinned, track::EndCondition::pinned);
+  r.stiffness.add_scaled(mass_factor, r.mass);
+  for (auto d : r.constrained) r.stiffness.set_identity_row(d);
+  return r.stiffness;
+}
+// Normwise backward error ||A x - b|| / (||A|| ||x|| + ||b||) (inf-norms): ~1e-16 for a
+// backward-stable solve, whatever the conditioning.
+double residual(const solver::SymmetricBandMatrix& a, const std::vector<double>& x, const std::vector<double>& b) {
+  std::vector<double> ax(b.size());
+  a.multiply(x, ax);
+  double r = 0.0, nb = 0.0, nx = 0.0, na = 0.0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    r = std::max(r, std::abs(ax[i] - b[i]));
+    nb = std::max(nb, std::abs(b[i]));
+    nx = std::max(nx, std::abs(x[i]));
+    double row = 0.0;
+    for (std::size_t j = (i > 3 ? i - 3 : 0); j < std::min(b.size(), i + 4); ++j) row += std::abs(a(i, j));
+    na = std::max(na, row);
+  }
+  return r / (na * nx + nb);
+}
+}  // namespace
+
+TEST_CASE("solver: banded and sparse Cholesky agree and solve to rounding") {
+  for (std::size_t elements : {1u, 2u, 3u, 50u, 400u}) {
+    for (double mf : {0.0, 1e10}) {
+      const auto a = rail_like(elements, mf);
+      std::mt19937 rng(7);
+      std::uniform_real_distribution<double> dist(-1.0, 1.0);
+      std::vector<double> b(a.size());
+      for (auto& v : b) v = dist(rng);
+      auto banded = solver::make_spd_solver(solver::SolverKind::banded);
+      auto sparse = solver::make_spd_solver(solver::SolverKind::sparse);
+      banded->factor(a);
+      sparse->factor(a);
+      std::vector<double> x1 = b, x2 = b, x3 = b, y3(b.size(), 0.0);
+      banded->solve_in_place(x1);
+      sparse->solve_in_place(x2);
+      y3 = b;
+      banded->solve_in_place(x3, y3);  // fused two right-hand sides
+      CHECK(residual(a, x1, b) < 1e-13);
+      double diff = 0.0, scale = 0.0;
+      for (std::size_t i = 0; i < b.size(); ++i) {
+        diff = std::max(diff, std::abs(x1[i] - x2[i]));
+        scale = std::max(scale, std::abs(x1[i]));
+        CHECK(x3[i] == x1[i]);
+        CHECK(y3[i] == x1[i]);
+      }
+      CHECK(diff / scale < 1e-9);
+    }
+  }
+}
+
+TEST_CASE("solver: a matrix that is not positive definite is refused with a message") {
+  solver::SymmetricBandMatrix a(4, 1);
+  a.add(0, 0, 1.0);
+  a.add(1, 1, -1.0);
+  a.add(2, 2, 1.0);
+  a.add(3, 3, 1.0);
+  auto banded = solver::make_spd_solver(solver::SolverKind::banded);
+  CHECK_THROWS_WITH_AS(banded->factor(a), doctest::Contains("not positive definite"), std::runtime_error);
+}
+
+TEST_CASE("solver: band operators reproduce the band product") {
+  const auto a = rail_like(30, 1e3);
+  std::vector<double> x(a.size()), u(a.size()), w(a.size()), ref(a.size()), tmp(a.size()), y(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    x[i] = std::sin(0.3 * static_cast<double>(i));
+    u[i] = std::cos(0.7 * static_cast<double>(i));
+    w[i] = 1.0 / (1.0 + static_cast<double>(i));
+  }
+  solver::SymmetricBandMatrix b = a, c = a;
+  b.add_scaled(1.0, a);   // 2a
+  c.add_scaled(-0.5, a);  // 0.5a
+  a.multiply(x, ref);
+  b.multiply(u, tmp);
+  for (std::size_t i = 0; i < a.size(); ++i) ref[i] += tmp[i];
+  c.multiply(w, tmp);
+  for (std::size_t i = 0; i < a.size(); ++i) ref[i] += tmp[i];
+  solver::BandOperator::multiply3(solver::BandOperator(a), x, solver::BandOperator(b), u, solver::BandOperator(c), w, y);
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(y[i] == doctest::Approx(ref[i]).epsilon(1e-12).scale(1e3));
+}
