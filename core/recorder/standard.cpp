@@ -71,7 +71,14 @@ void SummaryRecorder::record(const StepView& v) {
   max_w_ = std::max(max_w_, w);
   if (arrival_ < 0.0 && std::abs(acc) > 1e-3) arrival_ = v.time;
   const double t_entry = duration_ / 3.0;
-  if (v.time <= t_entry + 0.5 * dt_) entry_a_.push_back(acc);
+  if (v.time <= t_entry + 0.5 * dt_) {
+    entry_a_.push_back(acc);
+    max_a_entry_ = std::max(max_a_entry_, std::abs(acc));
+  }
+  if (v.time >= 2.0 * t_entry - 0.5 * dt_) {
+    sum_a2_exit_ += acc * acc;
+    ++n_exit_;
+  }
   if (!v.contact_position.empty()) {
     const double xw = v.contact_position[0];
     if (std::abs(xw - xm_) <= 14.0) {
@@ -105,6 +112,9 @@ nlohmann::json SummaryRecorder::metrics() const {
       entry_a_.size() > 16 ? analysis::dominant_frequency(entry_a_, dt_, 2.0, std::min(fmax, 2000.0), false) : nan);
   j["wheelset_frequency_Hz"] = finite_or_null(
       wheel_z_.size() > 16 ? analysis::dominant_frequency(wheel_z_, dt_, 2.0, std::min(fmax, 2000.0), true) : nan);
+  j["max_midspan_acceleration_entry_m_per_s2"] = finite_or_null(max_a_entry_);
+  j["rms_midspan_acceleration_exit_m_per_s2"] =
+      n_exit_ ? finite_or_null(std::sqrt(sum_a2_exit_ / static_cast<double>(n_exit_))) : nullptr;
   j["max_contact_force_N"] = finite_or_null(max_fc_);
   j["min_contact_force_N"] = finite_or_null(min_fc_ < 1e299 ? min_fc_ : nan);
   j["max_wheelset_displacement_m"] = finite_or_null(max_z_);

@@ -64,7 +64,9 @@ class FoundationRecorder final : public Recorder {
 ///   entry_frequency_Hz                         dominant frequency of a(x_m) in [0, T/3]
 ///   wheelset_frequency_Hz                      dominant frequency of the detrended wheel
 ///                                              displacement in [0.05 s, T/3 - 0.01 s]
-/// plus max/min contact force, max wheel displacement and the final time.
+///   max_midspan_acceleration_entry_m_per_s2    max |a(x_m)| in [0, T/3] (entry transient)
+///   rms_midspan_acceleration_exit_m_per_s2     rms of a(x_m) in [2T/3, T] (what is left of it)
+/// plus max/min contact force and max wheel displacement.
 class SummaryRecorder final : public Recorder {
  public:
   SummaryRecorder(double rail_length, double duration, double dt);
@@ -75,6 +77,8 @@ class SummaryRecorder final : public Recorder {
   double xm_, duration_, dt_;
   double max_w_ = -1e300, sum_contact_w_ = 0.0, max_a_passage_ = 0.0, arrival_ = -1.0;
   double max_fc_ = 0.0, min_fc_ = 1e300, max_z_ = -1e300;
+  double max_a_entry_ = 0.0, sum_a2_exit_ = 0.0;
+  std::size_t n_exit_ = 0;
   std::size_t n_contact_ = 0;
   std::vector<double> entry_a_, wheel_z_;
   double wheel_t0_ = -1.0;

@@ -239,20 +239,23 @@ StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
 
 std::string format_table(const StudyResult& result) {
   std::ostringstream s;
+  std::vector<int> width;
+  for (const auto& n : result.names) width.push_back(std::max(16, static_cast<int>(n.size()) + 2));
   s << std::left << std::setw(44) << "metric";
-  for (const auto& n : result.names) s << std::right << std::setw(16) << n;
+  for (std::size_t i = 0; i < result.names.size(); ++i) s << std::right << std::setw(width[i]) << result.names[i];
   if (result.names.size() == 2) s << std::setw(12) << "ratio";
   s << "\n";
   if (result.metrics.empty()) return s.str();
   for (const auto& [key, value] : result.metrics.front().items()) {
     s << std::left << std::setw(44) << key;
     std::vector<double> vals;
-    for (const auto& m : result.metrics) {
+    for (std::size_t i = 0; i < result.metrics.size(); ++i) {
+      const auto& m = result.metrics[i];
       if (m.contains(key) && m[key].is_number()) {
         vals.push_back(m[key].get<double>());
-        s << std::right << std::setw(16) << std::setprecision(6) << vals.back();
+        s << std::right << std::setw(width[i]) << std::setprecision(6) << vals.back();
       } else {
-        s << std::right << std::setw(16) << "-";
+        s << std::right << std::setw(width[i]) << "-";
       }
     }
     if (vals.size() == 2 && vals[0] != 0.0)

@@ -60,6 +60,27 @@ BandOperator::BandOperator(const SymmetricBandMatrix& a)
       const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + d) - static_cast<std::ptrdiff_t>(kd_);
       if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_)) diagonals_[d * n_ + i] = a(i, static_cast<std::size_t>(j));
     }
+  // Longest run of interior rows equal to the row two above (period-2 structure).
+  if (n_ > 4 * kd_ + 4) {
+    auto same = [&](std::size_t i, std::size_t r) {
+      for (std::size_t d = 0; d <= 2 * kd_; ++d)
+        if (diagonals_[d * n_ + i] != diagonals_[d * n_ + r]) return false;
+      return true;
+    };
+    std::size_t best_lo = 0, best_hi = 0;
+    std::size_t i = kd_;
+    while (i + 2 <= n_ - kd_) {
+      std::size_t hi = i + 2;
+      while (hi < n_ - kd_ && same(hi, hi - 2)) ++hi;
+      if (hi - i > best_hi - best_lo) {
+        best_lo = i;
+        best_hi = hi;
+      }
+      i = hi > i + 2 ? hi : i + 1;
+    }
+    periodic_lo_ = best_lo;
+    periodic_hi_ = best_lo + ((best_hi - best_lo) / 2) * 2;  // whole periods
+  }
 }
 
 void BandOperator::multiply_add(double alpha, std::span<const double> x, std::span<double> y) const {
@@ -100,7 +121,6 @@ void BandOperator::multiply3(const BandOperator& a, std::span<const double> x, c
     for (std::size_t i = lo; i < hi; ++i) edge_row(i);
     return;
   }
-  // Interior rows: one pass, all seven diagonals of the three operators; vectorises over i.
   const double* __restrict A = a.diagonals_.data();
   const double* __restrict B = b.diagonals_.data();
   const double* __restrict C = c.diagonals_.data();
@@ -108,13 +128,45 @@ void BandOperator::multiply3(const BandOperator& a, std::span<const double> x, c
   const double* __restrict U = u.data();
   const double* __restrict W = w.data();
   double* __restrict Y = y.data();
-  for (std::size_t i = lo; i < hi; ++i) {
-    double sum = 0.0;
-    for (std::size_t d = 0; d < 7; ++d) {
-      const std::size_t j = i + d - 3;
-      sum += A[d * n + i] * X[j] + B[d * n + i] * U[j] + C[d * n + i] * W[j];
+  auto general_rows = [&](std::size_t from, std::size_t to) {
+    for (std::size_t i = from; i < to; ++i) {
+      double sum = 0.0;
+      for (std::size_t d = 0; d < 7; ++d) {
+        const std::size_t j = i + d - 3;
+        sum += A[d * n + i] * X[j] + B[d * n + i] * U[j] + C[d * n + i] * W[j];
+      }
+      Y[i] = sum;
     }
-    Y[i] = sum;
+  };
+  // Period-2 rows common to the three operators (the same mesh gives the same run).
+  std::size_t plo = std::max({a.periodic_lo_, b.periodic_lo_, c.periodic_lo_, lo});
+  std::size_t phi = std::min({a.periodic_hi_, b.periodic_hi_, c.periodic_hi_, hi});
+  if (phi > plo + 4 && (plo - a.periodic_lo_) % 2 == 0 && (plo - b.periodic_lo_) % 2 == 0 &&
+      (plo - c.periodic_lo_) % 2 == 0) {
+    phi = plo + ((phi - plo) / 2) * 2;
+    double s0[21], s1[21];  // stencils of the even and odd rows: (A, B, C) x 7 diagonals
+    for (std::size_t d = 0; d < 7; ++d) {
+      s0[3 * d] = A[d * n + plo];
+      s0[3 * d + 1] = B[d * n + plo];
+      s0[3 * d + 2] = C[d * n + plo];
+      s1[3 * d] = A[d * n + plo + 1];
+      s1[3 * d + 1] = B[d * n + plo + 1];
+      s1[3 * d + 2] = C[d * n + plo + 1];
+    }
+    general_rows(lo, plo);
+    for (std::size_t i = plo; i < phi; i += 2) {
+      double y0 = 0.0, y1 = 0.0;
+      for (std::size_t d = 0; d < 7; ++d) {
+        const std::size_t j = i + d - 3;
+        y0 += s0[3 * d] * X[j] + s0[3 * d + 1] * U[j] + s0[3 * d + 2] * W[j];
+        y1 += s1[3 * d] * X[j + 1] + s1[3 * d + 1] * U[j + 1] + s1[3 * d + 2] * W[j + 1];
+      }
+      Y[i] = y0;
+      Y[i + 1] = y1;
+    }
+    general_rows(phi, hi);
+  } else {
+    general_rows(lo, hi);
   }
 }
 

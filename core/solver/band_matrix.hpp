@@ -47,6 +47,9 @@ class BandOperator {
   /// y += alpha * A x.
   void multiply_add(double alpha, std::span<const double> x, std::span<double> y) const;
   /// y = A x + B u + C w for three operators of the same size and band width (one pass).
+  /// On a uniform mesh the interior rows repeat with period 2 (a w row, a theta row); those rows
+  /// are found exactly (bitwise-equal coefficients) and multiplied with two constant stencils,
+  /// so only the vectors stream from memory.
   static void multiply3(const BandOperator& a, std::span<const double> x, const BandOperator& b,
                         std::span<const double> u, const BandOperator& c, std::span<const double> w,
                         std::span<double> y);
@@ -54,6 +57,7 @@ class BandOperator {
  private:
   std::size_t n_ = 0, kd_ = 0;
   std::vector<double> diagonals_;  ///< diagonal d (offset d - kd) at [d * n, (d + 1) * n)
+  std::size_t periodic_lo_ = 0, periodic_hi_ = 0;  ///< rows [lo, hi) repeat rows lo, lo + 1
 };
 
 }  // namespace trackdyn::solver

@@ -54,7 +54,9 @@ struct PreloadDependence {
                    "incremental|total", 0)};
 
   /// Series coefficients of y - 1 = sum_k c_k s^k (see map()), c_k = prod_{i<k} (1 - i e) / k!.
-  std::array<double, 9> series{};
+  static constexpr int series_terms = 14;
+  std::array<double, series_terms + 1> series{};
+  double series_limit = 0.0;  ///< the series is used for s <= series_limit
   double inv_P0 = 1.0 / 64e3;
 
   PreloadDependence() { prepare(); }
@@ -73,10 +75,13 @@ struct PreloadDependence {
     const double e = 1.0 - x;
     series[0] = 0.0;
     double c = 1.0;
-    for (int k = 1; k < 9; ++k) {
+    for (int k = 1; k <= series_terms; ++k) {
       series[static_cast<std::size_t>(k)] = c;  // c_k
       c *= (1.0 - k * e) / (k + 1);
     }
+    // |c_k| <= max(1, e)^(k-1) / k, so the remainder after K = 14 terms is below
+    // (max(1,e) s)^15 / 15 relative to y - 1 ~ s: < 3e-21 for max(1,e) s <= 0.05.
+    series_limit = 0.05 / std::max(1.0, std::abs(e));
   }
 
   /// m in P = m p, for a support of length l (m).
@@ -113,14 +118,15 @@ struct PreloadDependence {
       // y = 1 + P/P0 = (1 + e s)^(1/e), e = 1 - x (the e -> 0 limit is exp(s)); g = y^x = y / base
       // with base = 1 + e s. For small loads a series is used instead of log/exp:
       //   y - 1 = sum_{k>=1} c_k s^k,  c_k = prod_{i<k} (1 - i e) / k!,
-      // truncated after k = 8: for s <= 2e-3 the remainder is below s^9 < 6e-25, far below one
-      // ulp, so both branches agree to rounding (a test checks it). Far from the wheel nearly all
-      // supports take the series branch, which is ~5x cheaper than log1p + expm1.
+      // truncated after k = 14: for max(1, e) s <= 0.05 the relative remainder is below 3e-21, far
+      // below one ulp, so both branches agree to rounding (a test checks it). Away from the wheel
+      // nearly all supports take the series branch, which is several times cheaper than
+      // log1p + expm1.
       const double e = 1.0 - x;
       double ym1;
-      if (s <= 2e-3) {
-        double h = series[8];
-        for (std::size_t k = 7; k >= 1; --k) h = h * s + series[k];
+      if (s <= series_limit) {
+        double h = series[series_terms];
+        for (std::size_t k = series_terms - 1; k >= 1; --k) h = h * s + series[k];
         ym1 = h * s;
       } else if (std::abs(e) < 1e-12) {
         ym1 = std::expm1(s);

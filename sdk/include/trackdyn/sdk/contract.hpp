@@ -1,0 +1,709 @@
+// trackdyn SDK: the law contract suite. One call checks that a foundation-law plugin keeps the
+// promises of trackdyn/abi.h; a plugin author calls it from any test framework:
+//
+//     const trackdyn::sdk::ContractReport r = trackdyn::sdk::check_law(law, values);
+//     for (const auto& f : r.failures) print(f);      // empty when r.ok()
+//
+// `law` is the td_law descriptor (from the plugin's entry point or the trackdyn registry) and
+// `values` the parameter values in schema order (CHOICE entries as their index). Header-only;
+// depends only on trackdyn/abi.h and the C++ standard library (no test framework inside).
+//
+// Units: u m (+ = compression), v m/s, F N, dF/du N/m, dF/dv N s/m, K* N/m (e^{+i w t}).
+//
+// What is checked (every failure is one line of ContractReport::failures, prefixed by the check
+// letter; ContractReport::notes says what was run and the worst errors measured):
+//
+// (f) schema: name, summary, equations non-null; param_count >= 0 and params non-null when > 0;
+//     names non-empty and unique; units and docs non-null; kind is REAL or CHOICE. REAL:
+//     lower <= upper (not NaN); a non-required default is finite and in [lower, upper]. CHOICE:
+//     `choices` has >= 1 non-empty word; the default is an integer index into it. The given
+//     `values` have param_count entries, each REAL in its bounds, each CHOICE a valid index.
+//     struct_size >= sizeof(td_law).
+// (a) life cycle: create(values) returns TD_OK and a non-null instance (twice: a second, independent
+//     instance is used by (b)); state_size() >= 0 and the same on every call; init_state() returns
+//     TD_OK for every ContractOptions::lengths entry and writes every state double (the buffer is
+//     pre-filled with NaN) with finite values, the same on repeated calls; destroy() is called for
+//     every instance (run under a sanitizer to check it frees).
+// (d) finite outputs: along the history below every evaluate() returns TD_OK, failed_index = -1,
+//     finite force/dfdu/dfdv, and writes every trial state double (pre-filled with NaN) finitely.
+// (b) purity: at every step of the history, (1) evaluating the batch twice from the same committed
+//     state gives bit-identical trial state, force, dfdu and dfdv (memcmp); (2) the committed array
+//     is left unchanged; (3) each point evaluated alone (count = 1) gives bit-identical results to
+//     the batch (no coupling between points, stride = state_size); (4) a second instance driven
+//     through the same history gives bit-identical results (no hidden shared mutable state).
+// (c) consistent tangents: at every step of the history, for every point, from the committed state,
+//         D_u = [F(u + h_u, v) - F(u - h_u, v)] / (2 h_u),   h_u = fd_step * max(|u|, u_scale)
+//         D_v = [F(u, v + h_v) - F(u, v - h_v)] / (2 h_v),   h_v = fd_step * max(|v|, u_scale/dt)
+//     and   |dfdu - D_u| <= tangent_tolerance * max(|dfdu|, |D_u|, 1e-3 F_s / u_scale)
+//           |dfdv - D_v| <= tangent_tolerance * max(|dfdv|, |D_v|, 1e-3 F_s dt / u_scale)
+//     with F_s = max(|F|, |dfdu| u_scale, |dfdv| u_scale/dt) (the floor only matters for a tangent
+//     that is tiny against the law's natural scale). Defaults: tangent_tolerance = 1e-5,
+//     fd_step = 1e-6 (rounding error ~ 1e-10, truncation ~ 1e-12 for a law smooth on the scale
+//     u_scale). A miss is retried with steps 10 h and h/10 (best kept). If the one-sided quotients
+//     differ from each other by more than 100x the tolerance (a kink, e.g. contact or a loading/
+//     unloading switch) and the tangent matches one of them within 100x the tolerance, it is a note,
+//     not a failure.
+//     The history (one run per ContractOptions::time_steps entry, all `lengths` points in one batch,
+//     each point its own deterministic pseudo-random path, seed `seed`): slow preload ramp 0 ->
+//     u_scale, hold, unload into tension (-0.5 u_scale, sign change), reload to 2 u_scale, then
+//     `history_segments` random segments: holds (v = 0), small reversals (0.5..3 % of u_scale) and
+//     moves to targets in [-0.6, 2.5] u_scale; v = (u_{n+1} - u_n) / dt.
+// (e) harmonic (only if complex_stiffness is provided and `harmonic` is set): for each harmonic
+//     length l, static deflection u0 (in u_scale) and frequency f (omega = 2 pi f):
+//       static state: ramp 0 -> u0 over ramp_time (200 steps), then hold u0 with v = 0 through
+//         sweeps of time steps growing geometrically (x2) from 1e-6 s to relax_dt_max, repeated
+//         until the force changes by < 1e-12 relative between sweeps (this relaxes any fading
+//         memory with a time constant in that range, whatever the law's integrator); F0 = force.
+//       harmonic: u = u0 + a sin(omega t), v = a omega cos(omega t), a = amplitude * u_scale,
+//         dt = T / steps_per_period (T = 1/f), one-period blocks. Per block (exact on the sampled
+//         grid, integer number of periods):
+//             Fs = (2/N) sum F_n sin(omega t_n),  Fc = (2/N) sum F_n cos(omega t_n)
+//             K*_meas = (Fs + i Fc) / a          (F1 = Re[K* U e^{iwt}], U = -i a)
+//         Steady when the estimated remaining transient |K_k - K_{k-1}| rho / (1 - rho),
+//         rho = |K_k - K_{k-1}| / |K_{k-1} - K_{k-2}|, is below 0.01 harmonic_tolerance |K_k| on two
+//         consecutive blocks (or the change is at rounding level); not steady after max_cycles is a
+//         failure.
+//       pass: |K*_meas - K*_law| <= harmonic_tolerance |K*_law| with K*_law =
+//         complex_stiffness(omega, F0, l), default tolerance 0.5 %; and Im K*_meas >=
+//         -harmonic_tolerance |K*_meas| (a passive support dissipates: W = pi a^2 Im K* >= 0).
+//       The tolerance covers the integrator's frequency error ((omega dt)^2 / 12 = 8e-5 for a
+//       trapezoidal internal update at 200 steps per period; a first-order internal update errs by
+//       ~ omega dt / 2 and needs more steps_per_period) and amplitude effects (O(a^2) for a smooth
+//       law; O(a) at a kink such as the onset of preload stiffening at u0 = 0).
+//       complex_stiffness returning TD_ERROR_UNSUPPORTED is a note (no K* for these values).
+//     Cost with the defaults: ~1e4 calls for (b)-(d) and, for a law with a 0.07 s memory, ~1e5
+//     calls for (e); each call is a single-point batch. The note "law calls" gives the count.
+#pragma once
+
+#include <trackdyn/abi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdarg>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace trackdyn::sdk {
+
+/// What check_law runs and how strictly. The defaults suit a railway support (deflections of a
+/// few mm, tributary lengths 0.15..1.5 m, frequencies 1..100 Hz).
+struct ContractOptions {
+  // --- the history of checks (b), (c), (d) ---
+  double u_scale = 1e-3;                          ///< m: typical deflection of the law
+  std::vector<double> lengths{0.15, 0.6, 1.5};    ///< m: support lengths (one batch point each)
+  std::vector<double> time_steps{1e-4, 2e-3};     ///< s: one history per time step
+  int history_segments = 16;                      ///< random segments after the fixed ones
+  std::uint64_t seed = 0x7dc0ffeeULL;             ///< history seed (deterministic)
+  // --- (c) tangents ---
+  double tangent_tolerance = 1e-5;                ///< relative
+  double fd_step = 1e-6;                          ///< relative finite-difference step
+  // --- (e) steady harmonic ---
+  bool harmonic = true;                           ///< run (e) when complex_stiffness exists
+  std::vector<double> frequencies{1.0, 10.0, 100.0};        ///< Hz
+  std::vector<double> static_deflections{0.0, 1.0, 2.5};    ///< u0 in units of u_scale
+  std::vector<double> harmonic_lengths{0.6, 1.5};           ///< m
+  double amplitude = 1e-3;                        ///< harmonic amplitude in units of u_scale
+  int steps_per_period = 200;
+  int max_cycles = 400;                           ///< per run; not steady by then is a failure
+  double harmonic_tolerance = 5e-3;               ///< relative to |K*_law|
+  double ramp_time = 1.0;                         ///< s: static loading ramp
+  double relax_dt_max = 10.0;                     ///< s: largest time step of the relaxation sweeps
+  // --- reporting ---
+  std::size_t max_reported = 8;                   ///< failures listed per check; the rest counted
+};
+
+struct ContractReport {
+  std::vector<std::string> failures;  ///< one line per failed check (empty: the law passes)
+  std::vector<std::string> notes;     ///< what ran, worst errors measured, kinks met
+  [[nodiscard]] bool ok() const { return failures.empty(); }
+};
+
+namespace contract_detail {
+
+#if defined(__GNUC__) || defined(__clang__)
+__attribute__((format(printf, 1, 2)))
+#endif
+inline std::string format(const char* fmt, ...) {
+  char buffer[1024];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+inline bool all_finite(const std::vector<double>& a) {
+  return std::all_of(a.begin(), a.end(), [](double x) { return std::isfinite(x); });
+}
+
+/// Deterministic pseudo-random numbers (splitmix64).
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : state_(seed) {}
+  double uniform() {  // [0, 1)
+    state_ += 0x9e3779b97f4a7c15ULL;
+    std::uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  int integer(int lo, int hi) {  // [lo, hi]
+    return lo + static_cast<int>(uniform() * static_cast<double>(hi - lo + 1));
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+/// Collects failures, at most `limit` listed per check kind.
+class Failures {
+ public:
+  Failures(ContractReport& report, std::size_t limit) : report_(report), limit_(limit) {}
+  void add(const std::string& kind, const std::string& text) {
+    std::size_t& n = count_[kind];
+    if (n++ < limit_) report_.failures.push_back(kind + ": " + text);
+  }
+  void finish() {
+    for (const auto& [kind, n] : count_)
+      if (n > limit_)
+        report_.failures.push_back(format("%s: %zu more failures not listed", kind.c_str(), n - limit_));
+  }
+  [[nodiscard]] std::size_t count(const std::string& kind) const {
+    const auto it = count_.find(kind);
+    return it == count_.end() ? 0 : it->second;
+  }
+
+ private:
+  ContractReport& report_;
+  std::size_t limit_;
+  std::map<std::string, std::size_t> count_;
+};
+
+/// A law instance, destroyed with the law's own destroy().
+class Instance {
+ public:
+  Instance(const td_law& law, const double* values) : law_(law) {
+    td_message m{};
+    status = law.create(values, &handle, &m);
+    m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+    message = m.text;
+    if (status != TD_OK) handle = nullptr;
+  }
+  ~Instance() {
+    if (handle != nullptr) law_.destroy(handle);
+  }
+  Instance(const Instance&) = delete;
+  Instance& operator=(const Instance&) = delete;
+
+  void* handle = nullptr;
+  int32_t status = TD_ERROR_INTERNAL;
+  std::string message;
+
+ private:
+  const td_law& law_;
+};
+
+/// One batch of points with its buffers; evaluate() pre-fills trial with NaN.
+struct Batch {
+  std::size_t n = 0, s = 0;
+  std::vector<double> committed, trial, u, v, length, force, dfdu, dfdv;
+  int64_t failed_index = -1;
+  int32_t status = TD_OK;
+  std::string message;
+
+  Batch(std::size_t points, std::size_t state_size)
+      : n(points), s(state_size), committed(points * state_size, 0.0),
+        trial(points * state_size, 0.0), u(points, 0.0), v(points, 0.0), length(points, 1.0),
+        force(points, 0.0), dfdu(points, 0.0), dfdv(points, 0.0) {}
+
+  int32_t evaluate(const td_law& law, const void* instance, double dt, std::size_t& calls) {
+    std::fill(trial.begin(), trial.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(force.begin(), force.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(dfdu.begin(), dfdu.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(dfdv.begin(), dfdv.end(), std::numeric_limits<double>::quiet_NaN());
+    td_batch b{};
+    b.count = static_cast<int64_t>(n);
+    b.state_size = static_cast<int32_t>(s);
+    b.reserved = 0;
+    b.committed = committed.data();
+    b.trial = trial.data();
+    b.u = u.data();
+    b.v = v.data();
+    b.length = length.data();
+    b.dt = dt;
+    b.force = force.data();
+    b.dfdu = dfdu.data();
+    b.dfdv = dfdv.data();
+    b.failed_index = 123456789;  // must become -1 on success
+    td_message m{};
+    ++calls;
+    status = law.evaluate(instance, &b, &m);
+    m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+    message = m.text;
+    failed_index = b.failed_index;
+    return status;
+  }
+  /// Outputs finite and trial fully written (state and outputs).
+  [[nodiscard]] bool finite() const {
+    return all_finite(trial) && all_finite(force) && all_finite(dfdu) && all_finite(dfdv);
+  }
+  void commit() { committed.swap(trial); }
+};
+
+inline double rel_err(double a, double b, double floor) {
+  const double den = std::max({std::abs(a), std::abs(b), floor});
+  if (den == 0.0) return 0.0;
+  return std::abs(a - b) / den;
+}
+
+/// One point's (u, v) path: the history of check (c).
+struct Path {
+  std::vector<double> u;  // u after each step (u before step 0 is 0, the virgin state)
+};
+
+/// Step counts per segment are shared by all points; targets differ per point.
+inline std::vector<int> segment_steps(std::uint64_t seed, int segments) {
+  Random r(seed ^ 0x5eed5eedULL);
+  std::vector<int> steps{30, 5, 20, 25};  // preload ramp, hold, unload to tension, reload
+  for (int k = 0; k < segments; ++k) steps.push_back(r.integer(2, 24));
+  return steps;
+}
+
+inline Path make_path(std::uint64_t seed, const std::vector<int>& steps, double us) {
+  Random r(seed);
+  Path p;
+  double cur = 0.0, dir = 1.0;
+  const auto go = [&](double target, int n) {
+    const double start = cur;
+    for (int i = 1; i <= n; ++i) p.u.push_back(start + (target - start) * i / n);
+    if (target != start) dir = target > start ? 1.0 : -1.0;
+    cur = target;
+  };
+  go(us, steps[0]);                  // slow preload
+  go(us, steps[1]);                  // hold (v = 0)
+  go(-0.5 * us, steps[2]);           // unload through zero into tension
+  go(2.0 * us, steps[3]);            // reload beyond the preload
+  for (std::size_t k = 4; k < steps.size(); ++k) {
+    const double t = r.uniform();
+    if (t < 0.15) {
+      go(cur, steps[k]);  // hold
+    } else if (t < 0.35) {
+      go(cur - dir * us * r.uniform(0.005, 0.03), std::min(steps[k], 5));  // small reversal
+      for (int i = std::min(steps[k], 5); i < steps[k]; ++i) p.u.push_back(cur);
+    } else {
+      go(us * r.uniform(-0.6, 2.5), steps[k]);
+    }
+  }
+  return p;
+}
+
+}  // namespace contract_detail
+
+/// Run the contract checks (f), (a), (d), (b), (c), (e) on the law instance made from `values`.
+inline ContractReport check_law(const td_law& law, std::span<const double> values,
+                                const ContractOptions& opt = {}) {
+  using namespace contract_detail;
+  ContractReport report;
+  Failures fail(report, opt.max_reported);
+  std::size_t calls = 0;
+  const char* law_name = law.name != nullptr ? law.name : "(null)";
+
+  // ---------------------------------------------------------------- (f) schema
+  if (law.struct_size < sizeof(td_law))
+    fail.add("(f) schema", format("struct_size %u < sizeof(td_law) %zu", law.struct_size, sizeof(td_law)));
+  if (law.name == nullptr || law.name[0] == '\0') fail.add("(f) schema", "name is null or empty");
+  if (law.summary == nullptr) fail.add("(f) schema", "summary is null");
+  if (law.equations == nullptr) fail.add("(f) schema", "equations is null");
+  if (law.param_count < 0 || (law.param_count > 0 && law.params == nullptr)) {
+    fail.add("(f) schema", format("param_count %d with params %s", law.param_count,
+                                  law.params == nullptr ? "null" : "non-null"));
+    fail.finish();
+    return report;
+  }
+  const std::size_t np = static_cast<std::size_t>(law.param_count);
+  if (values.size() != np) {
+    fail.add("(f) schema", format("%zu values given, schema has %zu parameters", values.size(), np));
+    fail.finish();
+    return report;
+  }
+  for (std::size_t i = 0; i < np; ++i) {
+    const td_param_spec& p = law.params[i];
+    const std::string pname = p.name != nullptr ? p.name : format("#%zu", i);
+    if (p.name == nullptr || p.name[0] == '\0') fail.add("(f) schema", format("parameter %zu has no name", i));
+    for (std::size_t j = 0; j < i && p.name != nullptr; ++j)
+      if (law.params[j].name != nullptr && std::strcmp(law.params[j].name, p.name) == 0)
+        fail.add("(f) schema", "duplicate parameter name '" + pname + "'");
+    if (p.unit == nullptr) fail.add("(f) schema", "'" + pname + "': unit is null");
+    if (p.doc == nullptr) fail.add("(f) schema", "'" + pname + "': doc is null");
+    if (p.kind == TD_PARAM_REAL) {
+      if (!(p.lower <= p.upper))
+        fail.add("(f) schema", format("'%s': bounds [%g, %g] empty or NaN", pname.c_str(), p.lower, p.upper));
+      if (!p.required && !(std::isfinite(p.default_value) && p.default_value >= p.lower &&
+                           p.default_value <= p.upper))
+        fail.add("(f) schema", format("'%s': default %g not finite or outside [%g, %g]", pname.c_str(),
+                                      p.default_value, p.lower, p.upper));
+      if (!(values[i] >= p.lower && values[i] <= p.upper))
+        fail.add("(f) schema", format("'%s': given value %g outside [%g, %g]", pname.c_str(), values[i],
+                                      p.lower, p.upper));
+    } else if (p.kind == TD_PARAM_CHOICE) {
+      int words = 0;
+      bool empty_word = false;
+      if (p.choices == nullptr || p.choices[0] == '\0') {
+        fail.add("(f) schema", "'" + pname + "': CHOICE without choices");
+      } else {
+        const std::string c = p.choices;
+        std::size_t start = 0;
+        while (true) {
+          const std::size_t bar = c.find('|', start);
+          const std::size_t end = bar == std::string::npos ? c.size() : bar;
+          if (end == start) empty_word = true;
+          ++words;
+          if (bar == std::string::npos) break;
+          start = bar + 1;
+        }
+        if (empty_word) fail.add("(f) schema", "'" + pname + "': empty word in choices '" + c + "'");
+      }
+      const auto valid_index = [&](double d) {
+        return std::isfinite(d) && d == std::floor(d) && d >= 0.0 && d < static_cast<double>(words);
+      };
+      if (!p.required && !valid_index(p.default_value))
+        fail.add("(f) schema", format("'%s': default index %g not in [0, %d)", pname.c_str(),
+                                      p.default_value, words));
+      if (!valid_index(values[i]))
+        fail.add("(f) schema", format("'%s': given index %g not in [0, %d)", pname.c_str(), values[i], words));
+    } else {
+      fail.add("(f) schema", format("'%s': unknown kind %d", pname.c_str(), p.kind));
+    }
+  }
+  if (law.create == nullptr || law.destroy == nullptr || law.state_size == nullptr ||
+      law.init_state == nullptr || law.evaluate == nullptr) {
+    fail.add("(a) life cycle", "a mandatory function pointer is null");
+    fail.finish();
+    return report;
+  }
+
+  // ---------------------------------------------------------------- (a) life cycle
+  Instance inst(law, values.data()), inst2(law, values.data());
+  for (const Instance* in : {&inst, &inst2})
+    if (in->status != TD_OK || in->handle == nullptr) {
+      fail.add("(a) life cycle", format("create returned status %d (%s), instance %s", in->status,
+                                        in->message.c_str(), in->handle ? "non-null" : "null"));
+      fail.finish();
+      return report;
+    }
+  const int32_t ss = law.state_size(inst.handle);
+  if (ss < 0 || ss != law.state_size(inst.handle) || ss != law.state_size(inst2.handle)) {
+    fail.add("(a) life cycle", format("state_size %d negative or not constant", ss));
+    fail.finish();
+    return report;
+  }
+  const std::size_t s = static_cast<std::size_t>(ss);
+  const std::size_t npts = opt.lengths.size();
+  if (npts == 0 || opt.u_scale <= 0.0) {
+    fail.add("(a) life cycle", "ContractOptions: lengths empty or u_scale <= 0");
+    fail.finish();
+    return report;
+  }
+  const auto init = [&](const Instance& in, std::span<const double> lengths,
+                        std::vector<double>& state) -> bool {
+    state.assign(lengths.size() * s, std::numeric_limits<double>::quiet_NaN());
+    td_message m{};
+    const int32_t st = law.init_state(in.handle, static_cast<int64_t>(lengths.size()), lengths.data(),
+                                      state.data(), &m);
+    m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+    if (st != TD_OK) {
+      fail.add("(a) life cycle", format("init_state returned %d: %s", st, m.text));
+      return false;
+    }
+    if (!all_finite(state)) {
+      fail.add("(a) life cycle", "init_state left state doubles unwritten (NaN) or non-finite");
+      return false;
+    }
+    return true;
+  };
+  {
+    std::vector<double> s1, s2, s3;
+    if (!init(inst, opt.lengths, s1) || !init(inst, opt.lengths, s2) || !init(inst2, opt.lengths, s3)) {
+      fail.finish();
+      return report;
+    }
+    if (!same_bits(s1, s2) || !same_bits(s1, s3))
+      fail.add("(a) life cycle", "init_state is not deterministic (repeated calls or instances differ)");
+  }
+  report.notes.push_back(format("%s: %zu parameters, state_size %d, complex_stiffness %s", law_name, np,
+                                ss, law.complex_stiffness ? "yes" : "no"));
+
+  // ---------------------------------------------------------------- (b), (c), (d) history
+  const std::vector<int> steps = segment_steps(opt.seed, opt.history_segments);
+  std::vector<Path> paths;
+  for (std::size_t i = 0; i < npts; ++i) paths.push_back(make_path(opt.seed + 977 * (i + 1), steps, opt.u_scale));
+  const std::size_t nsteps = paths[0].u.size();
+
+  double worst_u = 0.0, worst_v = 0.0;
+  std::size_t tangent_checks = 0, kinks = 0;
+  for (const double dt : opt.time_steps) {
+    Batch a(npts, s), b(npts, s), c(npts, s), one(1, s);
+    a.length = opt.lengths;
+    b.length = opt.lengths;
+    c.length = opt.lengths;
+    if (!init(inst, a.length, a.committed) || !init(inst2, c.length, c.committed)) break;
+    std::vector<double> u_prev(npts, 0.0);
+    bool aborted = false;
+    for (std::size_t n = 0; n < nsteps && !aborted; ++n) {
+      for (std::size_t i = 0; i < npts; ++i) {
+        a.u[i] = paths[i].u[n];
+        a.v[i] = (a.u[i] - u_prev[i]) / dt;
+      }
+      b.u = a.u;
+      b.v = a.v;
+      b.committed = a.committed;
+      c.u = a.u;
+      c.v = a.v;
+      const std::vector<double> committed_copy = a.committed;
+      const auto where = [&](std::size_t i) {
+        return format("dt %g s, step %zu, point %zu (length %g m, u %.9g m, v %.9g m/s)", dt, n, i,
+                      a.length[i], a.u[i], a.v[i]);
+      };
+      // (d) status, failed_index, finiteness
+      if (a.evaluate(law, inst.handle, dt, calls) != TD_OK) {
+        const std::size_t i = a.failed_index >= 0 && static_cast<std::size_t>(a.failed_index) < npts
+                                  ? static_cast<std::size_t>(a.failed_index) : 0;
+        fail.add("(d) finite outputs", format("evaluate returned %d (failed_index %lld: %s) at %s",
+                                              a.status, static_cast<long long>(a.failed_index),
+                                              a.message.c_str(), where(i).c_str()));
+        break;
+      }
+      if (a.failed_index != -1)
+        fail.add("(d) finite outputs", format("failed_index %lld (expected -1 on TD_OK) at %s",
+                                              static_cast<long long>(a.failed_index), where(0).c_str()));
+      if (!a.finite()) {
+        fail.add("(d) finite outputs",
+                 "non-finite output or trial state double left unwritten at " + where(0));
+        break;
+      }
+      // (b) purity
+      if (!same_bits(a.committed, committed_copy))
+        fail.add("(b) purity", "evaluate modified the committed state at " + where(0));
+      if (b.evaluate(law, inst.handle, dt, calls) != TD_OK || !same_bits(a.trial, b.trial) ||
+          !same_bits(a.force, b.force) || !same_bits(a.dfdu, b.dfdu) || !same_bits(a.dfdv, b.dfdv))
+        fail.add("(b) purity", "second evaluation from the same committed state differs at " + where(0));
+      if (c.evaluate(law, inst2.handle, dt, calls) != TD_OK || !same_bits(a.trial, c.trial) ||
+          !same_bits(a.force, c.force) || !same_bits(a.dfdu, c.dfdu) || !same_bits(a.dfdv, c.dfdv) ||
+          !same_bits(a.committed, c.committed))
+        fail.add("(b) purity", "a second instance with the same values and history differs at " + where(0));
+      for (std::size_t i = 0; i < npts; ++i) {
+        // one point alone from its committed state
+        const auto single = [&](double uu, double vv) -> bool {
+          std::copy_n(a.committed.begin() + static_cast<std::ptrdiff_t>(i * s), s, one.committed.begin());
+          one.u[0] = uu;
+          one.v[0] = vv;
+          one.length[0] = a.length[i];
+          if (one.evaluate(law, inst.handle, dt, calls) != TD_OK || !one.finite()) {
+            fail.add("(d) finite outputs", format("single-point evaluate at u %.9g, v %.9g returned %d (%s); ",
+                                                  uu, vv, one.status, one.message.c_str()) + where(i));
+            return false;
+          }
+          return true;
+        };
+        if (!single(a.u[i], a.v[i])) { aborted = true; break; }
+        if (one.force[0] != a.force[i] || one.dfdu[0] != a.dfdu[i] || one.dfdv[0] != a.dfdv[i] ||
+            !std::equal(one.trial.begin(), one.trial.end(), a.trial.begin() + static_cast<std::ptrdiff_t>(i * s)))
+          fail.add("(b) purity", "the point evaluated alone differs from the batch at " + where(i));
+        // (c) tangents
+        const double F = a.force[i], Tu = a.dfdu[i], Tv = a.dfdv[i];
+        const double v_ref = opt.u_scale / dt;
+        const double Fs = std::max({std::abs(F), std::abs(Tu) * opt.u_scale, std::abs(Tv) * v_ref});
+        const double floor_u = 1e-3 * Fs / opt.u_scale, floor_v = 1e-3 * Fs / v_ref;
+        for (const bool wrt_u : {true, false}) {
+          const double x0 = wrt_u ? a.u[i] : a.v[i];
+          const double T = wrt_u ? Tu : Tv;
+          const double floor = wrt_u ? floor_u : floor_v;
+          const double h0 = opt.fd_step * std::max(std::abs(x0), wrt_u ? opt.u_scale : v_ref);
+          const auto f_at = [&](double x, double& out) -> bool {
+            if (!(wrt_u ? single(x, a.v[i]) : single(a.u[i], x))) return false;
+            out = one.force[0];
+            return true;
+          };
+          double best = std::numeric_limits<double>::infinity(), best_h = h0, best_d = 0.0;
+          bool broken = false;
+          for (const double h : {h0, 10.0 * h0, 0.1 * h0}) {
+            double fp = 0.0, fm = 0.0;
+            if (!f_at(x0 + h, fp) || !f_at(x0 - h, fm)) { broken = true; break; }
+            const double d = (fp - fm) / (2.0 * h);
+            const double e = rel_err(T, d, floor);
+            if (e < best) { best = e; best_h = h; best_d = d; }
+            if (best <= opt.tangent_tolerance) break;
+          }
+          if (broken) { aborted = true; break; }
+          ++tangent_checks;
+          if (best > opt.tangent_tolerance) {
+            double fp = 0.0, fm = 0.0;
+            if (!f_at(x0 + best_h, fp) || !f_at(x0 - best_h, fm)) { aborted = true; break; }
+            const double dp = (fp - F) / best_h, dm = (F - fm) / best_h;
+            const double loose = 100.0 * opt.tangent_tolerance;
+            if (rel_err(dp, dm, floor) > loose && (rel_err(T, dp, floor) <= loose || rel_err(T, dm, floor) <= loose)) {
+              if (kinks++ < opt.max_reported)
+                report.notes.push_back(format("(c) kink: dF/d%s = %.9g matches a one-sided quotient "
+                                              "(%.9g | %.9g) at ", wrt_u ? "u" : "v", T, dm, dp) + where(i));
+              continue;
+            }
+            fail.add("(c) tangents", format("dF/d%s = %.9g, central difference %.9g (h = %.3g), relative "
+                                            "error %.3g > %.3g at ", wrt_u ? "u" : "v", T, best_d, best_h,
+                                            best, opt.tangent_tolerance) + where(i));
+          }
+          (wrt_u ? worst_u : worst_v) = std::max(wrt_u ? worst_u : worst_v, std::min(best, 1.0));
+        }
+        if (aborted) break;
+      }
+      a.commit();
+      c.commit();
+      u_prev = a.u;
+    }
+  }
+  report.notes.push_back(format("(c) %zu tangent checks over %zu steps x %zu points x %zu time steps: "
+                                "worst relative error dF/du %.3g, dF/dv %.3g (tolerance %.3g); %zu kinks",
+                                tangent_checks, nsteps, npts, opt.time_steps.size(), worst_u, worst_v,
+                                opt.tangent_tolerance, kinks));
+
+  // ---------------------------------------------------------------- (e) harmonic
+  if (law.complex_stiffness != nullptr && opt.harmonic) {
+    const double pi = std::numbers::pi;
+    const double amp = opt.amplitude * opt.u_scale;
+    const int N = std::max(opt.steps_per_period, 8);
+    double worst = 0.0;
+    for (const double L : opt.harmonic_lengths) {
+      for (const double u0r : opt.static_deflections) {
+        const double u0 = u0r * opt.u_scale;
+        Batch st(1, s);
+        st.length[0] = L;
+        const std::vector<double> Lv{L};
+        if (!init(inst, Lv, st.committed)) break;
+        const auto step = [&](Batch& bb, double uu, double vv, double dt) -> bool {
+          bb.u[0] = uu;
+          bb.v[0] = vv;
+          if (bb.evaluate(law, inst.handle, dt, calls) != TD_OK || !bb.finite()) {
+            fail.add("(e) harmonic", format("evaluate returned %d (%s) at u %.9g m, v %.9g m/s, dt %g s, "
+                                            "length %g m", bb.status, bb.message.c_str(), uu, vv, dt, L));
+            return false;
+          }
+          bb.commit();
+          return true;
+        };
+        // static state: ramp, then relaxation sweeps
+        bool good = true;
+        const int nr = 200;
+        const double dtr = opt.ramp_time / nr;
+        for (int k = 1; k <= nr && good; ++k) good = step(st, u0 * k / nr, u0 / opt.ramp_time, dtr);
+        double F_prev = std::numeric_limits<double>::quiet_NaN();
+        bool relaxed = false;
+        for (int sweep = 0; sweep < 30 && good && !relaxed; ++sweep) {
+          for (double dt = 1e-6; dt <= opt.relax_dt_max && good; dt *= 2.0) good = step(st, u0, 0.0, dt);
+          if (!good) break;
+          const double F = st.force[0];
+          relaxed = std::abs(F - F_prev) <= 1e-12 * std::max(std::abs(F), 1e-300) || F == F_prev;
+          F_prev = F;
+        }
+        if (!good) continue;
+        if (!relaxed)
+          report.notes.push_back(format("(e) static state at u0 %g m, length %g m not relaxed after 30 sweeps",
+                                        u0, L));
+        const double F0 = st.force[0];
+        for (const double f : opt.frequencies) {
+          const double w = 2.0 * pi * f;
+          double re = 0.0, im = 0.0;
+          td_message m{};
+          const int32_t cs = law.complex_stiffness(inst.handle, w, F0, L, &re, &im, &m);
+          m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+          if (cs == TD_ERROR_UNSUPPORTED) {
+            report.notes.push_back(format("(e) complex_stiffness unsupported at f %g Hz, F0 %g N, length %g m: %s",
+                                          f, F0, L, m.text));
+            continue;
+          }
+          if (cs != TD_OK || !std::isfinite(re) || !std::isfinite(im)) {
+            fail.add("(e) harmonic", format("complex_stiffness(%g rad/s, %g N, %g m) returned %d (%s), %g%+gi",
+                                            w, F0, L, cs, m.text, re, im));
+            continue;
+          }
+          const std::complex<double> K_law(re, im);
+          Batch hb(1, s);
+          hb.length[0] = L;
+          hb.committed = st.committed;
+          const double dt = 1.0 / (f * N);
+          std::vector<std::complex<double>> K;
+          bool steady = false;
+          int calm = 0;
+          double remaining = std::numeric_limits<double>::infinity();
+          for (int cyc = 0; cyc < opt.max_cycles && good && !steady; ++cyc) {
+            double Fs = 0.0, Fc = 0.0;
+            for (int n = 1; n <= N && good; ++n) {
+              const double ph = 2.0 * pi * static_cast<double>(n % N) / N;
+              good = step(hb, u0 + amp * std::sin(ph), amp * w * std::cos(ph), dt);
+              Fs += hb.force[0] * std::sin(ph);
+              Fc += hb.force[0] * std::cos(ph);
+            }
+            K.emplace_back(2.0 * Fs / (N * amp), 2.0 * Fc / (N * amp));
+            const std::size_t k = K.size();
+            if (k >= 3) {
+              const double d1 = std::abs(K[k - 1] - K[k - 2]), d0 = std::abs(K[k - 2] - K[k - 3]);
+              const double mag = std::abs(K[k - 1]);
+              if (d1 <= 1e-12 * mag) {
+                remaining = d1;
+              } else {
+                const double rho = d0 > 0.0 ? d1 / d0 : 1.0;
+                remaining = rho < 1.0 ? d1 * rho / (1.0 - rho) : std::numeric_limits<double>::infinity();
+              }
+              calm = remaining <= 0.01 * opt.harmonic_tolerance * mag ? calm + 1 : 0;
+              steady = calm >= 2;
+            }
+          }
+          if (!good) break;
+          const std::string run = format("f %g Hz, u0 %g m, F0 %.6g N, length %g m", f, u0, F0, L);
+          if (!steady) {
+            fail.add("(e) harmonic", format("not steady after %d cycles (remaining transient ~ %.3g N/m) at ",
+                                            opt.max_cycles, remaining) + run);
+            continue;
+          }
+          const std::complex<double> Km = K.back();
+          const double err = std::abs(Km - K_law) / std::abs(K_law);
+          worst = std::max(worst, err);
+          report.notes.push_back(format("(e) %s: K*_meas %.6g%+.6gi N/m, K*_law %.6g%+.6gi N/m, error %.2e "
+                                        "(%zu cycles)", run.c_str(), Km.real(), Km.imag(), K_law.real(),
+                                        K_law.imag(), err, K.size()));
+          if (!(err <= opt.harmonic_tolerance))
+            fail.add("(e) harmonic", format("|K*_meas - K*_law| / |K*_law| = %.3g > %.3g: K*_meas %.6g%+.6gi, "
+                                            "K*_law %.6g%+.6gi N/m at ", err, opt.harmonic_tolerance, Km.real(),
+                                            Km.imag(), K_law.real(), K_law.imag()) + run);
+          if (!(Km.imag() >= -opt.harmonic_tolerance * std::abs(Km)))
+            fail.add("(e) harmonic", format("Im K*_meas = %.6g N/m < 0: the support generates energy at ",
+                                            Km.imag()) + run);
+        }
+      }
+    }
+    report.notes.push_back(format("(e) worst |K*_meas - K*_law| / |K*_law| = %.3g (tolerance %.3g)", worst,
+                                  opt.harmonic_tolerance));
+  } else if (law.complex_stiffness == nullptr) {
+    report.notes.push_back("(e) skipped: the law has no complex_stiffness");
+  }
+  report.notes.push_back(format("law calls: %zu", calls));
+  fail.finish();
+  return report;
+}
+
+}  // namespace trackdyn::sdk
