@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -21,23 +22,44 @@ std::string fmt(const char* f, double a) {
   std::snprintf(b, sizeof b, f, a);
   return b;
 }
-// Max-norm reductions with the accumulator in a register (std::max takes references, which
-// made GCC keep it in memory: a store-to-load dependency per element).
+// Max-norm reductions with four independent accumulators in registers (a single one is a
+// loop-carried dependency; std::max's references made GCC keep it in memory).
 [[gnu::noinline]] double max_abs(std::span<const double> x) {
-  double m = 0.0;
-  for (double v : x) {
-    const double a = std::abs(v);
-    m = a > m ? a : m;
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0, poison = 0.0;  // poison: NaN if any x is NaN/inf
+  std::size_t i = 0;
+  for (; i + 4 <= x.size(); i += 4) {
+    const double a0 = std::abs(x[i]), a1 = std::abs(x[i + 1]), a2 = std::abs(x[i + 2]), a3 = std::abs(x[i + 3]);
+    poison += (a0 + a1 + a2 + a3) * 0.0;
+    m0 = a0 > m0 ? a0 : m0;
+    m1 = a1 > m1 ? a1 : m1;
+    m2 = a2 > m2 ? a2 : m2;
+    m3 = a3 > m3 ? a3 : m3;
   }
-  return m;
+  for (; i < x.size(); ++i) {
+    poison += std::abs(x[i]) * 0.0;
+    m0 = std::abs(x[i]) > m0 ? std::abs(x[i]) : m0;
+  }
+  if (poison != 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return std::max(std::max(m0, m1), std::max(m2, m3));
 }
 [[gnu::noinline]] double max_abs_diff(std::span<const double> x, std::span<const double> y) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double a = std::abs(x[i] - y[i]);
-    m = a > m ? a : m;
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0, poison = 0.0;
+  std::size_t i = 0;
+  for (; i + 4 <= x.size(); i += 4) {
+    const double a0 = std::abs(x[i] - y[i]), a1 = std::abs(x[i + 1] - y[i + 1]);
+    const double a2 = std::abs(x[i + 2] - y[i + 2]), a3 = std::abs(x[i + 3] - y[i + 3]);
+    poison += (a0 + a1 + a2 + a3) * 0.0;
+    m0 = a0 > m0 ? a0 : m0;
+    m1 = a1 > m1 ? a1 : m1;
+    m2 = a2 > m2 ? a2 : m2;
+    m3 = a3 > m3 ? a3 : m3;
   }
-  return m;
+  for (; i < x.size(); ++i) {
+    poison += std::abs(x[i] - y[i]) * 0.0;
+    m0 = std::abs(x[i] - y[i]) > m0 ? std::abs(x[i] - y[i]) : m0;
+  }
+  if (poison != 0.0) return std::numeric_limits<double>::quiet_NaN();
+  return std::max(std::max(m0, m1), std::max(m2, m3));
 }
 }  // namespace
 

@@ -201,8 +201,8 @@ Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders))
       if (!seen_files.insert(canon).second) continue;
       try {
         auto [lib, info] = load_file(file);
-        infos_.push_back(std::make_unique<PluginInfo>(std::move(info)));
-        const PluginInfo* pi = infos_.back().get();
+        infos_.push_back(std::make_shared<const PluginInfo>(std::move(info)));
+        const auto& pi = infos_.back();
         const td_plugin* desc = lib->lib_.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
         for (int i = 0; i < desc->law_count; ++i) {
           const td_law* law = &desc->laws[i];

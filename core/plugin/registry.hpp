@@ -48,8 +48,8 @@ class LawInstance;
 /// A law offered by a loaded plugin (cheap to copy).
 class Law {
  public:
-  Law(std::shared_ptr<const LoadedLibrary> library, const td_law* law, const PluginInfo* info)
-      : library_(std::move(library)), law_(law), info_(info) {}
+  Law(std::shared_ptr<const LoadedLibrary> library, const td_law* law, std::shared_ptr<const PluginInfo> info)
+      : library_(std::move(library)), law_(law), info_(std::move(info)) {}
   [[nodiscard]] std::string name() const { return law_->name; }
   [[nodiscard]] std::string summary() const { return law_->summary ? law_->summary : ""; }
   [[nodiscard]] std::string equations() const { return law_->equations ? law_->equations : ""; }
@@ -65,7 +65,7 @@ class Law {
  private:
   std::shared_ptr<const LoadedLibrary> library_;
   const td_law* law_;
-  const PluginInfo* info_;
+  std::shared_ptr<const PluginInfo> info_;  // shared: outlives the Registry
 };
 
 /// An instance of a law with fixed parameter values. Thread safe for concurrent evaluate().
@@ -124,7 +124,7 @@ class Registry {
 
  private:
   std::vector<std::filesystem::path> folders_;
-  std::vector<std::unique_ptr<PluginInfo>> infos_;
+  std::vector<std::shared_ptr<const PluginInfo>> infos_;
   std::vector<Law> laws_;
   std::vector<Rejected> rejected_;
 };

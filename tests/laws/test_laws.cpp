@@ -255,6 +255,17 @@ td_law mock_law() {
   return law;
 }
 
+/// The s at which map() switches from the series to log1p/expm1 (the header's series_limit when it
+/// has one, else the original fixed 2e-3).
+template <class PD>
+double series_switch(const PD& pd) {
+  if constexpr (requires { pd.series_limit; }) {
+    return pd.series_limit;
+  } else {
+    return 2e-3;
+  }
+}
+
 bool has_failure(const trackdyn::sdk::ContractReport& r, const std::string& prefix) {
   return std::any_of(r.failures.begin(), r.failures.end(),
                      [&](const std::string& f) { return f.rfind(prefix, 0) == 0; });
@@ -396,7 +407,7 @@ TEST_CASE("laws: zener_preload static curve of the incremental form (relaxed slo
   // Physical expectation: relaxed (f2 = 0), p_ref = k1_0 u and the incremental form integrates
   // dp = g(m p) dp_ref exactly: p = (P0/m)[(1 + (1-x) m k1_0 u/P0)^(1/(1-x)) - 1] for u > 0 and
   // p = k1_0 u in tension; F = l p. Relative tolerance 1e-9 (residual transient e^{-27}, pow
-  // rounding). The series branch (s <= 2e-3, u <= 2 um) is exercised by the 1 um point.
+  // rounding). The series branch of map() (small s) is exercised by the 1 um and 10 um points.
   // Total form: p = g(m p) k1_0 u, checked as a residual to 1e-12.
   const Law& law = registry().find("zener_preload");
   const std::vector<double> u0{-1e-3, -1e-5, 1e-6, 1e-5, 1e-4, 5e-4, 1e-3, 2e-3, 3e-3, 5e-3};
@@ -506,12 +517,14 @@ TEST_CASE("laws: zener_preload tension does not stiffen (g = 1)") {
   }
 }
 
-TEST_CASE("laws: PreloadDependence::map series and log1p/expm1 branches agree near the switch s = 2e-3") {
+TEST_CASE("laws: PreloadDependence::map series and log1p/expm1 branches agree near the switch") {
   // Physical expectation: none -- a numerical one. y - 1 = (1 + e s)^(1/e) - 1, e = 1 - x, is
-  // computed by an 8-term series for s <= 2e-3 and by expm1(log1p(e s)/e) above (expm1(s) when
-  // |e| < 1e-12). Both must equal a long-double reference to 1e-14 relative on both sides of the
-  // switch, so they agree with each other to rounding; adjacent p_ref across the switch give
-  // values that differ only by the input step. Also dp/dp_ref = g = y/(1 + e s) vs y^x.
+  // computed by a truncated series for s up to the switch (s = 2e-3 with 8 terms in the first
+  // version of preload.hpp; PreloadDependence::series_limit when the header has it) and by
+  // expm1(log1p(e s)/e) above (expm1(s) when |e| < 1e-12). Both must equal a long-double
+  // reference to 1e-14 relative on both sides of the switch, so they agree with each other to
+  // rounding; adjacent p_ref across the switch give values that differ only by the input step.
+  // Also dp/dp_ref = g = y/(1 + e s) vs y^x.
   static_assert(std::numeric_limits<long double>::digits >= 64, "the reference needs extended precision");
   for (const double x : {0.21, 0.5, 0.9, 0.999999, 1.0 - 1e-13, 1.0, 1e-9, -0.3, -1.0}) {
     CAPTURE(x);
@@ -519,7 +532,8 @@ TEST_CASE("laws: PreloadDependence::map series and log1p/expm1 branches agree ne
     pd.x = x;
     pd.prepare();
     const double e = 1.0 - x;
-    const double switch_p_ref = 2e-3 * kP0;  // s = p_ref / P0 = 2e-3
+    const double switch_p_ref = series_switch(pd) * kP0;  // s = p_ref / P0 at the switch
+    CAPTURE(series_switch(pd));
     double worst = 0.0;
     std::vector<double> p_refs;
     for (const double d : {-0.5, -0.1, -1e-3, -1e-6, -1e-10, 0.0, 1e-10, 1e-6, 1e-3, 0.1, 0.5})
@@ -612,17 +626,16 @@ TEST_CASE("laws: zener_preload a failing update is reported through the SDK") {
   MESSAGE("reported: " << host.message());
 }
 
-TEST_CASE("laws: zener_preload total form solves p = g(m p) p_ref from a cold start (known limitation)" *
-          doctest::may_fail()) {
+TEST_CASE("laws: zener_preload total form solves p = g(m p) p_ref from a cold start") {
   // Physical expectation: for x < 1 the total form p = g(m p) p_ref has exactly one root p* >= p_ref
   // for every p_ref > 0 (h(p) = p - g(m p) p_ref is convex for 0 < x < 1, h(p_ref) <= 0, h -> +inf),
   // so map() should find it from any guess. PreloadDependence::map (sdk/preload.hpp) runs a plain
   // Newton iteration that gives up (ok = false) as soon as h'(p) <= 0, i.e. at an iterate left of
   // the minimum of h: x = 0.5 with s = m p_ref/P0 = 6 from p_guess = 0 (p* = 36.97 P0), x = 0.9 with
   // s = 3 from any guess below ~2.1e4 P0 (p* = 5.9e4 P0). The seed x = 0.21 is not affected for
-  // s < ~1e4. Marked may_fail until map() is globalised (see the report: Newton on
-  // q = log1p(P/P0), phi(q) = log(expm1(q)) - x q - log(s), phi' >= 1 - x > 0, phi concave, converges
-  // from any start). The root here is found independently by bisection on h.
+  // s < ~1e4. map() therefore falls back to Newton on q = log1p(P/P0), phi(q) = log(expm1(q)) -
+  // x q - log(s), phi' >= 1 - x > 0, phi concave, which converges from any start. The root here is
+  // found independently by bisection on h.
   for (const auto& [x, s] : {std::pair{0.5, 6.0}, std::pair{0.9, 3.0}, std::pair{0.21, 50.0}}) {
     CAPTURE(x);
     CAPTURE(s);
@@ -638,5 +651,26 @@ TEST_CASE("laws: zener_preload total form solves p = g(m p) p_ref from a cold st
     const auto r = pd.map(p_ref, 1.0, 0.0);
     CHECK(r.ok);
     CHECK(r.p == doctest::Approx(lo).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("laws: PreloadDependence::map is accurate for 0 < 1 - x < 1e-12") {
+  // Numerical expectation: y - 1 = (1 + e s)^(1/e) - 1 to rounding for every x in the schema.
+  // map() replaces it by expm1(s) when |e| = |1 - x| < 1e-12, which drops log y = s - e s^2/2 + ...
+  // and errs by ~ e s / 2 relative: 2.3e-14 just above the series switch and 4.5e-11 at s = 10 for
+  // e = 9e-13, while expm1(log1p(e s)/e) itself is accurate to ~3e-16 there (e = 2e-12 is).
+  // Physically negligible, but map() now takes the expm1 shortcut only for e == 0.
+  PreloadDependence pd;
+  pd.x = 1.0 - 9e-13;
+  pd.prepare();
+  const double e = 1.0 - pd.x;
+  for (const double s : {1.001 * series_switch(pd), 1.0, 10.0}) {
+    CAPTURE(s);
+    const double p_ref = s * kP0;
+    const double s_law = p_ref * pd.inv_P0;
+    const long double ym1 =
+        std::expm1(std::log1p(static_cast<long double>(e) * s_law) / static_cast<long double>(e));
+    const long double p_exact = ym1 * static_cast<long double>(kP0);
+    CHECK(static_cast<double>(std::abs((pd.map(p_ref, 1.0, 0.0).p - p_exact) / p_exact)) <= 1e-14);
   }
 }

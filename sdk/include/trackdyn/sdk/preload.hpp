@@ -54,7 +54,7 @@ struct PreloadDependence {
                    "incremental|total", 0)};
 
   /// Series coefficients of y - 1 = sum_k c_k s^k (see map()), c_k = prod_{i<k} (1 - i e) / k!.
-  static constexpr int series_terms = 14;
+  static constexpr int series_terms = 14;  // Estrin evaluation below is written for 14
   std::array<double, series_terms + 1> series{};
   double series_limit = 0.0;  ///< the series is used for s <= series_limit
   double inv_P0 = 1.0 / 64e3;
@@ -125,10 +125,17 @@ struct PreloadDependence {
       const double e = 1.0 - x;
       double ym1;
       if (s <= series_limit) {
-        double h = series[series_terms];
-        for (std::size_t k = series_terms - 1; k >= 1; --k) h = h * s + series[k];
-        ym1 = h * s;
-      } else if (std::abs(e) < 1e-12) {
+        // Estrin's scheme: the same polynomial, evaluated with a dependency depth of 5 instead
+        // of 14 (Horner), so consecutive supports overlap in the pipeline.
+        const double* c = series.data();
+        const double s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
+        const double p12 = c[1] + c[2] * s, p34 = c[3] + c[4] * s, p56 = c[5] + c[6] * s;
+        const double p78 = c[7] + c[8] * s, p910 = c[9] + c[10] * s, p1112 = c[11] + c[12] * s;
+        const double p1314 = c[13] + c[14] * s;
+        const double q1 = p12 + p34 * s2, q2 = p56 + p78 * s2, q3 = p910 + p1112 * s2;
+        const double r1 = q1 + q2 * s4, r2 = q3 + p1314 * s4;
+        ym1 = s * (r1 + r2 * s8);
+      } else if (e == 0.0) {
         ym1 = std::expm1(s);
       } else {
         const double base = 1.0 + e * s;
@@ -138,24 +145,41 @@ struct PreloadDependence {
       const double gP = (1.0 + ym1) / (1.0 + e * s);
       return {measure == PreloadMeasure::per_unit_length ? ym1 * P0 : ym1 * P0 / m, gP, std::isfinite(ym1)};
     }
-    // total form: solve h(p) = p - g(m p) p_ref = 0 (h' = 1 - m g'(m p) p_ref).
-    double p = std::max(p_guess, 0.0);
-    for (int it = 0; it < 50; ++it) {
+    // total form: solve h(p) = p - g(m p) p_ref = 0 (root p* >= p_ref, unique for x < 1).
+    // 1) Newton on p from max(p_guess, p_ref): quadratic, and monotone once right of the root
+    //    (h is convex for 0 < x < 1).
+    // 2) If an iterate lands where h' <= 0 (left of h's minimum, possible for large s), Newton on
+    //    q = log(1 + P/P0): phi(q) = log(expm1(q)) - x q - log(s), phi' = e^q/(e^q - 1) - x >= 1 - x,
+    //    phi concave, so it converges from any start.
+    // For x >= 1 and s >= 1 there is no solution (x = 1: p = p_ref / (1 - s)): a failure.
+    if (x >= 1.0 && s >= 1.0) return {0.0, 0.0, false};
+    auto finish = [&](double p) -> Mapped {
       const double P = m * p;
-      const double gP = g(P);
-      const double h = p - gP * p_ref;
+      return {p, g(P) / (1.0 - m * dg(P) * p_ref), true};  // implicit differentiation
+    };
+    double p = std::max(p_guess, p_ref);
+    for (int it = 0; it < 60; ++it) {
+      const double P = m * p;
+      const double h = p - g(P) * p_ref;
       const double dh = 1.0 - m * dg(P) * p_ref;
-      if (!(dh > 0.0)) return {0.0, 0.0, false};
+      if (!(dh > 0.0)) break;
       const double step = h / dh;
       p -= step;
-      if (std::abs(step) <= 1e-14 * std::max(std::abs(p), 1e-300)) {
-        const double Pn = m * p;
-        const double gn = g(Pn);
-        // dp/dp_ref from implicit differentiation of h(p, p_ref) = 0.
-        return {p, gn / (1.0 - m * dg(Pn) * p_ref), true};
-      }
+      if (std::abs(step) <= 1e-14 * std::abs(p)) return finish(p);
     }
-    return {p, 0.0, false};
+    const double log_s = std::log(s);
+    double q = std::log1p(std::max(p, p_ref) * m * inv_P0);
+    for (int it = 0; it < 200; ++it) {
+      const double em1 = std::expm1(q);
+      const double phi = std::log(em1) - x * q - log_s;
+      const double dphi = (em1 + 1.0) / em1 - x;
+      if (!(dphi > 0.0) || !std::isfinite(phi)) return {0.0, 0.0, false};
+      double step = phi / dphi;
+      if (q - step <= 0.0) step = 0.5 * q;  // stay in q > 0 (P > 0)
+      q -= step;
+      if (std::abs(step) <= 1e-13 * q) return finish(P0 * std::expm1(q) / m);
+    }
+    return {0.0, 0.0, false};
   }
 
   /// Small-amplitude factor about a static force per unit length p_static: K* = factor * K*_ref.
