@@ -110,32 +110,38 @@ struct PreloadDependence {
 
   /// Map the reference force per unit length p_ref to the actual one. `p_guess` (e.g. the
   /// committed value) starts the local Newton iteration of the total form.
-  [[nodiscard]] Mapped map(double p_ref, double length, double p_guess) const {
+  [[nodiscard, gnu::always_inline]] inline Mapped map(double p_ref, double length, double p_guess) const {
     if (x == 0.0 || p_ref <= 0.0) return {p_ref, 1.0, true};
     const double m = measure_factor(length);
     const double s = m * p_ref * inv_P0;  // reference load in units of P0
+    if (form == PreloadForm::incremental && s <= series_limit) {
+      // y = 1 + P/P0 = (1 + e s)^(1/e), e = 1 - x; g = y^x = y / (1 + e s). Small loads: the
+      // series y - 1 = sum_{k>=1} c_k s^k, c_k = prod_{i<k} (1 - i e) / k!, truncated after
+      // k = 14: for max(1, e) s <= 0.05 the relative remainder is below 3e-21, far below one ulp,
+      // so both branches agree to rounding (a test checks it). Away from the wheel nearly all
+      // supports take this branch, several times cheaper than log1p + expm1. Estrin's scheme
+      // keeps the dependency depth at 5 (Horner: 14), so consecutive supports overlap.
+      const double e = 1.0 - x;
+      const double* c = series.data();
+      const double s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
+      const double p12 = c[1] + c[2] * s, p34 = c[3] + c[4] * s, p56 = c[5] + c[6] * s;
+      const double p78 = c[7] + c[8] * s, p910 = c[9] + c[10] * s, p1112 = c[11] + c[12] * s;
+      const double p1314 = c[13] + c[14] * s;
+      const double q1 = p12 + p34 * s2, q2 = p56 + p78 * s2, q3 = p910 + p1112 * s2;
+      const double r1 = q1 + q2 * s4, r2 = q3 + p1314 * s4;
+      const double ym1 = s * (r1 + r2 * s8);
+      const double gP = (1.0 + ym1) / (1.0 + e * s);
+      return {measure == PreloadMeasure::per_unit_length ? ym1 * P0 : ym1 * P0 / m, gP, true};
+    }
+    return map_general(p_ref, m, s, p_guess);
+  }
+
+  /// The branches of map() for large loads (incremental, log1p/expm1) and the total form.
+  [[nodiscard, gnu::noinline]] Mapped map_general(double p_ref, double m, double s, double p_guess) const {
     if (form == PreloadForm::incremental) {
-      // y = 1 + P/P0 = (1 + e s)^(1/e), e = 1 - x (the e -> 0 limit is exp(s)); g = y^x = y / base
-      // with base = 1 + e s. For small loads a series is used instead of log/exp:
-      //   y - 1 = sum_{k>=1} c_k s^k,  c_k = prod_{i<k} (1 - i e) / k!,
-      // truncated after k = 14: for max(1, e) s <= 0.05 the relative remainder is below 3e-21, far
-      // below one ulp, so both branches agree to rounding (a test checks it). Away from the wheel
-      // nearly all supports take the series branch, which is several times cheaper than
-      // log1p + expm1.
       const double e = 1.0 - x;
       double ym1;
-      if (s <= series_limit) {
-        // Estrin's scheme: the same polynomial, evaluated with a dependency depth of 5 instead
-        // of 14 (Horner), so consecutive supports overlap in the pipeline.
-        const double* c = series.data();
-        const double s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
-        const double p12 = c[1] + c[2] * s, p34 = c[3] + c[4] * s, p56 = c[5] + c[6] * s;
-        const double p78 = c[7] + c[8] * s, p910 = c[9] + c[10] * s, p1112 = c[11] + c[12] * s;
-        const double p1314 = c[13] + c[14] * s;
-        const double q1 = p12 + p34 * s2, q2 = p56 + p78 * s2, q3 = p910 + p1112 * s2;
-        const double r1 = q1 + q2 * s4, r2 = q3 + p1314 * s4;
-        ym1 = s * (r1 + r2 * s8);
-      } else if (e == 0.0) {
+      if (e == 0.0) {
         ym1 = std::expm1(s);
       } else {
         const double base = 1.0 + e * s;
@@ -143,7 +149,7 @@ struct PreloadDependence {
         ym1 = std::expm1(std::log1p(e * s) / e);
       }
       const double gP = (1.0 + ym1) / (1.0 + e * s);
-      return {measure == PreloadMeasure::per_unit_length ? ym1 * P0 : ym1 * P0 / m, gP, std::isfinite(ym1)};
+      return {ym1 * P0 / m, gP, std::isfinite(ym1)};
     }
     // total form: solve h(p) = p - g(m p) p_ref = 0 (root p* >= p_ref, unique for x < 1).
     // 1) Newton on p from max(p_guess, p_ref): quadratic, and monotone once right of the root
