@@ -154,7 +154,30 @@ void BandOperator::multiply3(const BandOperator& a, std::span<const double> x, c
       s1[3 * d + 2] = C[d * n + plo + 1];
     }
     general_rows(lo, plo);
-    for (std::size_t i = plo; i < phi; i += 2) {
+    // Four rows (two periods) at a time: rows i..i+3 of diagonal d read the contiguous
+    // X[i+d-3 .. i+d], and the stencil vector is (even, odd, even, odd).
+    using v4 = double __attribute__((vector_size(32)));
+    v4 sa[7], sb[7], sc[7];
+    for (std::size_t d = 0; d < 7; ++d) {
+      sa[d] = v4{s0[3 * d], s1[3 * d], s0[3 * d], s1[3 * d]};
+      sb[d] = v4{s0[3 * d + 1], s1[3 * d + 1], s0[3 * d + 1], s1[3 * d + 1]};
+      sc[d] = v4{s0[3 * d + 2], s1[3 * d + 2], s0[3 * d + 2], s1[3 * d + 2]};
+    }
+    auto load4 = [](const double* ptr) {
+      v4 r;
+      __builtin_memcpy(&r, ptr, sizeof r);
+      return r;
+    };
+    std::size_t i = plo;
+    for (; i + 4 <= phi; i += 4) {
+      v4 acc = {0.0, 0.0, 0.0, 0.0};
+      for (std::size_t d = 0; d < 7; ++d) {
+        const std::size_t j = i + d - 3;
+        acc += sa[d] * load4(X + j) + sb[d] * load4(U + j) + sc[d] * load4(W + j);
+      }
+      __builtin_memcpy(Y + i, &acc, sizeof acc);
+    }
+    for (; i < phi; i += 2) {
       double y0 = 0.0, y1 = 0.0;
       for (std::size_t d = 0; d < 7; ++d) {
         const std::size_t j = i + d - 3;
