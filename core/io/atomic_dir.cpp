@@ -19,7 +19,8 @@ std::set<std::string>& live() {
 }
 }  // namespace
 
-AtomicDirectory::AtomicDirectory(fs::path target) : target_(std::move(target)) {
+AtomicDirectory::AtomicDirectory(fs::path target) : target_(fs::absolute(target).lexically_normal()) {
+  if (!target_.has_filename()) target_ = target_.parent_path();  // "out/" names "out"
   std::error_code ec;
   if (fs::exists(target_, ec)) {
     if (!fs::is_directory(target_, ec))

@@ -47,6 +47,12 @@ std::string file_hash(const fs::path& file) {
   return out;
 }
 
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
 std::vector<std::string> split_choices(const char* choices) {
   std::vector<std::string> out;
   if (choices == nullptr) return out;
@@ -74,18 +80,18 @@ void check_schema(const fs::path& file, const td_law& law) {
     if (p.unit == nullptr || p.doc == nullptr) fail("parameter '" + n + "' has no unit or doc");
     if (p.kind == TD_PARAM_REAL) {
       if (std::isnan(p.lower) || std::isnan(p.upper) || p.lower > p.upper)
-        fail("parameter '" + n + "' has bounds [" + std::to_string(p.lower) + ", " +
-             std::to_string(p.upper) + "]");
+        fail("parameter '" + n + "' has bounds [" + num(p.lower) + ", " +
+             num(p.upper) + "]");
       if (!p.required && !(p.default_value >= p.lower && p.default_value <= p.upper))
-        fail("parameter '" + n + "' default " + std::to_string(p.default_value) +
-             " lies outside its bounds [" + std::to_string(p.lower) + ", " + std::to_string(p.upper) +
+        fail("parameter '" + n + "' default " + num(p.default_value) +
+             " lies outside its bounds [" + num(p.lower) + ", " + num(p.upper) +
              "]");
     } else if (p.kind == TD_PARAM_CHOICE) {
       const auto words = split_choices(p.choices);
       if (words.empty()) fail("choice parameter '" + n + "' lists no choices");
       const double d = p.default_value;
       if (!(d >= 0 && d < static_cast<double>(words.size())) || d != std::floor(d))
-        fail("choice parameter '" + n + "' default index " + std::to_string(d) + " out of range");
+        fail("choice parameter '" + n + "' default index " + num(d) + " out of range");
     } else {
       fail("parameter '" + n + "' has unknown kind " + std::to_string(p.kind));
     }

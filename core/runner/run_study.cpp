@@ -83,7 +83,7 @@ void write_midspan_spectrogram(const fs::path& dir, const scenario::Scenario& s)
 }
 
 nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const RunOptions& options,
-                       std::mutex& log_mutex) {
+                       std::mutex& log_mutex, const std::atomic<bool>& study_failed) {
   const auto wall0 = std::chrono::steady_clock::now();
   engine::SimulationSetup setup = model::build_setup(s);
   engine::Simulation sim(setup);
@@ -103,7 +103,7 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   const std::string label = s.name.empty() ? s.file.filename().string() : s.name;
   int last_decile = -1;
   auto progress = [&](double fraction) {
-    if (interrupt_flag().load()) throw Interrupted();
+    if (interrupt_flag().load() || study_failed.load()) throw Interrupted();
     const int decile = static_cast<int>(fraction * 10.0 + 1e-9);
     if (!options.quiet && decile != last_decile) {
       last_decile = decile;
@@ -170,6 +170,7 @@ StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
   unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
   std::atomic<std::size_t> next{0};
+  std::atomic<bool> study_failed{false};  // one variant failed: stop the others (not a signal)
   auto worker = [&]() {
     for (;;) {
       const std::size_t i = next.fetch_add(1);
@@ -179,10 +180,10 @@ StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
       try {
         const fs::path dir = study.has_variants ? out.path() / s.name : out.path();
         fs::create_directories(dir);
-        result.metrics[i] = run_one(s, dir, options, log_mutex);
+        result.metrics[i] = run_one(s, dir, options, log_mutex, study_failed);
       } catch (...) {
         errors[i] = std::current_exception();
-        interrupt_flag().store(true);  // stop the other variants early: the study failed
+        study_failed.store(true);  // stop the other variants early: the study failed
       }
     }
   };

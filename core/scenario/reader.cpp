@@ -83,6 +83,25 @@ void Reader::fail(std::string_view key, const std::string& what) const {
   throw InputError(where(key) + "key '" + path(key) + "': " + what);
 }
 
+void Reader::missing(std::string_view key, const std::string& what, const std::string& label,
+                     const std::string& suffix) const {
+  for (const auto* t : layers_)
+    for (const auto& [k, v] : *t) {
+      const std::string name(k.str());
+      if (used_.count(name) || name == key) continue;
+      if (std::find(expected_.begin(), expected_.end(), name) != expected_.end()) continue;
+      if (!closest(name, {std::string(key)}).empty()) {
+        const auto& ks = k.source();
+        const std::string at = ks.begin.line > 0 ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
+                                                            static_cast<long>(ks.begin.column))
+                                                 : scenario::where(v, file_);
+        throw InputError(at + "unknown key '" + path(name) + "' (did you mean '" + std::string(key) + "'?); " +
+                         label + " '" + path(key) + "'" + suffix + " is required: " + what);
+      }
+    }
+  throw InputError(where_table() + "missing required " + label + " '" + path(key) + "'" + suffix + " (" + what + ")");
+}
+
 double Reader::real(std::string_view key, std::string_view unit, std::string_view doc,
                     std::optional<double> fallback, double lower, double upper) {
   used_.insert(std::string(key));
@@ -90,9 +109,7 @@ double Reader::real(std::string_view key, std::string_view unit, std::string_vie
   double value;
   const std::string range = "[" + num(lower) + ", " + num(upper) + "] " + std::string(unit);
   if (n == nullptr) {
-    if (!fallback)
-      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) +
-                       ", " + std::string(unit) + ", allowed " + range + ")");
+    if (!fallback) missing(key, std::string(doc) + ", " + std::string(unit) + ", allowed " + range);
     value = *fallback;
   } else {
     if (!n->is_number())
@@ -114,8 +131,7 @@ long long Reader::integer(std::string_view key, std::string_view doc, std::optio
   const toml::node* n = node(key);
   long long value;
   if (n == nullptr) {
-    if (!fallback)
-      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) + ")");
+    if (!fallback) missing(key, std::string(doc));
     value = *fallback;
   } else {
     if (!n->is_integer())
@@ -137,9 +153,7 @@ std::string Reader::word(std::string_view key, std::string_view doc, const std::
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
   std::string value;
   if (n == nullptr) {
-    if (!fallback)
-      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) +
-                       "; one of " + list + ")");
+    if (!fallback) missing(key, std::string(doc) + "; one of " + list);
     value = *fallback;
   } else {
     if (!n->is_string())
@@ -161,8 +175,7 @@ std::string Reader::text(std::string_view key, std::string_view doc, std::option
   const toml::node* n = node(key);
   std::string value;
   if (n == nullptr) {
-    if (!fallback)
-      throw InputError(where_table() + "missing required key '" + path(key) + "' (" + std::string(doc) + ")");
+    if (!fallback) missing(key, std::string(doc));
     value = *fallback;
   } else {
     if (!n->is_string()) fail(key, "expected a string (" + std::string(doc) + "), found " + type_name(*n));
@@ -244,7 +257,12 @@ void Reader::finish(const std::vector<std::string>& known) {
       const std::string guess = closest(key, candidates);
       std::string allowed;
       for (const auto& c : candidates) allowed += (allowed.empty() ? "" : ", ") + c;
-      throw InputError(scenario::where(v, file_) + "unknown key '" + path(key) + "'" +
+      const auto& ks = k.source();
+      const std::string at = ks.begin.line > 0
+                                 ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
+                                            static_cast<long>(ks.begin.column))
+                                 : scenario::where(v, file_);
+      throw InputError(at + "unknown key '" + path(key) + "'" +
                        (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; allowed here: " + allowed);
     }
   }

@@ -60,6 +60,22 @@ class Reader {
 
  private:
   [[noreturn]] void fail(std::string_view key, const std::string& what) const;
+  /// A required key is absent: if an unread key of this table is a likely misspelling of it,
+  /// report that key at its position; otherwise report the missing key at the table.
+  [[noreturn]] void missing(std::string_view key, const std::string& what, const std::string& label = "key",
+                            const std::string& suffix = "") const;
+ public:
+  /// Declare every key this table may hold (before reading): a missing required key is then
+  /// matched only against keys that are not valid names themselves.
+  void expect(std::vector<std::string> keys) { expected_ = std::move(keys); }
+  /// Report a required key as missing (public for callers with their own wording).
+  [[noreturn]] void report_missing(std::string_view key, const std::string& what, const std::string& label,
+                                   const std::string& suffix) const {
+    missing(key, what, label, suffix);
+  }
+
+ private:
+  std::vector<std::string> expected_;
   std::vector<const toml::table*> layers_;
   std::string key_path_;
   std::string file_;

@@ -36,6 +36,8 @@ std::string num(double v) {
 
 void read_track(Reader& root, Scenario& s) {
   auto t = root.table("track", true, "the rail: length, mesh, properties, ends");
+  t->expect({"length", "element_size", "bending_stiffness", "mass_per_length", "rayleigh_alpha", "rayleigh_beta",
+             "boundary", "boundary_left", "boundary_right"});
   s.length = t->real("length", "m", "rail length", std::nullopt, 1e-3, 1e5);
   s.element_size = t->real("element_size", "m", "target beam element length", 0.1, 1e-4, 100.0);
   s.bending_stiffness =
@@ -57,6 +59,7 @@ void read_track(Reader& root, Scenario& s) {
 
 void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
   auto f = root.table("foundation", true, "the rail support: continuous Kelvin-Voigt or nodal law");
+  f->expect({"type", "stiffness", "damping", "law", "parameters"});
   const std::string type =
       f->word("type", "continuous Kelvin-Voigt (Winkler) foundation or a law at every node",
               {"continuous", "nodal"}, std::nullopt);
@@ -80,6 +83,9 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     static const toml::table empty;
     Reader params = p ? *p : Reader({&empty}, "foundation.parameters", root.file());
     std::vector<std::string> names;
+    for (const auto& spec : schema) names.emplace_back(spec.name);
+    params.expect(names);
+    names.clear();
     s.law_values.clear();
     for (const auto& spec : schema) {
       names.emplace_back(spec.name);
@@ -91,8 +97,8 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
       } else {
         const std::optional<double> def = spec.required ? std::nullopt : std::optional<double>(spec.default_value);
         if (spec.required && !params.has(spec.name))
-          throw InputError(params.where_table() + "missing required law parameter 'foundation.parameters." +
-                           spec.name + "' of law '" + s.law + "' (" + spec.doc + ", " + spec.unit + ")");
+          params.report_missing(spec.name, std::string(spec.doc) + ", " + spec.unit, "law parameter",
+                                " of law '" + s.law + "'");
         s.law_values.push_back(params.real(spec.name, spec.unit, spec.doc, def, spec.lower, spec.upper));
       }
     }
@@ -113,6 +119,7 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
 
 void read_vehicle(Reader& root, Scenario& s) {
   auto v = root.table("vehicle", true, "the moving wheelset");
+  v->expect({"type", "mass", "static_load", "speed", "start_position"});
   v->word("type", "vehicle model", {"wheelset"}, "wheelset");
   s.vehicle_mass = v->real("mass", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, inf);
   s.static_load = v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
@@ -251,6 +258,10 @@ std::string Scenario::hash() const {
 
 Study load_study(const std::filesystem::path& file, const plugin::Registry& registry) {
   const std::string f = file.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(f + ": cannot read scenario: the file could not be opened (" +
+                     (std::filesystem::exists(file, ec) ? "not a regular file" : "no such file") + ")");
   toml::table doc;
   try {
     doc = toml::parse_file(f);

@@ -27,9 +27,15 @@ using trackdyn::plugin::LawInstance;
 using trackdyn::plugin::PluginError;
 using trackdyn::plugin::Registry;
 
+// The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
+// and a helper that fails an assertion while being stringified would deadlock doctest's reporter.
 #define CHECK_CONTAINS(text, part)                                                            \
-  CHECK_MESSAGE(std::string(text).find(part) != std::string::npos,                            \
-                "message:\n  " << (text) << "\ndoes not contain:\n  " << (part))
+  do {                                                                                        \
+    const std::string td_text_ = (text);                                                      \
+    const std::string td_part_ = (part);                                                      \
+    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                               \
+                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_);       \
+  } while (false)
 
 namespace {
 
@@ -151,7 +157,7 @@ struct Batch {
 // ---------------------------------------------------------------------------------------------
 // Broken plugins
 
-TEST_CASE("loader: a plugin exporting the ABI 2 entry point is refused, naming both majors") {
+TEST_CASE("loader: a plugin exporting the ABI 2 entry point is refused naming both majors") {
   const fs::path file = test_plugin_file("wrong_abi_major");
   const std::string msg = load_error(file);
   CHECK_CONTAINS(msg, file.string());
@@ -163,7 +169,7 @@ TEST_CASE("loader: a plugin exporting the ABI 2 entry point is refused, naming b
   rejected_by_registry("wrong_abi_major");
 }
 
-TEST_CASE("loader: abi_major = 2 behind the abi1 entry point is refused, naming found and expected") {
+TEST_CASE("loader: abi_major = 2 behind the abi1 entry point is refused naming found and expected") {
   const fs::path file = test_plugin_file("wrong_abi_major_field");
   const std::string msg = load_error(file);
   CHECK_CONTAINS(msg, file.string());
@@ -234,7 +240,7 @@ TEST_CASE("loader: a parameter declared twice is an invalid schema naming the pa
   rejected_by_registry("bad_schema_duplicate");
 }
 
-TEST_CASE("loader: a rejected plugin's law is not offered, and find() says why") {
+TEST_CASE("loader: a rejected plugin's law is not offered and find() says why") {
   Registry reg({builtin_dir(), test_plugin_dir("wrong_abi_major")});
   CHECK(reg.laws().size() == 2);
   try {
@@ -323,7 +329,7 @@ TEST_CASE("loader: the built-in folder of this build is the default first folder
   CHECK(folders[1] == fs::path("/extra/a"));
 }
 
-TEST_CASE("loader: TRACKDYN_PLUGIN_PATH adds folders, between the built-in folder and --plugin-dir") {
+TEST_CASE("loader: TRACKDYN_PLUGIN_PATH adds folders between the built-in folder and --plugin-dir") {
   const fs::path good = test_plugin_dir("good_extra");
   {
     ScopedEnv env("TRACKDYN_PLUGIN_PATH", std::nullopt);
@@ -403,9 +409,15 @@ TEST_CASE("loader: a law instance's plugin information stays valid after the Reg
     Registry reg({test_plugin_dir("good_extra")});
     instance = reg.find("test_spring").create(std::vector<double>{1e7});
   }
-  // Churn the heap a little so that freed memory does not keep its old contents by chance.
-  std::vector<std::string> churn;
-  for (int i = 0; i < 64; ++i) churn.emplace_back(std::string(static_cast<std::size_t>(24 + i % 200), 'z'));
+  // Make the outcome deterministic instead of depending on what freed memory still holds: new
+  // PluginInfo objects take the place of any the Registry freed (malloc reuses the most recently
+  // freed block of a size first), so a dangling reference reads "clobbered".
+  std::vector<std::unique_ptr<trackdyn::plugin::PluginInfo>> clobber;
+  for (int i = 0; i < 8; ++i) {
+    clobber.push_back(std::make_unique<trackdyn::plugin::PluginInfo>());
+    clobber.back()->id = "clobbered";
+    clobber.back()->version = "clobbered";
+  }
   CHECK(instance->law().plugin().id == "trackdyn.test.good_extra");
   CHECK(instance->law().plugin().version == "0.3.1");
 }

@@ -240,8 +240,11 @@ TEST_SUITE("reference.closed_forms.moving_load") {
       CHECK(slow.moment(s) == doctest::Approx(ref::hetenyi_moment(s, kQ, kEI, kK))
                                   .epsilon(1e-6)
                                   .scale(kQ / (4.0 * kBeta)));
-      CHECK(ref::moving_load_moment(s, kQ, kEI, kM, kK, 0.0, v) == slow.moment(s));
-      CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, 0.0, v) == slow.deflection(s));
+      // The free functions and the class share the code; with FMA contraction and inlining the
+      // two call paths may round differently, so compare to a few ulps.
+      CHECK(ref::moving_load_moment(s, kQ, kEI, kM, kK, 0.0, v) == doctest::Approx(slow.moment(s)).epsilon(1e-13));
+      CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, 0.0, v) ==
+            doctest::Approx(slow.deflection(s)).epsilon(1e-13));
     }
     // Exactly v = 0 (no mass or damping term) is Hetényi to rounding.
     for (double s : {-3.0, -0.2, 0.0, 0.7, 5.0}) {

@@ -27,12 +27,22 @@ using trackdyn::scenario::InputError;
 using trackdyn::scenario::Study;
 using trackdyn::scenario::load_study;
 
+// The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
+// and a helper that fails an assertion while being stringified would deadlock doctest's reporter.
 #define CHECK_CONTAINS(text, part)                                                            \
-  CHECK_MESSAGE(std::string(text).find(part) != std::string::npos,                            \
-                "message:\n  " << (text) << "\ndoes not contain:\n  " << (part))
+  do {                                                                                        \
+    const std::string td_text_ = (text);                                                      \
+    const std::string td_part_ = (part);                                                      \
+    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                               \
+                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_);       \
+  } while (false)
 #define CHECK_STARTS_WITH(text, prefix)                                                       \
-  CHECK_MESSAGE(std::string(text).rfind(prefix, 0) == 0,                                      \
-                "message:\n  " << (text) << "\ndoes not start with:\n  " << (prefix))
+  do {                                                                                        \
+    const std::string td_text_ = (text);                                                      \
+    const std::string td_prefix_ = (prefix);                                                  \
+    CHECK_MESSAGE(td_text_.rfind(td_prefix_, 0) == 0,                                         \
+                  "message:\n  " << td_text_ << "\ndoes not start with:\n  " << td_prefix_);  \
+  } while (false)
 
 namespace {
 
@@ -209,6 +219,8 @@ TEST_CASE("scenario: a missing scenario file names the file") {
   const std::string msg = load_error(file);
   CHECK_STARTS_WITH(msg, file.string() + ": ");
   CHECK_CONTAINS(msg, "could not be opened");
+  // A file that does not exist has no syntax to be wrong about.
+  CHECK_MESSAGE(msg.find("syntax error") == std::string::npos, "message: " << msg);
 }
 
 TEST_CASE("scenario: an unknown key gives file:line:column and 'did you mean'") {
@@ -217,14 +229,13 @@ TEST_CASE("scenario: an unknown key gives file:line:column and 'did you mean'") 
                                     "length = 160.0\nlenght = 160.0");
   const fs::path file = ws.write("unknown_key.toml", text);
   const std::string msg = load_error(file);
-  // The position is that of the offending entry's value on the `lenght` line.
-  CHECK_STARTS_WITH(msg, at_line(file, text, "lenght = "));
-  CHECK_CONTAINS(msg, "unknown key 'track.lenght'");
+  // The position is that of the offending key on the `lenght` line.
+  CHECK_STARTS_WITH(msg, at(file, text, "lenght = 160.0") + "unknown key 'track.lenght'");
   CHECK_CONTAINS(msg, "did you mean 'length'");
   CHECK_CONTAINS(msg, "allowed here:");
 }
 
-TEST_CASE("scenario: a misspelt required key is reported as the misspelling, with 'did you mean'") {
+TEST_CASE("scenario: a misspelt required key is reported as the misspelling with 'did you mean'") {
   // The typo a user actually makes: `lenght` INSTEAD OF `length`. The message must point at the
   // misspelt key (file:line:column of `lenght`) and suggest the right name, not only say that
   // `length` is missing.
@@ -243,7 +254,7 @@ TEST_CASE("scenario: an unknown law parameter or table name gives 'did you mean'
     const std::string text = replaced(seed("nonlinear.toml"), "preload_measure = ", "preload_mesure = ");
     const fs::path file = ws.write("param.toml", text);
     const std::string msg = load_error(file);
-    CHECK_STARTS_WITH(msg, at(file, text, "\"per_unit_length\""));
+    CHECK_STARTS_WITH(msg, at(file, text, "preload_mesure = "));
     CHECK_CONTAINS(msg, "unknown key 'foundation.parameters.preload_mesure'");
     CHECK_CONTAINS(msg, "did you mean 'preload_measure'");
   }
@@ -266,16 +277,27 @@ TEST_CASE("scenario: a string where a number is expected gives file:line:column 
   CHECK_CONTAINS(msg, "found a string \"160\"");
 }
 
+TEST_CASE("scenario: an integer is a number but a fraction is not an integer") {
+  Workspace ws;
+  const Study study = load_study(ws.write("int.toml", replaced(minimal, "length = 20.0", "length = 20")), registry());
+  CHECK(study.runs[0].length == 20.0);
+  const std::string text = std::string(minimal) + "\n[integrator]\nmax_iterations = 30.5\n";
+  const fs::path file = ws.write("frac.toml", text);
+  const std::string msg = load_error(file);
+  CHECK_STARTS_WITH(msg, at(file, text, "30.5") + "key 'integrator.max_iterations': expected an integer");
+  CHECK_CONTAINS(msg, "found a number 30.5");
+}
+
 TEST_CASE("scenario: a number where a word is expected names the allowed words") {
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "boundary = \"pinned\"", "boundary = 3");
   const fs::path file = ws.write("word.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "3\n") + "key 'track.boundary': expected a string");
+  CHECK_STARTS_WITH(msg, at(file, text, "3\n\n[vehicle]") + "key 'track.boundary': expected a string");
   CHECK_CONTAINS(msg, "\"pinned\", \"clamped\", \"free\"");
 }
 
-TEST_CASE("scenario: a negative speed is outside the allowed range, with unit and bounds") {
+TEST_CASE("scenario: a negative speed is outside the allowed range with unit and bounds") {
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "speed = 55.55555555555556", "speed = -5.0");
   const fs::path file = ws.write("speed.toml", text);
@@ -289,11 +311,11 @@ TEST_CASE("scenario: x = 3 for zener_preload is outside the allowed range of its
   const std::string text = replaced(seed("nonlinear.toml"), "x = 0.21", "x = 3.0");
   const fs::path file = ws.write("x.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "3.0\n") + "key 'foundation.parameters.x': value 3 - is outside the allowed range");
+  CHECK_STARTS_WITH(msg, at(file, text, "3.0\npreload_measure") + "key 'foundation.parameters.x': value 3 - is outside the allowed range");
   CHECK_CONTAINS(msg, "[-1, 1] -");
 }
 
-TEST_CASE("scenario: a missing required key is named with the table's position, unit and range") {
+TEST_CASE("scenario: a missing required key is named with the table's position and its unit and range") {
   Workspace ws;
   const std::string text = without_line(seed("linear.toml"), "mass = 750.0");
   const fs::path file = ws.write("missing.toml", text);
@@ -381,10 +403,10 @@ TEST_CASE("scenario: a start position beyond the track is refused") {
 TEST_CASE("scenario: a duration past the rail end is refused with the arrival time") {
   Workspace ws;
   const std::string text =
-      replaced(seed("linear.toml"), "time_step = 2e-5", "time_step = 2e-5\nduration = 5.0");
+      replaced(seed("linear.toml"), "time_step = 2e-5 ", "duration = 5.0\ntime_step = 2e-5 ");
   const fs::path file = ws.write("duration.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "5.0\n") + "key 'integrator.duration': ");
+  CHECK_STARTS_WITH(msg, at(file, text, "5.0\ntime_step") + "key 'integrator.duration': ");
   CHECK_CONTAINS(msg, "past the rail end (it arrives at " + g4(160.0 / 55.55555555555556) + " s)");
 }
 

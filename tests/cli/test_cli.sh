@@ -1,0 +1,285 @@
+#!/usr/bin/env bash
+# Command-line behaviour as a user meets it: listing and describing plugins, exit codes, one-line
+# error messages with file:line:column, and results that appear atomically (never partial, unless
+# --keep-partial asks for OUT.partial).
+#
+# usage: test_cli.sh TRACKDYN_BINARY SOURCE_DIR TEST_PLUGIN_DIR
+# Prints what it checks; exits non-zero at the first failure.
+set -u
+
+if [[ $# -ne 3 ]]; then
+  echo "usage: $0 TRACKDYN_BINARY SOURCE_DIR TEST_PLUGIN_DIR" >&2
+  exit 64
+fi
+BIN=$1
+SRC=$2
+TPD=$3
+SEED=$SRC/scenarios/seed
+unset TRACKDYN_PLUGIN_PATH  # only the built-in folder and what a test passes with --plugin-dir
+
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/trackdyn_cli_test.XXXXXX")
+BG_PID=""
+cleanup() {
+  if [[ -n $BG_PID ]]; then kill -KILL "$BG_PID" 2>/dev/null; fi
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+
+CHECKS=0
+check() { echo "check: $*"; }
+ok() { CHECKS=$((CHECKS + 1)); echo "  ok: $*"; }
+fail() {
+  echo "  FAIL: $*" >&2
+  if [[ -s $WORK/stdout ]]; then echo "  --- stdout:" >&2; sed 's/^/  | /' "$WORK/stdout" >&2; fi
+  if [[ -s $WORK/stderr ]]; then echo "  --- stderr:" >&2; sed 's/^/  | /' "$WORK/stderr" >&2; fi
+  exit 1
+}
+# run CMD...: runs it with stdout/stderr captured in $WORK/stdout, $WORK/stderr; exit code in RC.
+run() {
+  "$@" >"$WORK/stdout" 2>"$WORK/stderr"
+  RC=$?
+}
+expect_rc() { # expect_rc CODE
+  if [[ $RC -eq $1 ]]; then ok "exit code $1"; else fail "exit code $RC, expected $1"; fi
+}
+expect_out_line() { # expect_out_line 'exact line' : a whole line of stdout
+  if grep -qFx -- "$1" "$WORK/stdout"; then ok "stdout has line: $1"; else fail "stdout lacks the line: $1"; fi
+}
+expect_contains() { # expect_contains stdout|stderr 'text'
+  if grep -qF -- "$2" "$WORK/$1"; then ok "$1 contains: $2"; else fail "$1 lacks: $2"; fi
+}
+expect_one_error_line() { # exactly one line on stderr, and it starts with "error: "
+  local n_err n_all
+  n_err=$(grep -c '^error: ' "$WORK/stderr")
+  n_all=$(wc -l <"$WORK/stderr")
+  if [[ $n_err -eq 1 && $n_all -eq 1 ]]; then ok "stderr is one 'error:' line"; else
+    fail "stderr has $n_err 'error:' lines and $n_all lines in all, expected one 'error:' line"; fi
+}
+expect_no_results() { # expect_no_results OUT : no OUT, no OUT.partial, no hidden .OUT.tmp-* sibling
+  local out=$1 parent name
+  parent=$(dirname "$out")
+  name=$(basename "$out")
+  [[ ! -e $out ]] || fail "output directory $out exists"
+  [[ ! -e $out.partial ]] || fail "$out.partial exists without --keep-partial"
+  if compgen -G "$parent/.$name.tmp-*" >/dev/null; then fail "hidden temporary left: $(ls -d "$parent/.$name".tmp-*)"; fi
+  if compgen -G "$parent/.$name.old-*" >/dev/null; then fail "hidden old copy left: $(ls -d "$parent/.$name".old-*)"; fi
+  ok "no $name, no $name.partial, no .$name.tmp-* in $parent"
+}
+
+[[ -x $BIN ]] || fail "not an executable: $BIN"
+for d in "$TPD/throwing"; do [[ -d $d ]] || fail "test plugin folder missing: $d (build the test plugins)"; done
+
+# A scenario derived from the seed linear one: 20 m of track, probe at mid-span, given duration.
+small_linear() { # small_linear DURATION > file
+  sed -e 's/^length = 160\.0 .*/length = 20.0/' \
+      -e 's/position = 80\.0/position = 10.0/' \
+      -e "s/^time_step = 2e-5 .*/time_step = 2e-5\nduration = $1/" "$SEED/linear.toml"
+}
+
+# ------------------------------------------------------------------------------------------------
+check "trackdyn plugins lists both built-in laws"
+run "$BIN" plugins
+expect_rc 0
+grep -qE '^  kelvin_voigt  \[trackdyn\.kelvin_voigt [0-9]+\.[0-9]+\.[0-9]+, trackdyn_kelvin_voigt\.so\]$' "$WORK/stdout" \
+  || fail "no kelvin_voigt line with id, version and file"
+ok "kelvin_voigt listed with id, version and file"
+grep -qE '^  zener_preload  \[trackdyn\.zener_preload [0-9]+\.[0-9]+\.[0-9]+, trackdyn_zener_preload\.so\]$' "$WORK/stdout" \
+  || fail "no zener_preload line with id, version and file"
+ok "zener_preload listed with id, version and file"
+if grep -q 'rejected' "$WORK/stdout"; then fail "a built-in plugin was rejected"; fi
+ok "nothing rejected"
+
+check "trackdyn plugins --plugin-dir shows a rejected plugin with the reason"
+run "$BIN" plugins --plugin-dir "$TPD/wrong_abi_major"
+expect_rc 0
+expect_contains stdout "rejected $TPD/wrong_abi_major/trackdyn_wrong_abi_major.so"
+expect_contains stdout "has ABI major 2"
+
+check "trackdyn plugins describe zener_preload shows the equations and every parameter with unit and range"
+run "$BIN" plugins describe zener_preload
+expect_rc 0
+expect_contains stdout "plugin: trackdyn.zener_preload 1.0.0 (ABI 1.0,"
+expect_out_line "Equations:"
+expect_out_line "  k1 = k1_0 g(P), k2 = k2_0 g(P), c2 = c2_0 g(P),  g(P) = (1 + max(P,0)/P0)^x"
+expect_contains stdout "p_ref = k1_0 u + f2"
+expect_contains stdout "K*(w;P) = l G(P) [k1_0 + k2_0 i w c2_0/(k2_0 + i w c2_0)]"
+expect_out_line "Parameters ([foundation.parameters]):"
+expect_out_line "  k1_0  [N/m^2]  required  range [0, inf]"
+expect_out_line "  k2_0  [N/m^2]  required  range [0.001, inf]"
+expect_out_line "  c2_0  [N s/m^2]  required  range [1e-09, inf]"
+expect_out_line "  P0  [N/m or N]  default 64000  range [1e-06, inf]"
+expect_out_line "  x  [-]  default 0  range [-1, 1]"
+expect_out_line '  preload_measure  one of: "per_unit_length" "per_support" "per_reference_length"  default "per_unit_length"'
+expect_out_line "  reference_length  [m]  default 1  range [1e-06, inf]"
+expect_out_line '  form  one of: "incremental" "total"  default "incremental"'
+expect_contains stdout "preload exponent of g(P) = (1 + P/P0)^x"
+
+check "trackdyn plugins describe of an unknown law exits 3 and lists what is available"
+run "$BIN" plugins describe no_such_law
+expect_rc 3
+expect_one_error_line
+expect_contains stderr "unknown foundation law 'no_such_law'; available: kelvin_voigt zener_preload"
+
+# ------------------------------------------------------------------------------------------------
+check "an unknown key exits 2 with one 'error:' line at file:line:column and leaves no output"
+mkdir -p "$WORK/key"
+sed 's/^length = 160\.0 .*/length = 160.0\nlenght = 160.0/' "$SEED/linear.toml" >"$WORK/key/bad.toml"
+line=$(grep -n '^lenght' "$WORK/key/bad.toml" | cut -d: -f1)
+run "$BIN" run "$WORK/key/bad.toml" --out "$WORK/key/out"
+expect_rc 2
+expect_one_error_line
+grep -qE "^error: $WORK/key/bad\.toml:$line:[0-9]+: unknown key 'track\.lenght'" "$WORK/stderr" \
+  || fail "the error line does not start with $WORK/key/bad.toml:$line:COLUMN: unknown key 'track.lenght'"
+ok "error names $WORK/key/bad.toml:$line:COLUMN and the key"
+expect_contains stderr "did you mean 'length'"
+expect_no_results "$WORK/key/out"
+
+check "an unknown law exits non-zero naming the law and leaves no output"
+mkdir -p "$WORK/law"
+sed 's/law = "zener_preload"/law = "no_such_law"/' "$SEED/nonlinear.toml" >"$WORK/law/bad.toml"
+line=$(grep -n '^law = "no_such_law"' "$WORK/law/bad.toml" | cut -d: -f1)
+run "$BIN" run "$WORK/law/bad.toml" --out "$WORK/law/out"
+[[ $RC -ne 0 ]] || fail "exit code 0 for an unknown law"
+ok "exit code $RC"
+expect_one_error_line
+grep -qE "^error: $WORK/law/bad\.toml:$line:[0-9]+: " "$WORK/stderr" || fail "the error does not give file:$line:column"
+ok "error gives $WORK/law/bad.toml:$line:COLUMN"
+expect_contains stderr "unknown foundation law 'no_such_law'"
+expect_no_results "$WORK/law/out"
+
+# ------------------------------------------------------------------------------------------------
+# A tiny run whose law fails: test_throwing returns failure once |u| > u_fail = 1e-5 m.
+mkdir -p "$WORK/num"
+cat >"$WORK/num/fail.toml" <<'TOML'
+# Tiny run with the `throwing` test plugin: the law reports a failure once |u| > u_fail.
+[track]
+length = 20.0
+
+[foundation]
+type = "nodal"
+law = "test_throwing"
+
+[foundation.parameters]
+k = 8e7
+u_fail = 1e-5
+
+[vehicle]
+mass = 750.0
+static_load = 55e3
+speed = 50.0
+start_position = 5.0
+
+[integrator]
+duration = 0.02
+
+[output]
+probes = [{ name = "midspan", position = 10.0 }]
+TOML
+
+check "a numerical failure exits 4 naming time, step and law, and leaves no output"
+run "$BIN" run "$WORK/num/fail.toml" --out "$WORK/num/out" --plugin-dir "$TPD/throwing" --quiet
+expect_rc 4
+expect_one_error_line
+grep -qE '^error: .*at t = [0-9.e+-]+ s \(step [0-9]+' "$WORK/stderr" || fail "the error does not give 't = ... s (step N'"
+ok "error gives the time and the step"
+expect_contains stderr "law 'test_throwing' (plugin trackdyn.test.throwing 1.2.0)"
+expect_contains stderr "test_throwing: update failed at point"
+expect_no_results "$WORK/num/out"
+
+check "with --keep-partial a numerical failure leaves OUT.partial with a PARTIAL marker, and no OUT"
+run "$BIN" run "$WORK/num/fail.toml" --out "$WORK/num/out" --plugin-dir "$TPD/throwing" --quiet --keep-partial
+expect_rc 4
+[[ ! -e $WORK/num/out ]] || fail "$WORK/num/out exists after a failed run"
+ok "no $WORK/num/out"
+[[ -d $WORK/num/out.partial ]] || fail "no $WORK/num/out.partial"
+ok "$WORK/num/out.partial exists"
+marker=$(find "$WORK/num/out.partial" -maxdepth 1 -type f -name '*PARTIAL*' | head -1)
+[[ -n $marker ]] || fail "no PARTIAL marker file in $WORK/num/out.partial: $(ls -A "$WORK/num/out.partial")"
+ok "marker file $(basename "$marker")"
+grep -qi 'partial' "$marker" || fail "the marker $(basename "$marker") does not say the results are partial"
+ok "the marker says the results are partial"
+[[ -f $WORK/num/out.partial/probe_midspan.csv ]] || fail "no probe_midspan.csv kept in out.partial"
+ok "what was written is kept (probe_midspan.csv)"
+if compgen -G "$WORK/num/.out.tmp-*" >/dev/null; then fail "hidden temporary left next to out.partial"; fi
+ok "no .out.tmp-* left"
+[[ ! -e $WORK/num/out/run.json && ! -e $WORK/num/out.partial/run.json ]] || fail "a failed run wrote run.json"
+ok "no run.json for a failed run"
+
+# ------------------------------------------------------------------------------------------------
+check "a small valid run writes run.json, summary.json and the CSV files with the documented headers"
+mkdir -p "$WORK/ok"
+small_linear 0.01 >"$WORK/ok/small.toml"
+grep -q '^duration = 0.01$' "$WORK/ok/small.toml" || fail "could not derive the small scenario from the seed"
+run "$BIN" run "$WORK/ok/small.toml" --out "$WORK/ok/out" --quiet
+expect_rc 0
+for f in run.json summary.json probe_midspan.csv wheelset_0.csv; do
+  [[ -s $WORK/ok/out/$f ]] || fail "missing or empty $f in $WORK/ok/out: $(ls -A "$WORK/ok/out")"
+  ok "wrote $f"
+done
+hdr=$(head -n 1 "$WORK/ok/out/probe_midspan.csv")
+[[ $hdr == "time_s,deflection_m,velocity_m_per_s,acceleration_m_per_s2,foundation_force_N" ]] \
+  || fail "probe_midspan.csv header is '$hdr'"
+ok "probe_midspan.csv header"
+hdr=$(head -n 1 "$WORK/ok/out/wheelset_0.csv")
+[[ $hdr == "time_s,position_m,displacement_m,velocity_m_per_s,contact_force_N" ]] \
+  || fail "wheelset_0.csv header is '$hdr'"
+ok "wheelset_0.csv header"
+rows=$(($(wc -l <"$WORK/ok/out/wheelset_0.csv") - 1))
+[[ $rows -ge 500 && $rows -le 501 ]] || fail "wheelset_0.csv has $rows rows, expected 500 or 501 (0.01 s / 2e-5 s)"
+ok "wheelset_0.csv has $rows rows"
+grep -q '"scenario_hash"' "$WORK/ok/out/run.json" || fail "run.json has no scenario_hash"
+grep -q '"duration": 0.01' "$WORK/ok/out/run.json" || fail "run.json does not hold the resolved duration"
+ok "run.json holds the resolved scenario"
+if compgen -G "$WORK/ok/.out.tmp-*" >/dev/null; then fail "hidden temporary left after a successful run"; fi
+ok "no .out.tmp-* left"
+
+check "re-running into an existing result folder replaces it; a foreign folder is refused"
+run "$BIN" run "$WORK/ok/small.toml" --out "$WORK/ok/out" --quiet
+expect_rc 0
+[[ -s $WORK/ok/out/run.json ]] || fail "no run.json after the re-run"
+if compgen -G "$WORK/ok/.out.*" >/dev/null; then fail "hidden temporary or old copy left after the re-run"; fi
+ok "replaced, nothing hidden left"
+mkdir -p "$WORK/ok/mine"
+echo "precious" >"$WORK/ok/mine/notes.txt"
+run "$BIN" run "$WORK/ok/small.toml" --out "$WORK/ok/mine" --quiet
+[[ $RC -ne 0 ]] || fail "a folder that is not a trackdyn result was overwritten"
+[[ -f $WORK/ok/mine/notes.txt && ! -e $WORK/ok/mine/run.json ]] || fail "the foreign folder was changed"
+ok "refused (exit $RC), folder untouched"
+
+# ------------------------------------------------------------------------------------------------
+check "SIGINT during a longer run exits non-zero and leaves no output directory"
+mkdir -p "$WORK/sig"
+sed 's/^time_step = 2e-5 .*/time_step = 5e-6/' "$SEED/linear.toml" >"$WORK/sig/long.toml"
+"$BIN" run "$WORK/sig/long.toml" --out "$WORK/sig/out" --quiet >"$WORK/stdout" 2>"$WORK/stderr" &
+BG_PID=$!
+sleep 1
+kill -0 "$BG_PID" 2>/dev/null || fail "the long run ended within 1 s; cannot test the interruption"
+compgen -G "$WORK/sig/.out.tmp-*" >/dev/null || fail "no temporary results folder while the run is going"
+ok "run in progress (writing into $(basename "$(ls -d "$WORK/sig/.out.tmp-"*)"))"
+kill -INT "$BG_PID"
+for _ in $(seq 1 300); do
+  kill -0 "$BG_PID" 2>/dev/null || break
+  sleep 0.1
+done
+if kill -0 "$BG_PID" 2>/dev/null; then fail "still running 30 s after SIGINT"; fi
+wait "$BG_PID"
+RC=$?
+BG_PID=""
+[[ $RC -ne 0 ]] || fail "exit code 0 after SIGINT"
+ok "exit code $RC"
+expect_one_error_line
+expect_contains stderr "interrupted"
+expect_no_results "$WORK/sig/out"
+
+# ------------------------------------------------------------------------------------------------
+check "--out DIR/ (with the trailing slash shell completion adds) behaves like --out DIR"
+mkdir -p "$WORK/slash"
+run "$BIN" run "$WORK/ok/small.toml" --out "$WORK/slash/out/" --quiet
+expect_rc 0
+[[ -s $WORK/slash/out/run.json ]] || fail "no $WORK/slash/out/run.json"
+if compgen -G "$WORK/slash/.out.*" >/dev/null || compgen -G "$WORK/slash/out/.tmp-*" >/dev/null; then
+  fail "hidden temporary left"
+fi
+ok "results in $WORK/slash/out, nothing hidden left"
+
+echo "all $CHECKS checks passed"
