@@ -394,7 +394,16 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     const Eigen::VectorXd zfree = s.Avv_inv * s.rv;  // vehicle response with no contact force
 
     // Predictor.
-    for (std::size_t i = 0; i < s.n; ++i) s.uk[i] = s.constrained[i] ? 0.0 : nw.predict(s.u[i], s.v[i], s.a[i]);
+    {
+      // Raw, non-aliasing pointers: through the vectors GCC reloads their data pointers after
+      // every store and cannot vectorise.
+      double* __restrict uk = s.uk.data();
+      const double* __restrict u = s.u.data();
+      const double* __restrict v = s.v.data();
+      const double* __restrict a = s.a.data();
+      const char* __restrict fixed = s.constrained.data();
+      for (std::size_t i = 0; i < s.n; ++i) uk[i] = fixed[i] ? 0.0 : nw.predict(u[i], v[i], a[i]);
+    }
     for (std::size_t i = 0; i < s.nv; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
       s.zk[ii] = nw.predict(s.z[ii], s.zd[ii], s.zdd[ii]);
@@ -413,12 +422,18 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
 
       // Supports: evaluate the law at the iterate.
       if (nonlinear_supports) {
-        auto hu = s.host->u();
-        auto hv = s.host->v();
-        for (std::size_t i = 0; i < s.nodes; ++i) {
-          const std::size_t d = 2 * i;
-          hu[i] = s.uk[d];
-          hv[i] = nw.trial_velocity(s.uk[d], s.u[d], s.v[d], s.a[d]);
+        {
+          double* __restrict hu = s.host->u().data();
+          double* __restrict hv = s.host->v().data();
+          const double* __restrict uk = s.uk.data();
+          const double* __restrict u = s.u.data();
+          const double* __restrict v = s.v.data();
+          const double* __restrict a = s.a.data();
+          for (std::size_t i = 0; i < s.nodes; ++i) {
+            const std::size_t d = 2 * i;
+            hu[i] = uk[d];
+            hv[i] = nw.trial_velocity(uk[d], u[d], v[d], a[d]);
+          }
         }
         ++stats.law_evaluations;
         if (s.host->evaluate(dt) != TD_OK) {
@@ -438,9 +453,26 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         // cause is bounded by ||dU||_inf <= c_B ||A^{-1}||_{inf,w} ||R||_inf (see header).
         if (it > 1 && s.bound_test && set_consistent) {
           double rmax = 0.0;
-          for (std::size_t i = 0; i < s.nodes; ++i) {
-            const double r = s.constrained[2 * i] ? 0.0 : std::abs(s.f_prev[i] - f[i] + s.kref[i] * (s.uk[2 * i] - s.u_prev_w[i]));
-            rmax = r > rmax ? r : rmax;
+          {
+            const double* __restrict fp = s.f_prev.data();
+            const double* __restrict fk = f.data();
+            const double* __restrict kr = s.kref.data();
+            const double* __restrict uk = s.uk.data();
+            const double* __restrict up = s.u_prev_w.data();
+            const char* __restrict fixed = s.constrained.data();
+            double r0 = 0.0, r1 = 0.0;
+            std::size_t i = 0;
+            for (; i + 2 <= s.nodes; i += 2) {
+              const double e0 = fixed[2 * i] ? 0.0 : std::abs(fp[i] - fk[i] + kr[i] * (uk[2 * i] - up[i]));
+              const double e1 = fixed[2 * i + 2] ? 0.0 : std::abs(fp[i + 1] - fk[i + 1] + kr[i + 1] * (uk[2 * i + 2] - up[i + 1]));
+              r0 = e0 > r0 ? e0 : r0;
+              r1 = e1 > r1 ? e1 : r1;
+            }
+            for (; i < s.nodes; ++i) {
+              const double e0 = fixed[2 * i] ? 0.0 : std::abs(fp[i] - fk[i] + kr[i] * (uk[2 * i] - up[i]));
+              r0 = e0 > r0 ? e0 : r0;
+            }
+            rmax = std::max(r0, r1);
           }
           const double bound = s.contact_factor * s.inv_norm_w * rmax;
           last_correction = bound;
@@ -456,7 +488,9 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         }
         if (s.bound_test) {
           std::copy(f.begin(), f.end(), s.f_prev.begin());
-          for (std::size_t i = 0; i < s.nodes; ++i) s.u_prev_w[i] = s.uk[2 * i];
+          double* __restrict up = s.u_prev_w.data();
+          const double* __restrict uk = s.uk.data();
+          for (std::size_t i = 0; i < s.nodes; ++i) up[i] = uk[2 * i];
         }
         if (opt.full_newton) {
           s.A = s.Khat;
@@ -474,8 +508,11 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       // Rail right-hand side and solve with the fixed matrix.
       std::copy(s.rhs_hist.begin(), s.rhs_hist.end(), s.d0.begin());
       if (nonlinear_supports) {
-        const auto f = s.host->force();
-        for (std::size_t i = 0; i < s.nodes; ++i) s.d0[2 * i] += s.kref[i] * s.uk[2 * i] - f[i];
+        const double* __restrict f = s.host->force().data();
+        const double* __restrict kr = s.kref.data();
+        const double* __restrict uk = s.uk.data();
+        double* __restrict d0 = s.d0.data();
+        for (std::size_t i = 0; i < s.nodes; ++i) d0[2 * i] += kr[i] * uk[2 * i] - f[i];
       }
       for (auto d : s.constrained_list) s.d0[d] = 0.0;
       s.solve(s.d0, !y_ready);
