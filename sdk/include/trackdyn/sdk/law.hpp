@@ -150,23 +150,33 @@ struct Adapter {
     const int64_t s = b->state_size;
     batch->failed_index = -1;
     try {
+      // Hot loop without branches on the outcome: failures and non-finite outputs are
+      // accumulated (poison is NaN as soon as one output is NaN or infinite) and located only
+      // if something went wrong, by evaluating again (the update is pure).
+      bool all_ok = true;
+      double poison = 0.0;
       for (int64_t i = 0; i < b->count; ++i) {
         Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
-        const bool ok = law.evaluate(p);
-        if (!ok || !std::isfinite(p.force) || !std::isfinite(p.dfdu) || !std::isfinite(p.dfdv))
-            [[unlikely]] {
-          batch->failed_index = i;
-          char text[TD_MESSAGE_CAPACITY];
-          std::snprintf(text, sizeof text,
-                        "%s: update failed at point %lld (u = %.6g m, v = %.6g m/s, length = "
-                        "%.6g m): force = %.6g N, dF/du = %.6g N/m",
-                        L::name, static_cast<long long>(i), p.u, p.v, p.length, p.force, p.dfdu);
-          write_message(message, text);
-          return TD_ERROR_NUMERICAL;
-        }
+        all_ok &= law.evaluate(p);
+        poison += (p.force + p.dfdu + p.dfdv) * 0.0;
         b->force[i] = p.force;
         b->dfdu[i] = p.dfdu;
         b->dfdv[i] = p.dfdv;
+      }
+      if (all_ok && poison == 0.0) [[likely]]
+        return TD_OK;
+      for (int64_t i = 0; i < b->count; ++i) {
+        Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
+        const bool ok = law.evaluate(p);
+        if (ok && std::isfinite(p.force) && std::isfinite(p.dfdu) && std::isfinite(p.dfdv)) continue;
+        batch->failed_index = i;
+        char text[TD_MESSAGE_CAPACITY];
+        std::snprintf(text, sizeof text,
+                      "%s: update failed at point %lld (u = %.6g m, v = %.6g m/s, length = "
+                      "%.6g m): force = %.6g N, dF/du = %.6g N/m",
+                      L::name, static_cast<long long>(i), p.u, p.v, p.length, p.force, p.dfdu);
+        write_message(message, text);
+        return TD_ERROR_NUMERICAL;
       }
       return TD_OK;
     } catch (const std::exception& e) {
