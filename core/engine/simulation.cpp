@@ -106,6 +106,7 @@ struct Simulation::Impl {
   double contact_factor = 1.0;   // 1 + sum_j ||B_j||_1 bound of the contact coupling
   std::vector<double> f_prev, u_prev_w;
   double umax_committed = 0.0;  // max |u|, |z| of the committed state
+  std::vector<double> vbase;    // per support: trial velocity = a1 w + vbase (this step)
   std::vector<double> support_force;
 
   double dot_B(std::size_t j, std::span<const double> x) const {
@@ -221,6 +222,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     for (std::size_t i = 0; i < s.nodes; ++i)
       s.kref[i] = std::max(0.0, s.host->dfdu()[i] + s.newmark.damping_factor() * s.host->dfdv()[i]);
     s.support_force.assign(s.nodes, 0.0);
+    s.vbase.assign(s.nodes, 0.0);
   }
   s.A = s.Khat;
   for (std::size_t i = 0; i < s.nodes; ++i) s.A.add(2 * i, 2 * i, s.kref[i]);
@@ -402,7 +404,17 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       const double* __restrict v = s.v.data();
       const double* __restrict a = s.a.data();
       const char* __restrict fixed = s.constrained.data();
-      for (std::size_t i = 0; i < s.n; ++i) uk[i] = fixed[i] ? 0.0 : nw.predict(u[i], v[i], a[i]);
+      // The integrator's (linear) predictor, as coefficients: p = cu u + cv v + ca a.
+      const double cu = nw.predict(1.0, 0.0, 0.0), cv = nw.predict(0.0, 1.0, 0.0), ca = nw.predict(0.0, 0.0, 1.0);
+      for (std::size_t i = 0; i < s.n; ++i) uk[i] = fixed[i] ? 0.0 : cu * u[i] + cv * v[i] + ca * a[i];
+      // Velocity of a trial displacement w of a support DOF: a1 w + vbase (Newmark), with
+      // vbase = -a1 u_n - a4 v_n - a5 a_n fixed for the step.
+      if (nonlinear_supports) {
+        double* __restrict vb = s.vbase.data();
+        const double c0 = nw.trial_velocity(0.0, 1.0, 0.0, 0.0), c1 = nw.trial_velocity(0.0, 0.0, 1.0, 0.0),
+                     c2 = nw.trial_velocity(0.0, 0.0, 0.0, 1.0);
+        for (std::size_t i = 0; i < s.nodes; ++i) vb[i] = c0 * u[2 * i] + c1 * v[2 * i] + c2 * a[2 * i];
+      }
     }
     for (std::size_t i = 0; i < s.nv; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
@@ -426,13 +438,11 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
           double* __restrict hu = s.host->u().data();
           double* __restrict hv = s.host->v().data();
           const double* __restrict uk = s.uk.data();
-          const double* __restrict u = s.u.data();
-          const double* __restrict v = s.v.data();
-          const double* __restrict a = s.a.data();
+          const double* __restrict vb = s.vbase.data();
+          const double c_a1 = a1;
           for (std::size_t i = 0; i < s.nodes; ++i) {
-            const std::size_t d = 2 * i;
-            hu[i] = uk[d];
-            hv[i] = nw.trial_velocity(uk[d], u[d], v[d], a[d]);
+            hu[i] = uk[2 * i];
+            hv[i] = c_a1 * uk[2 * i] + vb[i];
           }
         }
         ++stats.law_evaluations;

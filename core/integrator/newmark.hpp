@@ -29,9 +29,11 @@ class Integrator {
   virtual void history(std::span<const double> u, std::span<const double> v,
                        std::span<const double> a, std::span<double> hm,
                        std::span<double> hc) const = 0;
-  /// Velocity implied by a trial displacement of one DOF.
+  /// Velocity implied by a trial displacement of one DOF; linear in its arguments (the engine
+  /// uses its coefficients).
   [[nodiscard]] virtual double trial_velocity(double u_new, double u, double v, double a) const = 0;
-  /// Predictor for the first iterate of one DOF.
+  /// Predictor for the first iterate of one DOF; must be linear in (u, v, a) (the engine uses
+  /// its coefficients).
   [[nodiscard]] virtual double predict(double u, double v, double a) const = 0;
   /// After convergence: v, a <- values at t_{n+1} (u is the converged displacement).
   virtual void finish(std::span<const double> u_new, std::span<const double> u,
