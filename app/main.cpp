@@ -5,8 +5,8 @@
 #include "runner/run_study.hpp"
 #include "scenario/scenario.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <csignal>
 #include <cstdio>
@@ -53,15 +53,17 @@ int cmd_plugins_list(const plugin::Registry& reg) {
   for (const auto& law : reg.laws())
     std::cout << "  " << law.name() << "  [" << law.plugin().id << " " << law.plugin().version << ", "
               << law.plugin().file.filename().string() << "]\n      " << law.summary() << "\n";
-  for (const auto& r : reg.rejected()) std::cout << "  rejected " << r.file.string() << ": " << r.reason << "\n";
+  for (const auto& r : reg.rejected())
+    std::cout << "  rejected " << r.file.string() << ": " << r.reason << "\n";
   return 0;
 }
 
 int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
   const plugin::Law& law = reg.find(name);
   std::cout << law.name() << " — " << law.summary() << "\n"
-            << "plugin: " << law.plugin().id << " " << law.plugin().version << " (ABI " << law.plugin().abi_major
-            << "." << law.plugin().abi_minor << ", " << law.plugin().file.string() << ")\n"
+            << "plugin: " << law.plugin().id << " " << law.plugin().version << " (ABI "
+            << law.plugin().abi_major << "." << law.plugin().abi_minor << ", " << law.plugin().file.string()
+            << ")\n"
             << "complex stiffness K*(w; P): " << (law.has_complex_stiffness() ? "yes" : "no") << "\n\n"
             << "Equations:\n";
   std::stringstream eq(law.equations());
@@ -76,8 +78,9 @@ int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
       for (const auto& w : words) std::cout << " \"" << w << "\"";
       std::cout << "  default \"" << words[static_cast<std::size_t>(p.default_value)] << "\"";
     } else {
-      std::cout << "  [" << p.unit << "]  " << (p.required ? "required" : "default " + fmt_num(p.default_value))
-                << "  range [" << fmt_num(p.lower) << ", " << fmt_num(p.upper) << "]";
+      std::cout << "  [" << p.unit << "]  "
+                << (p.required ? "required" : "default " + fmt_num(p.default_value)) << "  range ["
+                << fmt_num(p.lower) << ", " << fmt_num(p.upper) << "]";
     }
     std::cout << "\n      " << p.doc << "\n";
   }
@@ -131,7 +134,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", TRACKDYN_VERSION);
   app.require_subcommand(1);
   std::vector<std::string> plugin_dirs;
-  app.add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins (after TRACKDYN_PLUGIN_PATH)");
+  app.add_option("--plugin-dir", plugin_dirs,
+                 "extra folder to search for plugins (after TRACKDYN_PLUGIN_PATH)");
 
   auto* run = app.add_subcommand("run", "run a scenario (or all its [[variants]]) into a results folder");
   std::string scenario_file, out_dir;

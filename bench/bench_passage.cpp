@@ -51,15 +51,17 @@ int main(int argc, char** argv) {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     const auto& mesh = model::build_setup(*s).track.mesh;
-    std::printf("%s [%s]: %zu DOFs, %zu steps, %.2f iterations/step, %.2f law evaluations/step, %.2f solves/step\n",
-                file.c_str(), variant.c_str(), mesh.dofs(), stats.steps,
-                static_cast<double>(stats.iterations) / static_cast<double>(stats.steps),
-                static_cast<double>(stats.law_evaluations) / static_cast<double>(stats.steps),
-                static_cast<double>(stats.linear_solves) / static_cast<double>(stats.steps));
-    std::printf("time loop: min %.3f s, median %.3f s, max %.3f s over %d runs (%.2f us/step); peak RSS %.1f MB\n",
-                seconds.front(), seconds[seconds.size() / 2], seconds.back(), repeats,
-                seconds[seconds.size() / 2] / static_cast<double>(stats.steps) * 1e6,
-                static_cast<double>(ru.ru_maxrss) / 1024.0);
+    std::printf(
+        "%s [%s]: %zu DOFs, %zu steps, %.2f iterations/step, %.2f law evaluations/step, %.2f solves/step\n",
+        file.c_str(), variant.c_str(), mesh.dofs(), stats.steps,
+        static_cast<double>(stats.iterations) / static_cast<double>(stats.steps),
+        static_cast<double>(stats.law_evaluations) / static_cast<double>(stats.steps),
+        static_cast<double>(stats.linear_solves) / static_cast<double>(stats.steps));
+    std::printf(
+        "time loop: min %.3f s, median %.3f s, max %.3f s over %d runs (%.2f us/step); peak RSS %.1f MB\n",
+        seconds.front(), seconds[seconds.size() / 2], seconds.back(), repeats,
+        seconds[seconds.size() / 2] / static_cast<double>(stats.steps) * 1e6,
+        static_cast<double>(ru.ru_maxrss) / 1024.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

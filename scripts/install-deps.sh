@@ -16,6 +16,7 @@ packages=(
   libcli11-dev             # command line
   nlohmann-json3-dev       # run.json, summary.json
   gnuplot-nox              # figures (PNG through the pngcairo terminal)
+  clang-format git         # code style check in the test suite
 )
 
 missing=()

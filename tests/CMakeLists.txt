@@ -48,3 +48,12 @@ endif()
 add_test(NAME sdk_out_of_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/test_out_of_tree.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(sdk_out_of_tree PROPERTIES LABELS "unit")
+
+# Formatting is part of the code standard: every C/C++ source must match .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME clang_format
+           COMMAND bash -c "cd '${PROJECT_SOURCE_DIR}' && git ls-files '*.cpp' '*.hpp' '*.h' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
+           )
+  set_tests_properties(clang_format PROPERTIES LABELS "unit")
+endif()

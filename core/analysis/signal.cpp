@@ -120,8 +120,7 @@ double dominant_frequency(std::span<const double> x, double dt, double f_min, do
   return std::clamp(f, f_min, f_max);
 }
 
-Spectrogram spectrogram(std::span<const double> x, double dt, double t0, double window_s,
-                        double overlap) {
+Spectrogram spectrogram(std::span<const double> x, double dt, double t0, double window_s, double overlap) {
   require(std::isfinite(dt) && dt > 0.0, "spectrogram: dt must be > 0");
   require(std::isfinite(overlap) && overlap >= 0.0 && overlap < 1.0,
           "spectrogram: overlap must be in [0, 1)");
@@ -168,13 +167,11 @@ Spectrogram spectrogram(std::span<const double> x, double dt, double t0, double 
   return s;
 }
 
-void write_spectrogram_csv(const Spectrogram& spectrogram, const std::string& path,
-                           double f_max_Hz) {
+void write_spectrogram_csv(const Spectrogram& spectrogram, const std::string& path, double f_max_Hz) {
   const std::size_t nbins = spectrogram.frequencies_Hz.size();
   if (spectrogram.magnitude.size() != spectrogram.times_s.size() * nbins)
     throw std::invalid_argument("write_spectrogram_csv: magnitude size does not match " +
-                                std::to_string(spectrogram.times_s.size()) + " x " +
-                                std::to_string(nbins));
+                                std::to_string(spectrogram.times_s.size()) + " x " + std::to_string(nbins));
   std::ofstream out(path);
   if (!out) throw std::runtime_error("write_spectrogram_csv: cannot open '" + path + "'");
   out.precision(10);
@@ -184,8 +181,7 @@ void write_spectrogram_csv(const Spectrogram& spectrogram, const std::string& pa
     for (std::size_t k = 0; k < nbins; ++k) {
       const double f = spectrogram.frequencies_Hz[k];
       if (f > f_max_Hz) break;
-      out << spectrogram.times_s[j] << ',' << f << ',' << spectrogram.magnitude[j * nbins + k]
-          << '\n';
+      out << spectrogram.times_s[j] << ',' << f << ',' << spectrogram.magnitude[j * nbins + k] << '\n';
     }
   }
   out.flush();

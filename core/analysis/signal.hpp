@@ -46,13 +46,11 @@ struct Spectrogram {
 // t0 + (k*H + N/2) * dt. Only windows that fit completely inside x are produced (none if x is
 // shorter than one window; frequencies_Hz is filled regardless). No mean removal is done.
 // Throws std::invalid_argument if dt <= 0, N < 2, or overlap is outside [0, 1).
-Spectrogram spectrogram(std::span<const double> x, double dt, double t0, double window_s,
-                        double overlap);
+Spectrogram spectrogram(std::span<const double> x, double dt, double t0, double window_s, double overlap);
 
 // Writes header "time_s,frequency_Hz,magnitude" then one row per (time, frequency) with
 // frequency <= f_max_Hz, time-major, with a blank line between time blocks (gnuplot pm3d
 // friendly). Throws std::runtime_error naming the path on I/O failure.
-void write_spectrogram_csv(const Spectrogram& spectrogram, const std::string& path,
-                           double f_max_Hz);
+void write_spectrogram_csv(const Spectrogram& spectrogram, const std::string& path, double f_max_Hz);
 
 }  // namespace trackdyn::analysis

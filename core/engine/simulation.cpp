@@ -28,7 +28,8 @@ std::string fmt(const char* f, double a) {
   double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0, poison = 0.0;  // poison: NaN if any x is NaN/inf
   std::size_t i = 0;
   for (; i + 4 <= x.size(); i += 4) {
-    const double a0 = std::abs(x[i]), a1 = std::abs(x[i + 1]), a2 = std::abs(x[i + 2]), a3 = std::abs(x[i + 3]);
+    const double a0 = std::abs(x[i]), a1 = std::abs(x[i + 1]), a2 = std::abs(x[i + 2]),
+                 a3 = std::abs(x[i + 3]);
     poison += (a0 + a1 + a2 + a3) * 0.0;
     m0 = a0 > m0 ? a0 : m0;
     m1 = a1 > m1 ? a1 : m1;
@@ -76,7 +77,7 @@ struct Simulation::Impl {
   integrator::Newmark newmark{1.0};
   // nodal supports
   std::optional<foundation::LawHost> host;
-  std::vector<double> kref;   // tangent used in A (per node)
+  std::vector<double> kref;  // tangent used in A (per node)
   // rail state and work vectors
   std::vector<double> u, v, a, uk, d0, rhs_hist, rhs, hm, hc, tmp;
   // vehicle
@@ -85,10 +86,10 @@ struct Simulation::Impl {
   // contacts
   std::vector<vehicle::ContactPoint> points;
   std::vector<std::size_t> contact_dof;
-  std::vector<std::size_t> base;            // first rail DOF of the element under each wheel
+  std::vector<std::size_t> base;             // first rail DOF of the element under each wheel
   std::vector<std::array<double, 4>> shape;  // B_j entries on that element (constraints zeroed)
   std::vector<char> on_rail;
-  std::vector<std::vector<double>> Y;        // A^{-1} B_j
+  std::vector<std::vector<double>> Y;  // A^{-1} B_j
   Eigen::MatrixXd G, H, S;
   Eigen::VectorXd lambda, cvec, bvec, w0, delta, kt, fc;
   std::vector<double> contact_force, contact_position, contact_rail_w;
@@ -102,8 +103,8 @@ struct Simulation::Impl {
   std::vector<double> col_val;
   // A-posteriori acceptance without a solve (see run()).
   bool bound_test = false;
-  double inv_norm_w = 0.0;       // max_i sum_{j in w-DOFs} |A^{-1}_ij|
-  double contact_factor = 1.0;   // 1 + sum_j ||B_j||_1 bound of the contact coupling
+  double inv_norm_w = 0.0;      // max_i sum_{j in w-DOFs} |A^{-1}_ij|
+  double contact_factor = 1.0;  // 1 + sum_j ||B_j||_1 bound of the contact coupling
   std::vector<double> f_prev, u_prev_w;
   double umax_committed = 0.0;  // max |u|, |z| of the committed state
   std::vector<double> vbase;    // per support: trial velocity = a1 w + vbase (this step)
@@ -216,9 +217,8 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     std::fill(s.host->u().begin(), s.host->u().end(), 0.0);
     std::fill(s.host->v().begin(), s.host->v().end(), 0.0);
     if (s.host->evaluate(setup_.dt) != TD_OK)
-      throw NumericalFailure("law '" + tm.nodal_law->law().name() +
-                                 "' failed at rest (t = 0): " + s.host->message(),
-                             0.0, 0);
+      throw NumericalFailure(
+          "law '" + tm.nodal_law->law().name() + "' failed at rest (t = 0): " + s.host->message(), 0.0, 0);
     for (std::size_t i = 0; i < s.nodes; ++i)
       s.kref[i] = std::max(0.0, s.host->dfdu()[i] + s.newmark.damping_factor() * s.host->dfdv()[i]);
     s.support_force.assign(s.nodes, 0.0);
@@ -375,8 +375,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       mesh.locate(x, e, xi);
       s.base[j] = 2 * e;
       const auto sh = track::hermite_shape(xi, mesh.h);
-      for (int q = 0; q < 4; ++q)
-        s.shape[j][q] = (s.on_rail[j] && !s.constrained[2 * e + q]) ? sh.n[q] : 0.0;
+      for (int q = 0; q < 4; ++q) s.shape[j][q] = (s.on_rail[j] && !s.constrained[2 * e + q]) ? sh.n[q] : 0.0;
     }
     bool y_ready = false;  // Y = A^{-1} B for this step's wheel positions
 
@@ -405,7 +404,8 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       const double* __restrict a = s.a.data();
       const char* __restrict fixed = s.constrained.data();
       // The integrator's (linear) predictor, as coefficients: p = cu u + cv v + ca a.
-      const double cu = nw.predict(1.0, 0.0, 0.0), cv = nw.predict(0.0, 1.0, 0.0), ca = nw.predict(0.0, 0.0, 1.0);
+      const double cu = nw.predict(1.0, 0.0, 0.0), cv = nw.predict(0.0, 1.0, 0.0),
+                   ca = nw.predict(0.0, 0.0, 1.0);
       for (std::size_t i = 0; i < s.n; ++i) uk[i] = fixed[i] ? 0.0 : cu * u[i] + cv * v[i] + ca * a[i];
       // Velocity of a trial displacement w of a support DOF: a1 w + vbase (Newmark), with
       // vbase = -a1 u_n - a4 v_n - a5 a_n fixed for the step.
@@ -431,7 +431,6 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i)
       uscale = std::max(uscale, std::max(std::abs(s.zk[i]), std::abs(s.z[i])));
     for (it = 1; it <= opt.max_iterations; ++it) {
-
       // Supports: evaluate the law at the iterate.
       if (nonlinear_supports) {
         {
@@ -452,8 +451,8 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
                             setup_.track.nodal_law->law().plugin().id + " " +
                             setup_.track.nodal_law->law().plugin().version + ")";
           if (idx >= 0)
-            msg += " failed at node " + std::to_string(idx) + " (x = " +
-                   fmt("%.4g", mesh.node_position(static_cast<std::size_t>(idx))) + " m)";
+            msg += " failed at node " + std::to_string(idx) +
+                   " (x = " + fmt("%.4g", mesh.node_position(static_cast<std::size_t>(idx))) + " m)";
           throw NumericalFailure(msg + ": " + s.host->message(), t1, step);
         }
         const auto f = s.host->force();
@@ -474,7 +473,10 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
             std::size_t i = 0;
             for (; i + 2 <= s.nodes; i += 2) {
               const double e0 = fixed[2 * i] ? 0.0 : std::abs(fp[i] - fk[i] + kr[i] * (uk[2 * i] - up[i]));
-              const double e1 = fixed[2 * i + 2] ? 0.0 : std::abs(fp[i + 1] - fk[i + 1] + kr[i + 1] * (uk[2 * i + 2] - up[i + 1]));
+              const double e1 =
+                  fixed[2 * i + 2]
+                      ? 0.0
+                      : std::abs(fp[i + 1] - fk[i + 1] + kr[i + 1] * (uk[2 * i + 2] - up[i + 1]));
               r0 = e0 > r0 ? e0 : r0;
               r1 = e1 > r1 ? e1 : r1;
             }
@@ -489,7 +491,8 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
           if (bound <= opt.rtol * uscale) {
             ++stats.bound_accepts;
             for (std::size_t j = 0; j < s.nc; ++j) {
-              const double dn = s.on_rail[j] ? s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) : 0.0;
+              const double dn =
+                  s.on_rail[j] ? s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) : 0.0;
               s.contact_force[j] = setup_.contact.evaluate(dn).force;
             }
             converged = true;
@@ -547,7 +550,9 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         s.w0[jj] = s.dot_B(j, s.d0);
       }
       for (Eigen::Index i = 0; i < nci; ++i) {
-        s.bvec[i] = s.cvec[i] + s.kt[i] * (zfree[static_cast<Eigen::Index>(s.contact_dof[static_cast<std::size_t>(i)])] - s.w0[i]);
+        s.bvec[i] = s.cvec[i] +
+                    s.kt[i] * (zfree[static_cast<Eigen::Index>(s.contact_dof[static_cast<std::size_t>(i)])] -
+                               s.w0[i]);
         for (Eigen::Index j = 0; j < nci; ++j)
           s.S(i, j) = (i == j ? 1.0 : 0.0) + s.kt[i] * (s.H(i, j) + s.G(i, j));
       }
@@ -568,7 +573,8 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
 
       // Convergence from the size of the correction.
       double du = max_abs_diff(s.d0, s.uk);
-      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i) du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
+      for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i)
+        du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
       if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
       bool same_set = true;
       for (std::size_t j = 0; j < s.nc; ++j) {
@@ -605,12 +611,11 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       s.zk = s.z_new;
     }
     if (!converged)
-      throw NumericalFailure("nonlinear solve did not converge in " + std::to_string(opt.max_iterations) +
-                                 " iterations " + where() + ": last correction " +
-                                 fmt("%.3g", last_correction) + " m, tolerance rtol = " +
-                                 fmt("%.3g", opt.rtol) +
-                                 " (reduce the time step or raise [integrator] max_iterations)",
-                             t1, step);
+      throw NumericalFailure(
+          "nonlinear solve did not converge in " + std::to_string(opt.max_iterations) + " iterations " +
+              where() + ": last correction " + fmt("%.3g", last_correction) + " m, tolerance rtol = " +
+              fmt("%.3g", opt.rtol) + " (reduce the time step or raise [integrator] max_iterations)",
+          t1, step);
     stats.iterations += static_cast<std::size_t>(it);
     stats.max_iterations = std::max(stats.max_iterations, it);
 

@@ -40,8 +40,8 @@ struct TrackModel {
   track::RailProperties rail;
   track::EndCondition left = track::EndCondition::pinned;
   track::EndCondition right = track::EndCondition::pinned;
-  double rayleigh_alpha = 0.0;  ///< 1/s, on the rail mass
-  double rayleigh_beta = 0.0;   ///< s, on the rail stiffness
+  double rayleigh_alpha = 0.0;     ///< 1/s, on the rail mass
+  double rayleigh_beta = 0.0;      ///< s, on the rail stiffness
   double winkler_stiffness = 0.0;  ///< continuous Kelvin-Voigt foundation, N/m^2
   double winkler_damping = 0.0;    ///< N s/m^2
   /// Nodal supports: one law point per node, length = tributary length (null: none).
@@ -49,7 +49,7 @@ struct TrackModel {
 };
 
 struct SolverOptions {
-  double rtol = 1e-9;        ///< relative tolerance of the iteration (see header comment)
+  double rtol = 1e-9;  ///< relative tolerance of the iteration (see header comment)
   int max_iterations = 30;
   bool full_newton = false;  ///< refactorise every iteration (reference / tests)
   solver::SolverKind linear_solver = solver::SolverKind::banded;
@@ -86,9 +86,9 @@ struct RunStatistics {
   int max_iterations = 0;      ///< worst step
   std::size_t law_evaluations = 0;
   std::size_t factorisations = 0;
-  std::size_t linear_solves = 0;   ///< substitutions with the rail matrix in the time loop
-  std::size_t bound_accepts = 0;   ///< steps accepted by the a-posteriori bound (no extra solve)
-  double seconds = 0.0;  ///< wall time of the time loop
+  std::size_t linear_solves = 0;  ///< substitutions with the rail matrix in the time loop
+  std::size_t bound_accepts = 0;  ///< steps accepted by the a-posteriori bound (no extra solve)
+  double seconds = 0.0;           ///< wall time of the time loop
 };
 
 class Simulation {

@@ -15,9 +15,8 @@ Newmark::Newmark(double dt, double beta, double gamma) : dt_(dt), beta_(beta), g
   a5_ = 0.5 * dt * (gamma / beta - 2.0);
 }
 
-void Newmark::history(std::span<const double> u, std::span<const double> v,
-                      std::span<const double> a, std::span<double> hm,
-                      std::span<double> hc) const {
+void Newmark::history(std::span<const double> u, std::span<const double> v, std::span<const double> a,
+                      std::span<double> hm, std::span<double> hc) const {
   for (std::size_t i = 0; i < u.size(); ++i) {
     hm[i] = a0_ * u[i] + a2_ * v[i] + a3_ * a[i];
     hc[i] = a1_ * u[i] + a4_ * v[i] + a5_ * a[i];

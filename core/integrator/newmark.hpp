@@ -26,9 +26,8 @@ class Integrator {
   [[nodiscard]] virtual double mass_factor() const = 0;
   [[nodiscard]] virtual double damping_factor() const = 0;
   /// hm = a0 u + a2 v + a3 a, hc = a1 u + a4 v + a5 a (for r_hat = M hm + C hc).
-  virtual void history(std::span<const double> u, std::span<const double> v,
-                       std::span<const double> a, std::span<double> hm,
-                       std::span<double> hc) const = 0;
+  virtual void history(std::span<const double> u, std::span<const double> v, std::span<const double> a,
+                       std::span<double> hm, std::span<double> hc) const = 0;
   /// Velocity implied by a trial displacement of one DOF; linear in its arguments (the engine
   /// uses its coefficients).
   [[nodiscard]] virtual double trial_velocity(double u_new, double u, double v, double a) const = 0;
@@ -36,8 +35,8 @@ class Integrator {
   /// its coefficients).
   [[nodiscard]] virtual double predict(double u, double v, double a) const = 0;
   /// After convergence: v, a <- values at t_{n+1} (u is the converged displacement).
-  virtual void finish(std::span<const double> u_new, std::span<const double> u,
-                      std::span<double> v, std::span<double> a) const = 0;
+  virtual void finish(std::span<const double> u_new, std::span<const double> u, std::span<double> v,
+                      std::span<double> a) const = 0;
 };
 
 class Newmark final : public Integrator {

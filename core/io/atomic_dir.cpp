@@ -1,11 +1,11 @@
 #include "io/atomic_dir.hpp"
 
+#include <unistd.h>
 #include <mutex>
 #include <random>
 #include <set>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace trackdyn::io {
 
@@ -25,10 +25,12 @@ AtomicDirectory::AtomicDirectory(fs::path target) : target_(fs::absolute(target)
   if (fs::exists(target_, ec)) {
     if (!fs::is_directory(target_, ec))
       throw std::runtime_error("output " + target_.string() + " exists and is not a directory");
-    const bool ours = fs::exists(target_ / "run.json") || fs::exists(target_ / "study.json") || fs::is_empty(target_, ec);
+    const bool ours =
+        fs::exists(target_ / "run.json") || fs::exists(target_ / "study.json") || fs::is_empty(target_, ec);
     if (!ours)
-      throw std::runtime_error("output directory " + target_.string() +
-                               " exists and does not hold trackdyn results; choose another --out or remove it");
+      throw std::runtime_error(
+          "output directory " + target_.string() +
+          " exists and does not hold trackdyn results; choose another --out or remove it");
   }
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
@@ -36,7 +38,8 @@ AtomicDirectory::AtomicDirectory(fs::path target) : target_(fs::absolute(target)
   temporary_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
   fs::remove_all(temporary_, ec);
   fs::create_directory(temporary_, ec);
-  if (ec) throw std::runtime_error("cannot create output directory in " + parent.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create output directory in " + parent.string() + ": " + ec.message());
   std::lock_guard<std::mutex> lock(live_mutex);
   live().insert(temporary_.string());
 }

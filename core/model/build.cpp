@@ -17,7 +17,8 @@ engine::SimulationSetup build_setup(const scenario::Scenario& s) {
   } else {
     t.nodal_law = s.law_instance;
   }
-  setup.vehicle = std::make_shared<vehicle::Wheelset>(s.vehicle_mass, s.static_load, s.speed, s.start_position);
+  setup.vehicle =
+      std::make_shared<vehicle::Wheelset>(s.vehicle_mass, s.static_load, s.speed, s.start_position);
   setup.contact = s.contact;
   setup.dt = s.dt;
   setup.steps = s.steps;

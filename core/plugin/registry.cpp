@@ -3,6 +3,7 @@
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 #ifndef TRACKDYN_BUILTIN_PLUGIN_DIR
 #define TRACKDYN_BUILTIN_PLUGIN_DIR ""
@@ -66,8 +66,7 @@ std::vector<std::string> split_choices(const char* choices) {
 /// trust it.
 void check_schema(const fs::path& file, const td_law& law) {
   auto fail = [&](const std::string& what) {
-    throw PluginError("plugin " + file.string() + ": law '" + law.name + "' has an invalid schema: " +
-                      what);
+    throw PluginError("plugin " + file.string() + ": law '" + law.name + "' has an invalid schema: " + what);
   };
   if (law.param_count < 0 || (law.param_count > 0 && law.params == nullptr))
     fail("param_count " + std::to_string(law.param_count) + " with no table");
@@ -80,12 +79,10 @@ void check_schema(const fs::path& file, const td_law& law) {
     if (p.unit == nullptr || p.doc == nullptr) fail("parameter '" + n + "' has no unit or doc");
     if (p.kind == TD_PARAM_REAL) {
       if (std::isnan(p.lower) || std::isnan(p.upper) || p.lower > p.upper)
-        fail("parameter '" + n + "' has bounds [" + num(p.lower) + ", " +
-             num(p.upper) + "]");
+        fail("parameter '" + n + "' has bounds [" + num(p.lower) + ", " + num(p.upper) + "]");
       if (!p.required && !(p.default_value >= p.lower && p.default_value <= p.upper))
-        fail("parameter '" + n + "' default " + num(p.default_value) +
-             " lies outside its bounds [" + num(p.lower) + ", " + num(p.upper) +
-             "]");
+        fail("parameter '" + n + "' default " + num(p.default_value) + " lies outside its bounds [" +
+             num(p.lower) + ", " + num(p.upper) + "]");
     } else if (p.kind == TD_PARAM_CHOICE) {
       const auto words = split_choices(p.choices);
       if (words.empty()) fail("choice parameter '" + n + "' lists no choices");
@@ -122,11 +119,12 @@ std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(
     } catch (const std::exception&) {
     }
     if (!found.empty())
-      throw PluginError("plugin " + f + " has ABI major " + found.substr(std::string(TRACKDYN_ENTRY_PREFIX).size()) +
-                        " (entry '" + found + "'); this trackdyn expects ABI major " +
-                        std::to_string(TRACKDYN_ABI_MAJOR) + " (entry '" TRACKDYN_ENTRY_SYMBOL
-                        "'): rebuild the plugin against this trackdyn's SDK");
-    throw PluginError("file " + f + " is not a trackdyn plugin: it does not export '" TRACKDYN_ENTRY_SYMBOL "'");
+      throw PluginError(
+          "plugin " + f + " has ABI major " + found.substr(std::string(TRACKDYN_ENTRY_PREFIX).size()) +
+          " (entry '" + found + "'); this trackdyn expects ABI major " + std::to_string(TRACKDYN_ABI_MAJOR) +
+          " (entry '" TRACKDYN_ENTRY_SYMBOL "'): rebuild the plugin against this trackdyn's SDK");
+    throw PluginError("file " + f +
+                      " is not a trackdyn plugin: it does not export '" TRACKDYN_ENTRY_SYMBOL "'");
   }
   const td_plugin* desc = lib.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
   if (desc == nullptr) throw PluginError("plugin " + f + ": entry point returned NULL");
@@ -212,8 +210,8 @@ Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders))
         const td_plugin* desc = lib->lib_.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
         for (int i = 0; i < desc->law_count; ++i) {
           const td_law* law = &desc->laws[i];
-          const bool duplicate = std::any_of(laws_.begin(), laws_.end(),
-                                             [&](const Law& l) { return l.name() == law->name; });
+          const bool duplicate =
+              std::any_of(laws_.begin(), laws_.end(), [&](const Law& l) { return l.name() == law->name; });
           if (!duplicate) laws_.emplace_back(lib, law, pi);
         }
       } catch (const PluginError& e) {
@@ -243,8 +241,7 @@ std::shared_ptr<LawInstance> Law::create(std::span<const double> values) const {
   if (status != TD_OK || instance == nullptr)
     throw PluginError("law '" + name() + "' (plugin " + info_->id + " " + info_->version +
                       ") refused its parameters: " + message.text);
-  return std::make_shared<LawInstance>(*this, instance,
-                                       std::vector<double>(values.begin(), values.end()));
+  return std::make_shared<LawInstance>(*this, instance, std::vector<double>(values.begin(), values.end()));
 }
 
 LawInstance::~LawInstance() {

@@ -87,8 +87,7 @@ class LawInstance {
     return law_.raw().evaluate(instance_, &batch, &message);
   }
   /// K*(omega) of one support of `length` about `static_force`; nullopt if the law lacks it.
-  [[nodiscard]] std::optional<std::complex<double>> complex_stiffness(double omega,
-                                                                      double static_force,
+  [[nodiscard]] std::optional<std::complex<double>> complex_stiffness(double omega, double static_force,
                                                                       double length) const;
 
  private:

@@ -15,16 +15,16 @@ struct StepView {
   std::size_t step = 0;
   double time = 0.0;  ///< s
   const track::Mesh* mesh = nullptr;
-  std::span<const double> u, v, a;        ///< rail DOFs (w m positive down, theta rad), rates
-  std::span<const double> z, zd, zdd;     ///< vehicle DOFs and rates
-  std::span<const double> contact_force;  ///< N per contact point (>= 0)
+  std::span<const double> u, v, a;                  ///< rail DOFs (w m positive down, theta rad), rates
+  std::span<const double> z, zd, zdd;               ///< vehicle DOFs and rates
+  std::span<const double> contact_force;            ///< N per contact point (>= 0)
   std::span<const double> contact_position;         ///< m
   std::span<const double> contact_rail_deflection;  ///< rail w under each wheel, m
   std::span<const std::size_t> contact_dof;         ///< vehicle DOF of each contact
-  std::span<const double> support_force;  ///< nodal foundation force per node, N (empty: none)
-  double winkler_stiffness = 0.0;         ///< continuous foundation k, N/m^2 (0: none)
-  double winkler_damping = 0.0;           ///< continuous foundation c, N s/m^2
-  int iterations = 0;                     ///< nonlinear iterations of this step
+  std::span<const double> support_force;            ///< nodal foundation force per node, N (empty: none)
+  double winkler_stiffness = 0.0;                   ///< continuous foundation k, N/m^2 (0: none)
+  double winkler_damping = 0.0;                     ///< continuous foundation c, N s/m^2
+  int iterations = 0;                               ///< nonlinear iterations of this step
 
   /// Rail deflection, velocity and acceleration at x (Hermite interpolation).
   [[nodiscard]] double rail_field(std::span<const double> dofs, double x) const;

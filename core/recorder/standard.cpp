@@ -101,17 +101,22 @@ void SummaryRecorder::record(const StepView& v) {
 
 nlohmann::json SummaryRecorder::metrics() const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto finite_or_null = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  auto finite_or_null = [](double x) {
+    return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+  };
   nlohmann::json j;
   j["max_midspan_deflection_m"] = finite_or_null(max_w_);
-  j["mean_contact_deflection_m"] = n_contact_ ? finite_or_null(sum_contact_w_ / static_cast<double>(n_contact_)) : nullptr;
+  j["mean_contact_deflection_m"] =
+      n_contact_ ? finite_or_null(sum_contact_w_ / static_cast<double>(n_contact_)) : nullptr;
   j["max_midspan_acceleration_passage_m_per_s2"] = finite_or_null(max_a_passage_);
   j["entry_arrival_time_s"] = arrival_ >= 0.0 ? nlohmann::json(arrival_) : nlohmann::json(nullptr);
   const double fmax = 0.25 / dt_;
   j["entry_frequency_Hz"] = finite_or_null(
-      entry_a_.size() > 16 ? analysis::dominant_frequency(entry_a_, dt_, 2.0, std::min(fmax, 2000.0), false) : nan);
+      entry_a_.size() > 16 ? analysis::dominant_frequency(entry_a_, dt_, 2.0, std::min(fmax, 2000.0), false)
+                           : nan);
   j["wheelset_frequency_Hz"] = finite_or_null(
-      wheel_z_.size() > 16 ? analysis::dominant_frequency(wheel_z_, dt_, 2.0, std::min(fmax, 2000.0), true) : nan);
+      wheel_z_.size() > 16 ? analysis::dominant_frequency(wheel_z_, dt_, 2.0, std::min(fmax, 2000.0), true)
+                           : nan);
   j["max_midspan_acceleration_entry_m_per_s2"] = finite_or_null(max_a_entry_);
   j["rms_midspan_acceleration_exit_m_per_s2"] =
       n_exit_ ? finite_or_null(std::sqrt(sum_a2_exit_ / static_cast<double>(n_exit_))) : nullptr;

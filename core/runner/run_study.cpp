@@ -8,9 +8,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <exception>
 #include <fstream>
@@ -18,7 +19,6 @@
 #include <mutex>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 #ifndef TRACKDYN_VERSION
 #define TRACKDYN_VERSION "0.0.0"
@@ -93,7 +93,8 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   for (const auto& p : s.probes)
     owned.push_back(std::make_unique<recorder::ProbeRecorder>(dir, p.name, p.position, s.record_every));
   owned.push_back(std::make_unique<recorder::WheelsetRecorder>(dir, 0, s.record_every));
-  if (s.foundation_forces) owned.push_back(std::make_unique<recorder::FoundationRecorder>(dir, mesh, s.foundation_every));
+  if (s.foundation_forces)
+    owned.push_back(std::make_unique<recorder::FoundationRecorder>(dir, mesh, s.foundation_every));
   auto summary_owned = std::make_unique<recorder::SummaryRecorder>(s.length, s.duration, s.dt);
   recorder::SummaryRecorder* summary = summary_owned.get();
   owned.push_back(std::move(summary_owned));
@@ -108,8 +109,8 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
     if (!options.quiet && decile != last_decile) {
       last_decile = decile;
       std::lock_guard<std::mutex> lock(log_mutex);
-      spdlog::info("{}: {:3.0f} % ({:.3f} of {:.3f} s simulated)", label, 100.0 * fraction, fraction * s.duration,
-                   s.duration);
+      spdlog::info("{}: {:3.0f} % ({:.3f} of {:.3f} s simulated)", label, 100.0 * fraction,
+                   fraction * s.duration, s.duration);
     }
   };
   const engine::RunStatistics stats = sim.run(recorders, progress);
@@ -125,25 +126,25 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   run["scenario_hash"] = s.hash();
   if (s.law_instance) {
     const auto& info = s.law_instance->law().plugin();
-    run["plugins"] = nlohmann::json::array({{{"law", s.law},
-                                             {"id", info.id},
-                                             {"version", info.version},
-                                             {"abi", std::to_string(info.abi_major) + "." + std::to_string(info.abi_minor)},
-                                             {"file", info.file.string()},
-                                             {"file_hash_fnv1a64", info.file_hash}}});
+    run["plugins"] = nlohmann::json::array(
+        {{{"law", s.law},
+          {"id", info.id},
+          {"version", info.version},
+          {"abi", std::to_string(info.abi_major) + "." + std::to_string(info.abi_minor)},
+          {"file", info.file.string()},
+          {"file_hash_fnv1a64", info.file_hash}}});
   } else {
     run["plugins"] = nlohmann::json::array();
   }
   run["mesh"] = {{"elements", mesh.elements}, {"element_length_m", mesh.h}, {"dofs", mesh.dofs()}};
   run["steps"] = stats.steps;
-  run["statistics"] = {{"nonlinear_iterations", stats.iterations},
-                       {"max_iterations_in_a_step", stats.max_iterations},
-                       {"law_evaluations", stats.law_evaluations},
-                       {"factorisations", stats.factorisations},
-                       {"linear_solves", stats.linear_solves},
-                       {"steps_accepted_by_residual_bound", stats.bound_accepts}};
-  run["timings_s"] = {{"time_loop", stats.seconds},
-                      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+  run["statistics"] = {
+      {"nonlinear_iterations", stats.iterations}, {"max_iterations_in_a_step", stats.max_iterations},
+      {"law_evaluations", stats.law_evaluations}, {"factorisations", stats.factorisations},
+      {"linear_solves", stats.linear_solves},     {"steps_accepted_by_residual_bound", stats.bound_accepts}};
+  run["timings_s"] = {
+      {"time_loop", stats.seconds},
+      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
   run["command_line"] = options.command_line;
   run["host"] = host_name();
   run["finished_utc"] = utc_now();
@@ -151,8 +152,9 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   write_json(dir / "run.json", run);
   if (!options.quiet) {
     std::lock_guard<std::mutex> lock(log_mutex);
-    spdlog::info("{}: done in {:.2f} s ({} steps, {:.2f} iterations/step)", label, stats.seconds, stats.steps,
-                 static_cast<double>(stats.iterations) / static_cast<double>(std::max<std::size_t>(1, stats.steps)));
+    spdlog::info(
+        "{}: done in {:.2f} s ({} steps, {:.2f} iterations/step)", label, stats.seconds, stats.steps,
+        static_cast<double>(stats.iterations) / static_cast<double>(std::max<std::size_t>(1, stats.steps)));
   }
   return metrics;
 }
@@ -243,7 +245,8 @@ std::string format_table(const StudyResult& result) {
   std::vector<int> width;
   for (const auto& n : result.names) width.push_back(std::max(16, static_cast<int>(n.size()) + 2));
   s << std::left << std::setw(44) << "metric";
-  for (std::size_t i = 0; i < result.names.size(); ++i) s << std::right << std::setw(width[i]) << result.names[i];
+  for (std::size_t i = 0; i < result.names.size(); ++i)
+    s << std::right << std::setw(width[i]) << result.names[i];
   if (result.names.size() == 2) s << std::setw(12) << "ratio";
   s << "\n";
   if (result.metrics.empty()) return s.str();

@@ -15,16 +15,26 @@ std::string where(const toml::node& node, const std::string& fallback_file) {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -92,14 +102,16 @@ void Reader::missing(std::string_view key, const std::string& what, const std::s
       if (std::find(expected_.begin(), expected_.end(), name) != expected_.end()) continue;
       if (!closest(name, {std::string(key)}).empty()) {
         const auto& ks = k.source();
-        const std::string at = ks.begin.line > 0 ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
-                                                            static_cast<long>(ks.begin.column))
-                                                 : scenario::where(v, file_);
-        throw InputError(at + "unknown key '" + path(name) + "' (did you mean '" + std::string(key) + "'?); " +
-                         label + " '" + path(key) + "'" + suffix + " is required: " + what);
+        const std::string at = ks.begin.line > 0
+                                   ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
+                                              static_cast<long>(ks.begin.column))
+                                   : scenario::where(v, file_);
+        throw InputError(at + "unknown key '" + path(name) + "' (did you mean '" + std::string(key) +
+                         "'?); " + label + " '" + path(key) + "'" + suffix + " is required: " + what);
       }
     }
-  throw InputError(where_table() + "missing required " + label + " '" + path(key) + "'" + suffix + " (" + what + ")");
+  throw InputError(where_table() + "missing required " + label + " '" + path(key) + "'" + suffix + " (" +
+                   what + ")");
 }
 
 double Reader::real(std::string_view key, std::string_view unit, std::string_view doc,
@@ -194,7 +206,8 @@ bool Reader::flag(std::string_view key, std::string_view doc, bool fallback) {
   bool value = fallback;
   if (n != nullptr) {
     if (!n->is_boolean())
-      fail(key, "expected true or false (" + std::string(doc) + "), found " + type_name(*n) + " " + render(*n));
+      fail(key,
+           "expected true or false (" + std::string(doc) + "), found " + type_name(*n) + " " + render(*n));
     value = n->as_boolean()->get();
   }
   resolved[std::string(key)] = value;
@@ -215,7 +228,8 @@ std::optional<Reader> Reader::table(std::string_view key, bool required, std::st
   }
   if (sub.empty()) {
     if (required)
-      throw InputError(where_table() + "missing required table [" + path(key) + "] (" + std::string(doc) + ")");
+      throw InputError(where_table() + "missing required table [" + path(key) + "] (" + std::string(doc) +
+                       ")");
     return std::nullopt;
   }
   return Reader(sub, path(key), file_);
@@ -233,8 +247,8 @@ std::vector<Reader> Reader::tables(std::string_view key) {
     if (!item.is_table())
       throw InputError(scenario::where(item, file_) + "key '" + path(key) + "[" + std::to_string(i) +
                        "]': expected a table, found " + type_name(item));
-    out.emplace_back(std::vector<const toml::table*>{item.as_table()}, path(key) + "[" + std::to_string(i) + "]",
-                     file_);
+    out.emplace_back(std::vector<const toml::table*>{item.as_table()},
+                     path(key) + "[" + std::to_string(i) + "]", file_);
     ++i;
   }
   return out;
@@ -249,7 +263,8 @@ std::vector<std::string> Reader::keys() const {
 }
 
 void Reader::finish(const std::vector<std::string>& known) {
-  const std::vector<std::string> candidates = known.empty() ? std::vector<std::string>(used_.begin(), used_.end()) : known;
+  const std::vector<std::string> candidates =
+      known.empty() ? std::vector<std::string>(used_.begin(), used_.end()) : known;
   for (const auto* t : layers_) {
     for (const auto& [k, v] : *t) {
       const std::string key(k.str());
@@ -263,7 +278,8 @@ void Reader::finish(const std::vector<std::string>& known) {
                                             static_cast<long>(ks.begin.column))
                                  : scenario::where(v, file_);
       throw InputError(at + "unknown key '" + path(key) + "'" +
-                       (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; allowed here: " + allowed);
+                       (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
+                       "; allowed here: " + allowed);
     }
   }
 }

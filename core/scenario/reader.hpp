@@ -8,8 +8,8 @@
 
 #include "scenario/input_error.hpp"
 
-#include <nlohmann/json.hpp>
 #include <toml++/toml.h>
+#include <nlohmann/json.hpp>
 
 #include <optional>
 #include <set>
@@ -64,6 +64,7 @@ class Reader {
   /// report that key at its position; otherwise report the missing key at the table.
   [[noreturn]] void missing(std::string_view key, const std::string& what, const std::string& label = "key",
                             const std::string& suffix = "") const;
+
  public:
   /// Declare every key this table may hold (before reading): a missing required key is then
   /// matched only against keys that are not valid names themselves.

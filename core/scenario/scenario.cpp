@@ -36,20 +36,22 @@ std::string num(double v) {
 
 void read_track(Reader& root, Scenario& s) {
   auto t = root.table("track", true, "the rail: length, mesh, properties, ends");
-  t->expect({"length", "element_size", "bending_stiffness", "mass_per_length", "rayleigh_alpha", "rayleigh_beta",
-             "boundary", "boundary_left", "boundary_right"});
+  t->expect({"length", "element_size", "bending_stiffness", "mass_per_length", "rayleigh_alpha",
+             "rayleigh_beta", "boundary", "boundary_left", "boundary_right"});
   s.length = t->real("length", "m", "rail length", std::nullopt, 1e-3, 1e5);
   s.element_size = t->real("element_size", "m", "target beam element length", 0.1, 1e-4, 100.0);
   s.bending_stiffness =
       t->real("bending_stiffness", "N m^2", "rail bending stiffness EI (default UIC60: 210e9 x 30.55e-6)",
               210e9 * 30.55e-6, 1e-6, inf);
-  s.mass_per_length = t->real("mass_per_length", "kg/m", "rail mass per length (default UIC60)", 60.21, 1e-6, inf);
+  s.mass_per_length =
+      t->real("mass_per_length", "kg/m", "rail mass per length (default UIC60)", 60.21, 1e-6, inf);
   s.rayleigh_alpha = t->real("rayleigh_alpha", "1/s", "Rayleigh damping on the rail mass", 0.0, 0.0, inf);
   s.rayleigh_beta = t->real("rayleigh_beta", "s", "Rayleigh damping on the rail stiffness", 0.0, 0.0, inf);
   const std::vector<std::string> ends{"pinned", "clamped", "free"};
   const std::string both = t->word("boundary", "condition at both rail ends", ends, "pinned");
   s.left = end_condition(t->word("boundary_left", "condition at x = 0 (overrides boundary)", ends, both));
-  s.right = end_condition(t->word("boundary_right", "condition at x = length (overrides boundary)", ends, both));
+  s.right =
+      end_condition(t->word("boundary_right", "condition at x = length (overrides boundary)", ends, both));
   if (s.element_size > s.length)
     throw InputError(t->where("element_size") + "key 'track.element_size': " + num(s.element_size) +
                      " m is longer than the rail (" + num(s.length) + " m)");
@@ -65,7 +67,8 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
               {"continuous", "nodal"}, std::nullopt);
   if (type == "continuous") {
     s.foundation = FoundationType::continuous;
-    s.winkler_stiffness = f->real("stiffness", "N/m^2", "foundation stiffness per unit length", std::nullopt, 0.0, inf);
+    s.winkler_stiffness =
+        f->real("stiffness", "N/m^2", "foundation stiffness per unit length", std::nullopt, 0.0, inf);
     s.winkler_damping = f->real("damping", "N s/m^2", "foundation damping per unit length", 0.0, 0.0, inf);
     f->finish({"type", "stiffness", "damping"});
   } else {
@@ -91,11 +94,12 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
       names.emplace_back(spec.name);
       if (spec.kind == TD_PARAM_CHOICE) {
         const auto words = split(spec.choices);
-        const std::string w = params.word(spec.name, spec.doc, words,
-                                          words[static_cast<std::size_t>(spec.default_value)]);
+        const std::string w =
+            params.word(spec.name, spec.doc, words, words[static_cast<std::size_t>(spec.default_value)]);
         s.law_values.push_back(static_cast<double>(std::find(words.begin(), words.end(), w) - words.begin()));
       } else {
-        const std::optional<double> def = spec.required ? std::nullopt : std::optional<double>(spec.default_value);
+        const std::optional<double> def =
+            spec.required ? std::nullopt : std::optional<double>(spec.default_value);
         if (spec.required && !params.has(spec.name))
           params.report_missing(spec.name, std::string(spec.doc) + ", " + spec.unit, "law parameter",
                                 " of law '" + s.law + "'");
@@ -109,9 +113,8 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
       throw InputError(f->where("parameters") + "key 'foundation.parameters': " + e.what());
     }
     f->resolved["parameters"] = params.resolved;
-    f->resolved["plugin"] = {{"id", law->plugin().id},
-                             {"version", law->plugin().version},
-                             {"file_hash", law->plugin().file_hash}};
+    f->resolved["plugin"] = {
+        {"id", law->plugin().id}, {"version", law->plugin().version}, {"file_hash", law->plugin().file_hash}};
     f->finish({"type", "law", "parameters"});
   }
   root.resolved["foundation"] = f->resolved;
@@ -122,7 +125,8 @@ void read_vehicle(Reader& root, Scenario& s) {
   v->expect({"type", "mass", "static_load", "speed", "start_position"});
   v->word("type", "vehicle model", {"wheelset"}, "wheelset");
   s.vehicle_mass = v->real("mass", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, inf);
-  s.static_load = v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
+  s.static_load =
+      v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
   s.speed = v->real("speed", "m/s", "constant speed along +x", std::nullopt, 1e-6, 300.0);
   s.start_position = v->real("start_position", "m", "wheel position at t = 0", 0.0, -inf, inf);
   if (s.start_position < 0.0 || s.start_position > s.length)
@@ -143,7 +147,8 @@ void read_contact(Reader& root, Scenario& s) {
     r.finish({"law", "stiffness"});
   } else {
     s.contact.kind = contact::ContactKind::hertz;
-    s.contact.coefficient = r.real("coefficient", "N/m^1.5", "Hertz constant C in F = C delta^1.5", std::nullopt, 1.0, inf);
+    s.contact.coefficient =
+        r.real("coefficient", "N/m^1.5", "Hertz constant C in F = C delta^1.5", std::nullopt, 1.0, inf);
     r.finish({"law", "coefficient"});
   }
   root.resolved["contact"] = r.resolved;
@@ -156,15 +161,21 @@ void read_integrator(Reader& root, Scenario& s) {
   r.word("scheme", "time integrator", {"newmark"}, "newmark");
   s.dt = r.real("time_step", "s", "time step", 2e-5, 1e-9, 1.0);
   const double travel = (s.length - s.start_position) / s.speed;
-  s.duration = r.real("duration", "s", "simulated time (default: until the wheel reaches the rail end)", travel, 1e-9, 1e6);
+  s.duration = r.real("duration", "s", "simulated time (default: until the wheel reaches the rail end)",
+                      travel, 1e-9, 1e6);
   s.beta = r.real("beta", "-", "Newmark beta", 0.25, 1e-6, 1.0);
   s.gamma = r.real("gamma", "-", "Newmark gamma", 0.5, 0.0, 1.5);
-  s.rtol = r.real("tolerance", "-", "relative tolerance of the nonlinear iteration on the displacement correction", 1e-9, 1e-15, 1e-2);
-  s.max_iterations = static_cast<int>(r.integer("max_iterations", "nonlinear iterations per step", 30, 1, 1000));
+  s.rtol =
+      r.real("tolerance", "-", "relative tolerance of the nonlinear iteration on the displacement correction",
+             1e-9, 1e-15, 1e-2);
+  s.max_iterations =
+      static_cast<int>(r.integer("max_iterations", "nonlinear iterations per step", 30, 1, 1000));
   s.full_newton = r.word("newton", "modified (fixed matrix) or full (refactorise every iteration)",
                          {"modified", "full"}, "modified") == "full";
-  s.sparse_solver = r.word("linear_solver", "banded LAPACK or general sparse CHOLMOD", {"banded", "sparse"}, "banded") == "sparse";
-  s.max_deflection = r.real("max_deflection", "m", "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
+  s.sparse_solver = r.word("linear_solver", "banded LAPACK or general sparse CHOLMOD", {"banded", "sparse"},
+                           "banded") == "sparse";
+  s.max_deflection = r.real("max_deflection", "m",
+                            "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
   r.finish({"scheme", "time_step", "duration", "beta", "gamma", "tolerance", "max_iterations", "newton",
             "linear_solver", "max_deflection"});
   if (!(s.gamma >= 0.5 && 2.0 * s.beta >= s.gamma))
@@ -185,8 +196,9 @@ void read_integrator(Reader& root, Scenario& s) {
   if (s.dt > dt_max)
     throw InputError(r.where("time_step") + "key 'integrator.time_step': " + num(s.dt) +
                      " s is larger than the accuracy limit " + num(dt_max) + " s (" +
-                     (dt_mesh < dt_contact ? "the wheel must cross at most h/4 = " + num(h / 4) + " m per step"
-                                           : "20 steps per wheel-on-contact-spring period") +
+                     (dt_mesh < dt_contact
+                          ? "the wheel must cross at most h/4 = " + num(h / 4) + " m per step"
+                          : "20 steps per wheel-on-contact-spring period") +
                      "); use time_step <= " + num(dt_max));
   const double steps = std::round(s.duration / s.dt);
   s.steps = static_cast<std::size_t>(steps);
@@ -208,13 +220,15 @@ void read_output(Reader& root, Scenario& s) {
       throw InputError(p.where("position") + "key '" + p.path("position") + "': " + num(pr.position) +
                        " m is outside the rail [0, " + num(s.length) + "] m");
     if (!names.insert(pr.name).second)
-      throw InputError(p.where("name") + "key '" + p.path("name") + "': probe name \"" + pr.name + "\" is used twice");
+      throw InputError(p.where("name") + "key '" + p.path("name") + "': probe name \"" + pr.name +
+                       "\" is used twice");
     p.finish({"name", "position"});
     probes.push_back(p.resolved);
     s.probes.push_back(pr);
   }
   r.resolved["probes"] = probes;
-  s.record_every = static_cast<std::size_t>(r.integer("record_every", "write every n-th step", 1, 1, 1000000));
+  s.record_every =
+      static_cast<std::size_t>(r.integer("record_every", "write every n-th step", 1, 1, 1000000));
   s.foundation_forces = r.flag("foundation_forces", "write foundation_forces.csv (all nodes)", false);
   s.foundation_every = static_cast<std::size_t>(
       r.integer("foundation_every", "steps between foundation_forces.csv rows", 100, 1, 1000000));
@@ -236,7 +250,8 @@ Scenario read_scenario(Reader& root, const std::filesystem::path& file, const pl
   read_contact(root, s);
   read_integrator(root, s);
   read_output(root, s);
-  root.finish({"description", "track", "foundation", "vehicle", "contact", "integrator", "output", "variants"});
+  root.finish(
+      {"description", "track", "foundation", "vehicle", "contact", "integrator", "output", "variants"});
   s.resolved = root.resolved;
   if (!variant.empty()) s.resolved["variant"] = variant;
   return s;
@@ -266,8 +281,9 @@ Study load_study(const std::filesystem::path& file, const plugin::Registry& regi
   try {
     doc = toml::parse_file(f);
   } catch (const toml::parse_error& e) {
-    throw InputError(location(f, static_cast<long>(e.source().begin.line), static_cast<long>(e.source().begin.column)) +
-                     "TOML syntax error: " + std::string(e.description()));
+    throw InputError(
+        location(f, static_cast<long>(e.source().begin.line), static_cast<long>(e.source().begin.column)) +
+        "TOML syntax error: " + std::string(e.description()));
   } catch (const std::exception& e) {
     throw InputError(f + ": cannot read scenario: " + e.what());
   }

@@ -48,10 +48,10 @@ struct Scenario {
   std::shared_ptr<const plugin::LawInstance> law_instance;
 
   // [vehicle]
-  double vehicle_mass = 0.0;   ///< kg
-  double static_load = 0.0;    ///< N
-  double speed = 0.0;          ///< m/s
-  double start_position = 0.0; ///< m
+  double vehicle_mass = 0.0;    ///< kg
+  double static_load = 0.0;     ///< N
+  double speed = 0.0;           ///< m/s
+  double start_position = 0.0;  ///< m
 
   // [contact]
   contact::ContactLaw contact;
@@ -73,7 +73,7 @@ struct Scenario {
   bool foundation_forces = false;  ///< write foundation_forces.csv (all nodes, decimated)
   std::size_t foundation_every = 100;
 
-  nlohmann::json resolved;  ///< the scenario with defaults, as read
+  nlohmann::json resolved;                 ///< the scenario with defaults, as read
   [[nodiscard]] std::string hash() const;  ///< FNV-1a 64 of resolved.dump()
 };
 

@@ -30,8 +30,7 @@ void SymmetricBandMatrix::multiply(std::span<const double> x, std::span<double> 
   multiply_add(1.0, x, y);
 }
 
-void SymmetricBandMatrix::multiply_add(double alpha, std::span<const double> x,
-                                       std::span<double> y) const {
+void SymmetricBandMatrix::multiply_add(double alpha, std::span<const double> x, std::span<double> y) const {
   assert(x.size() == n_ && y.size() == n_);
   const std::size_t ld = kd_ + 1;
   for (std::size_t j = 0; j < n_; ++j) {
@@ -58,7 +57,8 @@ BandOperator::BandOperator(const SymmetricBandMatrix& a)
   for (std::size_t d = 0; d <= 2 * kd_; ++d)
     for (std::size_t i = 0; i < n_; ++i) {
       const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + d) - static_cast<std::ptrdiff_t>(kd_);
-      if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_)) diagonals_[d * n_ + i] = a(i, static_cast<std::size_t>(j));
+      if (j >= 0 && j < static_cast<std::ptrdiff_t>(n_))
+        diagonals_[d * n_ + i] = a(i, static_cast<std::size_t>(j));
     }
   // Longest run of interior rows equal to the row two above (period-2 structure).
   if (n_ > 4 * kd_ + 4) {
@@ -110,7 +110,8 @@ void BandOperator::multiply3(const BandOperator& a, std::span<const double> x, c
       const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i + d) - static_cast<std::ptrdiff_t>(kd);
       if (j < 0 || j >= static_cast<std::ptrdiff_t>(n)) continue;
       const auto jj = static_cast<std::size_t>(j);
-      sum += a.diagonals_[d * n + i] * x[jj] + b.diagonals_[d * n + i] * u[jj] + c.diagonals_[d * n + i] * w[jj];
+      sum +=
+          a.diagonals_[d * n + i] * x[jj] + b.diagonals_[d * n + i] * u[jj] + c.diagonals_[d * n + i] * w[jj];
     }
     y[i] = sum;
   };

@@ -56,7 +56,7 @@ class BandOperator {
 
  private:
   std::size_t n_ = 0, kd_ = 0;
-  std::vector<double> diagonals_;  ///< diagonal d (offset d - kd) at [d * n, (d + 1) * n)
+  std::vector<double> diagonals_;                  ///< diagonal d (offset d - kd) at [d * n, (d + 1) * n)
   std::size_t periodic_lo_ = 0, periodic_hi_ = 0;  ///< rows [lo, hi) repeat rows lo, lo + 1
 };
 

@@ -18,8 +18,8 @@ void dpbtrs_(const char* uplo, const int* n, const int* kd, const int* nrhs, con
 namespace trackdyn::solver {
 namespace {
 
-/// Forward (L y = b) and backward (L^T x = y) substitution for band width 3 with the band Cholesky factor held
-/// pre-scaled by the pivots: lrow[j][k-1] = L(j, j-k) / L(j,j), lcol[j][k-1] = L(j+k, j) / L(j,j),
+/// Forward (L y = b) and backward (L^T x = y) substitution for band width 3 with the band Cholesky factor
+/// held pre-scaled by the pivots: lrow[j][k-1] = L(j, j-k) / L(j,j), lcol[j][k-1] = L(j+k, j) / L(j,j),
 /// inv_diag[j] = 1 / L(j,j), k = 1..KD. Pre-scaling leaves one fused multiply-add on the
 /// dependency chain from x[j-1] to x[j], which halves the latency-bound cost of a row.
 template <int NRHS>
@@ -228,7 +228,8 @@ class SplitBandedCholesky final : public SpdSolver {
  public:
   void factor(const SymmetricBandMatrix& a) override {
     n_ = a.size();
-    if (a.bandwidth() != 3 || n_ < 64) throw std::invalid_argument("split solver needs band width 3, n >= 64");
+    if (a.bandwidth() != 3 || n_ < 64)
+      throw std::invalid_argument("split solver needs band width 3, n >= 64");
     n1_ = (n_ - 3) / 2;
     s0_ = n1_;
     n2_ = n_ - n1_ - 3;
@@ -265,7 +266,8 @@ class SplitBandedCholesky final : public SpdSolver {
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) Sm(r, c) = S[r][c];
     Eigen::LLT<Eigen::Matrix3d> llt(Sm);
-    if (llt.info() != Eigen::Success) throw std::runtime_error("banded Cholesky: matrix not positive definite");
+    if (llt.info() != Eigen::Success)
+      throw std::runtime_error("banded Cholesky: matrix not positive definite");
     const Eigen::Matrix3d Si = llt.solve(Eigen::Matrix3d::Identity());
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) s_inv_[r][c] = Si(r, c);
@@ -282,7 +284,8 @@ class SplitBandedCholesky final : public SpdSolver {
       r[i] = v;
     }
     double xs[3];
-    for (std::size_t i = 0; i < 3; ++i) xs[i] = s_inv_[i][0] * r[0] + s_inv_[i][1] * r[1] + s_inv_[i][2] * r[2];
+    for (std::size_t i = 0; i < 3; ++i)
+      xs[i] = s_inv_[i][0] * r[0] + s_inv_[i][1] * r[1] + s_inv_[i][2] * r[2];
     const double* __restrict z10 = z1_.data();
     const double* __restrict z11 = z1_.data() + n1_;
     const double* __restrict z12 = z1_.data() + 2 * n1_;
@@ -313,8 +316,7 @@ class SparseCholesky final : public SpdSolver {
     for (std::size_t j = 0; j < a.size(); ++j)
       for (std::size_t i = j; i <= std::min(a.size() - 1, j + a.bandwidth()); ++i) {
         const double v = a(i, j);
-        if (v != 0.0)
-          entries.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j), v);
+        if (v != 0.0) entries.emplace_back(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j), v);
       }
     matrix_.resize(n, n);
     matrix_.setFromTriplets(entries.begin(), entries.end());

@@ -33,9 +33,7 @@ ShapeValues hermite_shape(double xi, double h) {
   return s;
 }
 
-double Mesh::tributary_length(std::size_t i) const {
-  return (i == 0 || i == elements) ? 0.5 * h : h;
-}
+double Mesh::tributary_length(std::size_t i) const { return (i == 0 || i == elements) ? 0.5 * h : h; }
 
 void Mesh::locate(double x, std::size_t& element, double& xi) const {
   const double s = std::clamp(x / h, 0.0, static_cast<double>(elements));
@@ -64,8 +62,8 @@ void scatter(const Matrix4& ke, std::size_t e, double scale, solver::SymmetricBa
 
 RailMatrices assemble_rail(const Mesh& mesh, const RailProperties& rail, EndCondition left,
                            EndCondition right) {
-  RailMatrices out{solver::SymmetricBandMatrix(mesh.dofs(), 3),
-                   solver::SymmetricBandMatrix(mesh.dofs(), 3), {}};
+  RailMatrices out{
+      solver::SymmetricBandMatrix(mesh.dofs(), 3), solver::SymmetricBandMatrix(mesh.dofs(), 3), {}};
   const Matrix4 ke = beam_stiffness(rail.bending_stiffness, mesh.h);
   const Matrix4 me = beam_consistent_mass(rail.mass_per_length, mesh.h);
   for (std::size_t e = 0; e < mesh.elements; ++e) {
@@ -81,8 +79,7 @@ RailMatrices assemble_rail(const Mesh& mesh, const RailProperties& rail, EndCond
   return out;
 }
 
-void add_winkler_foundation(const Mesh& mesh, double k_f, double c_f,
-                            solver::SymmetricBandMatrix& stiffness,
+void add_winkler_foundation(const Mesh& mesh, double k_f, double c_f, solver::SymmetricBandMatrix& stiffness,
                             solver::SymmetricBandMatrix& damping) {
   const Matrix4 pattern = beam_consistent_mass(1.0, mesh.h);  // int N^T N dx
   for (std::size_t e = 0; e < mesh.elements; ++e) {

@@ -35,9 +35,9 @@ enum class EndCondition { pinned, clamped, free };
 
 /// A uniform mesh of `elements` elements of length h on [0, L].
 struct Mesh {
-  double length = 0.0;      ///< L, m
+  double length = 0.0;  ///< L, m
   std::size_t elements = 0;
-  double h = 0.0;           ///< element length, m
+  double h = 0.0;  ///< element length, m
   [[nodiscard]] std::size_t nodes() const { return elements + 1; }
   [[nodiscard]] std::size_t dofs() const { return 2 * nodes(); }
   [[nodiscard]] double node_position(std::size_t i) const { return static_cast<double>(i) * h; }
@@ -61,13 +61,12 @@ struct RailProperties {
   double mass_per_length = 0.0;    ///< kg/m
 };
 
-[[nodiscard]] RailMatrices assemble_rail(const Mesh& mesh, const RailProperties& rail,
-                                         EndCondition left, EndCondition right);
+[[nodiscard]] RailMatrices assemble_rail(const Mesh& mesh, const RailProperties& rail, EndCondition left,
+                                         EndCondition right);
 
 /// Adds a continuous Kelvin-Voigt (Winkler) foundation's consistent matrices:
 /// K += k_f * (consistent pattern), C += c_f * (consistent pattern). k_f N/m^2, c_f N s/m^2.
-void add_winkler_foundation(const Mesh& mesh, double k_f, double c_f,
-                            solver::SymmetricBandMatrix& stiffness,
+void add_winkler_foundation(const Mesh& mesh, double k_f, double c_f, solver::SymmetricBandMatrix& stiffness,
                             solver::SymmetricBandMatrix& damping);
 
 }  // namespace trackdyn::track

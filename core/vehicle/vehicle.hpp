@@ -22,9 +22,9 @@ class Vehicle {
  public:
   virtual ~Vehicle() = default;
   [[nodiscard]] virtual std::size_t dofs() const = 0;
-  [[nodiscard]] virtual Eigen::MatrixXd mass() const = 0;       ///< kg (kg m^2 for rotations)
-  [[nodiscard]] virtual Eigen::MatrixXd damping() const = 0;    ///< N s/m
-  [[nodiscard]] virtual Eigen::MatrixXd stiffness() const = 0;  ///< N/m
+  [[nodiscard]] virtual Eigen::MatrixXd mass() const = 0;            ///< kg (kg m^2 for rotations)
+  [[nodiscard]] virtual Eigen::MatrixXd damping() const = 0;         ///< N s/m
+  [[nodiscard]] virtual Eigen::MatrixXd stiffness() const = 0;       ///< N/m
   [[nodiscard]] virtual Eigen::VectorXd external_force() const = 0;  ///< N, downward positive
   [[nodiscard]] virtual std::vector<ContactPoint> contact_points() const = 0;
   [[nodiscard]] virtual double speed() const = 0;  ///< m/s, constant, along +x

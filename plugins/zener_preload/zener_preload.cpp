@@ -22,10 +22,8 @@ using namespace trackdyn::sdk;
 
 constexpr std::array<td_param_spec, 3> own_schema{
     required_real("k1_0", "N/m^2", "parallel spring per unit length at P = 0", 0.0, unbounded),
-    required_real("k2_0", "N/m^2", "Maxwell-branch spring per unit length at P = 0", 1e-3,
-                  unbounded),
-    required_real("c2_0", "N s/m^2", "Maxwell-branch dashpot per unit length at P = 0", 1e-9,
-                  unbounded)};
+    required_real("k2_0", "N/m^2", "Maxwell-branch spring per unit length at P = 0", 1e-3, unbounded),
+    required_real("c2_0", "N s/m^2", "Maxwell-branch dashpot per unit length at P = 0", 1e-9, unbounded)};
 
 struct ZenerPreload {
   static constexpr const char* name = "zener_preload";
@@ -82,5 +80,4 @@ struct ZenerPreload {
 }  // namespace
 
 TRACKDYN_PLUGIN("trackdyn.zener_preload", "1.0.0",
-                "Preload-dependent Zener law (Zener with k1, k2, c2 scaled by (1+P/P0)^x)",
-                ZenerPreload)
+                "Preload-dependent Zener law (Zener with k1, k2, c2 scaled by (1+P/P0)^x)", ZenerPreload)

@@ -30,8 +30,7 @@ std::vector<double> tones(std::size_t n, double dt, const std::vector<Tone>& par
   std::vector<double> x(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) * dt;
-    for (const Tone& p : parts)
-      x[i] += p.amplitude * std::sin(2.0 * kPi * p.frequency_Hz * t + p.phase);
+    for (const Tone& p : parts) x[i] += p.amplitude * std::sin(2.0 * kPi * p.frequency_Hz * t + p.phase);
   }
   return x;
 }
@@ -202,8 +201,7 @@ TEST_CASE("write_spectrogram_csv: header, time blocks, frequency limit, I/O erro
   const auto x = tones(samples(0.3, kDt), kDt, {{1.0, 100.0}});
   const an::Spectrogram s = an::spectrogram(x, kDt, 0.0, 0.1, 0.5);  // 5 windows
   REQUIRE(s.times_s.size() == 5);
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "trackdyn_test_spectrogram.csv";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "trackdyn_test_spectrogram.csv";
   an::write_spectrogram_csv(s, path.string(), 500.0);
 
   std::ifstream in(path);

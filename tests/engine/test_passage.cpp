@@ -34,9 +34,11 @@ double max_rel_diff(const std::vector<double>& a, const std::vector<double>& b) 
 
 TEST_CASE("engine: passage converges in the time step (non-linear ERS track)") {
   std::vector<double> m;
-  for (double dt : {8e-5, 4e-5, 2e-5}) m.push_back(mean_contact_deflection(run_trace(seed_setup(40.0, 0.1, dt, true), 20.0), 20.0));
+  for (double dt : {8e-5, 4e-5, 2e-5})
+    m.push_back(mean_contact_deflection(run_trace(seed_setup(40.0, 0.1, dt, true), 20.0), 20.0));
   const double order = std::log2(std::abs(m[0] - m[1]) / std::abs(m[1] - m[2]));
-  MESSAGE("mean contact deflection " << m[0] << " " << m[1] << " " << m[2] << " m; observed dt order " << order);
+  MESSAGE("mean contact deflection " << m[0] << " " << m[1] << " " << m[2] << " m; observed dt order "
+                                     << order);
   CHECK(std::abs(m[1] - m[2]) < std::abs(m[0] - m[1]));
   CHECK(order > 1.5);
   CHECK(std::abs(m[1] - m[2]) / m[2] < 1e-3);
@@ -44,9 +46,11 @@ TEST_CASE("engine: passage converges in the time step (non-linear ERS track)") {
 
 TEST_CASE("engine: passage converges in the mesh (non-linear ERS track)") {
   std::vector<double> m;
-  for (double h : {0.4, 0.2, 0.1}) m.push_back(mean_contact_deflection(run_trace(seed_setup(40.0, h, 2e-5, true), 20.0), 20.0));
+  for (double h : {0.4, 0.2, 0.1})
+    m.push_back(mean_contact_deflection(run_trace(seed_setup(40.0, h, 2e-5, true), 20.0), 20.0));
   const double order = std::log2(std::abs(m[0] - m[1]) / std::abs(m[1] - m[2]));
-  MESSAGE("mean contact deflection " << m[0] << " " << m[1] << " " << m[2] << " m; observed mesh order " << order);
+  MESSAGE("mean contact deflection " << m[0] << " " << m[1] << " " << m[2] << " m; observed mesh order "
+                                     << order);
   CHECK(std::abs(m[1] - m[2]) < std::abs(m[0] - m[1]));
   CHECK(order > 1.0);
   CHECK(std::abs(m[1] - m[2]) / m[2] < 1e-2);
@@ -59,8 +63,8 @@ TEST_CASE("engine: fixed-matrix iteration matches a fully converged Newton solve
   full.solver.rtol = 1e-12;
   const auto a = run_trace(fast, 10.0);
   const auto b = run_trace(full, 10.0);
-  MESSAGE("contact force rel. diff " << max_rel_diff(b.contact_force, a.contact_force) << ", mid-span deflection "
-                                     << max_rel_diff(b.w_probe, a.w_probe));
+  MESSAGE("contact force rel. diff " << max_rel_diff(b.contact_force, a.contact_force)
+                                     << ", mid-span deflection " << max_rel_diff(b.w_probe, a.w_probe));
   CHECK(max_rel_diff(b.contact_force, a.contact_force) < 1e-6);
   CHECK(max_rel_diff(b.w_probe, a.w_probe) < 1e-6);
 }

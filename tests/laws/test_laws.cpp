@@ -38,10 +38,10 @@ using cplx = std::complex<double>;
 constexpr double pi = std::numbers::pi;
 
 // Seed parameters (scenarios/seed/*.toml).
-constexpr double kKV_k = 80e6, kKV_c = 1e3;                 // N/m^2, N s/m^2
-constexpr double kK1 = 62e6, kK2 = 9.6e6, kC2 = 0.7e6;      // N/m^2, N/m^2, N s/m^2
-constexpr double kP0 = 64e3, kX = 0.21;                     // N/m (or N), -
-constexpr double kTau = kC2 / kK2;                          // s: Maxwell relaxation time, 73 ms
+constexpr double kKV_k = 80e6, kKV_c = 1e3;             // N/m^2, N s/m^2
+constexpr double kK1 = 62e6, kK2 = 9.6e6, kC2 = 0.7e6;  // N/m^2, N/m^2, N s/m^2
+constexpr double kP0 = 64e3, kX = 0.21;                 // N/m (or N), -
+constexpr double kTau = kC2 / kK2;                      // s: Maxwell relaxation time, 73 ms
 
 const Registry& registry() {
   static const Registry r({TRACKDYN_BUILTIN_PLUGIN_DIR});
@@ -70,7 +70,8 @@ double choice_index(const Law& law, const char* param, const std::string& word) 
 std::vector<double> values_for(const Law& law, std::vector<std::pair<std::string, double>> given) {
   std::vector<double> v;
   for (const td_param_spec& p : law.schema()) {
-    const auto it = std::find_if(given.begin(), given.end(), [&](const auto& g) { return g.first == p.name; });
+    const auto it =
+        std::find_if(given.begin(), given.end(), [&](const auto& g) { return g.first == p.name; });
     if (it != given.end()) {
       v.push_back(it->second);
     } else {
@@ -280,12 +281,9 @@ TEST_CASE("contract: check_law flags each kind of broken promise") {
   opt.static_deflections = {0.0};  // the mock's K* is exact about u0 = 0 only
   opt.harmonic_lengths = {0.6};
   const std::vector<double> values{1e7, 1e4};
-  const std::pair<Defect, std::string> cases[] = {{Defect::none, ""},
-                                                  {Defect::tangent, "(c)"},
-                                                  {Defect::impure, "(b)"},
-                                                  {Defect::unwritten_trial, "(d)"},
-                                                  {Defect::wrong_K, "(e)"},
-                                                  {Defect::bad_default, "(f)"}};
+  const std::pair<Defect, std::string> cases[] = {{Defect::none, ""},       {Defect::tangent, "(c)"},
+                                                  {Defect::impure, "(b)"},  {Defect::unwritten_trial, "(d)"},
+                                                  {Defect::wrong_K, "(e)"}, {Defect::bad_default, "(f)"}};
   for (const auto& [defect, prefix] : cases) {
     CAPTURE(prefix);
     g_defect = defect;
@@ -307,7 +305,8 @@ TEST_CASE("contract: check_law flags each kind of broken promise") {
   const auto r = trackdyn::sdk::check_law(law, values, opt);
   print_report(r, "mock with kinks");
   CHECK(r.ok());
-  CHECK(std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) { return n.rfind("(c) kink", 0) == 0; }));
+  CHECK(std::any_of(r.notes.begin(), r.notes.end(),
+                    [](const std::string& n) { return n.rfind("(c) kink", 0) == 0; }));
   g_defect = Defect::none;
 }
 
@@ -352,7 +351,8 @@ TEST_CASE("laws: kelvin_voigt steady harmonic K* through LawHost equals l (k + i
       const cplx closed = lengths[i] * cplx(kKV_k, w * 0.7e6);
       const cplx plugin = *inst->complex_stiffness(w, F0[i], lengths[i]);
       const double err = std::abs(K[i] - closed) / std::abs(closed);
-      MESSAGE("kelvin_voigt f " << f << " Hz, l " << lengths[i] << " m, u0 " << u0[i] << " m: |dK|/|K| = " << err);
+      MESSAGE("kelvin_voigt f " << f << " Hz, l " << lengths[i] << " m, u0 " << u0[i]
+                                << " m: |dK|/|K| = " << err);
       CHECK(err <= 5e-3);
       CHECK(err <= 1e-9);
       CHECK(std::abs(plugin - closed) <= 1e-14 * std::abs(closed));
@@ -415,7 +415,7 @@ TEST_CASE("laws: zener_preload static curve of the incremental form (relaxed slo
     for (const std::string measure : {"per_unit_length", "per_support", "per_reference_length"}) {
       const double m = measure == "per_unit_length" ? 1.0
                        : measure == "per_support"   ? l
-                                                                    : 0.6;  // reference_length
+                                                    : 0.6;  // reference_length
       {
         auto inst = law.create(zener_values(law, measure, "incremental"));
         LawHost host(inst, std::vector<double>(u0.size(), l));
@@ -425,7 +425,8 @@ TEST_CASE("laws: zener_preload static curve of the incremental form (relaxed slo
           const double expected = l * psi_static(u0[i], m);
           const double err = std::abs(F[i] - expected) / std::abs(expected);
           worst = std::max(worst, err);
-          CHECK_MESSAGE(err <= 1e-9, measure << " l " << l << " u " << u0[i] << ": F " << F[i] << " vs " << expected);
+          CHECK_MESSAGE(err <= 1e-9,
+                        measure << " l " << l << " u " << u0[i] << ": F " << F[i] << " vs " << expected);
         }
         MESSAGE("static curve incremental " << measure << " l " << l << ": worst relative error " << worst);
       }
@@ -436,7 +437,8 @@ TEST_CASE("laws: zener_preload static curve of the incremental form (relaxed slo
         for (std::size_t i = 0; i < u0.size(); ++i) {
           const double p = F[i] / l;
           const double residual = p - g_of(m * p) * kK1 * u0[i];
-          CHECK_MESSAGE(std::abs(residual) <= 1e-12 * std::abs(p), measure << " total l " << l << " u " << u0[i]);
+          CHECK_MESSAGE(std::abs(residual) <= 1e-12 * std::abs(p),
+                        measure << " total l " << l << " u " << u0[i]);
         }
       }
     }
@@ -462,16 +464,15 @@ TEST_CASE("laws: zener_preload small-signal stiffness about a preload, every mea
       const auto K = harmonic(host, u0, 1e-6, f, N, 25.0 * kTau);
       for (std::size_t i = 0; i < K.size(); ++i) {
         const double l = lengths[i];
-        const double m = measure == "per_unit_length" ? 1.0
-                         : measure == "per_support"   ? l
-                                                                      : 0.6;
+        const double m = measure == "per_unit_length" ? 1.0 : measure == "per_support" ? l : 0.6;
         const double P = m * F0[i] / l;
         const cplx closed = l * G_of(P, total) * zener_ref(w);
         const cplx discrete = l * G_of(P, total) * zener_ref_discrete(w, 1.0 / (f * N));
         const double err = std::abs(K[i] - closed) / std::abs(closed);
         const double err_d = std::abs(K[i] - discrete) / std::abs(discrete);
         MESSAGE("small-signal " << measure << " " << form << " l " << l << " u0 " << u0[i] << " (P " << P
-                                << ", G " << G_of(P, total) << "): err vs closed " << err << ", vs discrete " << err_d);
+                                << ", G " << G_of(P, total) << "): err vs closed " << err << ", vs discrete "
+                                << err_d);
         CHECK(err <= 5e-3);
         CHECK(err_d <= 1e-5);
       }
@@ -561,11 +562,13 @@ TEST_CASE("laws: PreloadDependence::map series and log1p/expm1 branches agree ne
       CHECK_MESSAGE(eg <= 1e-14, "p_ref " << p_ref << " s " << s);
     }
     // Across the switch: adjacent inputs, adjacent outputs.
-    const auto lo = pd.map(switch_p_ref, 1.0, 0.0), hi = pd.map(std::nextafter(switch_p_ref, 1e300), 1.0, 0.0);
+    const auto lo = pd.map(switch_p_ref, 1.0, 0.0),
+               hi = pd.map(std::nextafter(switch_p_ref, 1e300), 1.0, 0.0);
     CHECK(std::abs(hi.p - lo.p) <= 1e-14 * lo.p);
     CHECK(std::abs(hi.dp_dref - lo.dp_dref) <= 1e-14 * lo.dp_dref);
     char text[160];
-    std::snprintf(text, sizeof text, "map branches, x %.17g: worst relative error vs long double %.3g", x, worst);
+    std::snprintf(text, sizeof text, "map branches, x %.17g: worst relative error vs long double %.3g", x,
+                  worst);
     MESSAGE(text);
   }
   // x = 0: no preload dependence, the identity.

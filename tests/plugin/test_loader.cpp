@@ -9,6 +9,7 @@
 
 #include <trackdyn/abi.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <atomic>
 #include <cstdlib>
@@ -19,7 +20,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using trackdyn::plugin::Law;
@@ -29,12 +29,12 @@ using trackdyn::plugin::Registry;
 
 // The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
 // and a helper that fails an assertion while being stringified would deadlock doctest's reporter.
-#define CHECK_CONTAINS(text, part)                                                            \
-  do {                                                                                        \
-    const std::string td_text_ = (text);                                                      \
-    const std::string td_part_ = (part);                                                      \
-    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                               \
-                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_);       \
+#define CHECK_CONTAINS(text, part)                                                      \
+  do {                                                                                  \
+    const std::string td_text_ = (text);                                                \
+    const std::string td_part_ = (part);                                                \
+    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                         \
+                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_); \
   } while (false)
 
 namespace {
@@ -133,8 +133,12 @@ struct Batch {
   td_batch raw{};
   td_message message{};
   Batch(std::vector<double> u_in, std::vector<double> length_in, int state_size)
-      : u(std::move(u_in)), v(u.size(), 0.0), length(std::move(length_in)), force(u.size(), -1.0),
-        dfdu(u.size(), -1.0), dfdv(u.size(), -1.0),
+      : u(std::move(u_in)),
+        v(u.size(), 0.0),
+        length(std::move(length_in)),
+        force(u.size(), -1.0),
+        dfdu(u.size(), -1.0),
+        dfdv(u.size(), -1.0),
         committed(u.size() * static_cast<std::size_t>(state_size) + 1, 0.0),
         trial(u.size() * static_cast<std::size_t>(state_size) + 1, 0.0) {
     raw.count = static_cast<int64_t>(u.size());

@@ -20,8 +20,8 @@ static int32_t td_test_state_size(const void* instance) {
   (void)instance;
   return 0;
 }
-static int32_t td_test_init_state(const void* instance, int64_t count, const double* length,
-                                  double* state, td_message* message) {
+static int32_t td_test_init_state(const void* instance, int64_t count, const double* length, double* state,
+                                  td_message* message) {
   (void)instance;
   (void)count;
   (void)length;
@@ -43,10 +43,10 @@ static int32_t td_test_evaluate(const void* instance, td_batch* batch, td_messag
 }
 
 /* A td_law with the given name and schema and valid function pointers. */
-#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                       \
-  {                                                                                          \
-    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create,       \
-        td_test_destroy, td_test_state_size, td_test_init_state, td_test_evaluate, NULL      \
+#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                \
+  {                                                                                                     \
+    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy, \
+        td_test_state_size, td_test_init_state, td_test_evaluate, NULL                                  \
   }
 
 #endif

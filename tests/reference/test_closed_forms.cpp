@@ -76,13 +76,12 @@ double d2(const Fn& f, double x, double h) {
   return (-f(x - 2 * h) + 16 * f(x - h) - 30 * f(x) + 16 * f(x + h) - f(x + 2 * h)) / (12 * h * h);
 }
 double d3(const Fn& f, double x, double h) {  // 6-point, O(h⁴)
-  return (f(x - 3 * h) - 8 * f(x - 2 * h) + 13 * f(x - h) - 13 * f(x + h) + 8 * f(x + 2 * h) -
-          f(x + 3 * h)) /
+  return (f(x - 3 * h) - 8 * f(x - 2 * h) + 13 * f(x - h) - 13 * f(x + h) + 8 * f(x + 2 * h) - f(x + 3 * h)) /
          (8 * h * h * h);
 }
 double d4(const Fn& f, double x, double h) {  // 7-point, O(h⁴)
-  return (-f(x - 3 * h) + 12 * f(x - 2 * h) - 39 * f(x - h) + 56 * f(x) - 39 * f(x + h) +
-          12 * f(x + 2 * h) - f(x + 3 * h)) /
+  return (-f(x - 3 * h) + 12 * f(x - 2 * h) - 39 * f(x - h) + 56 * f(x) - 39 * f(x + h) + 12 * f(x + 2 * h) -
+          f(x + 3 * h)) /
          (6 * h * h * h * h);
 }
 
@@ -106,8 +105,7 @@ Fn moving(double Q, double EI, double m, double k, double c, double v) {
 // Largest |r| of the seed-track characteristic roots: sets the FD step (shortest wave).
 double max_root_modulus(double c, double v) {
   double r = 0.0;
-  for (const auto& z : ref::moving_load_characteristic_roots(kEI, kM, kK, c, v))
-    r = std::max(r, std::abs(z));
+  for (const auto& z : ref::moving_load_characteristic_roots(kEI, kM, kK, c, v)) r = std::max(r, std::abs(z));
   return r;
 }
 
@@ -197,8 +195,8 @@ TEST_SUITE("reference.closed_forms.moving_load") {
       CHECK(r[3].real() > 0.0);
       for (const auto& z : r) {
         const std::complex<double> P = kEI * z * z * z * z + kM * kV * kV * z * z - c * kV * z + kK;
-        const double scale = kEI * std::norm(z) * std::norm(z) + kM * kV * kV * std::norm(z) +
-                             c * kV * std::abs(z) + kK;
+        const double scale =
+            kEI * std::norm(z) * std::norm(z) + kM * kV * kV * std::norm(z) + c * kV * std::abs(z) + kK;
         CHECK(std::abs(P) < 1e-14 * scale);
       }
     }
@@ -231,26 +229,25 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     const double e1 = max_err(kC), e_half = max_err(0.5 * kC);
     CHECK(e1 < delta);
     CHECK(e1 / e_half == doctest::Approx(2.0).epsilon(0.05));
-    MESSAGE("v = 1e-3 v_cr: max |w − w_Hetenyi| / w_static = "
-            << e0 << " (c = 0), " << e1 << " (c = 1e3, delta = " << delta << ")");
+    MESSAGE("v = 1e-3 v_cr: max |w − w_Hetenyi| / w_static = " << e0 << " (c = 0), " << e1
+                                                               << " (c = 1e3, delta = " << delta << ")");
     // Sagging moment −EI w'' as well (same sign convention as hetenyi_moment).
     const ref::MovingLoadSteadyState slow(kQ, kEI, kM, kK, 0.0, v);
     for (double bs : {-2.0, -0.5, 0.0, 0.3, 1.0, 4.0}) {
       const double s = bs / kBeta;
-      CHECK(slow.moment(s) == doctest::Approx(ref::hetenyi_moment(s, kQ, kEI, kK))
-                                  .epsilon(1e-6)
-                                  .scale(kQ / (4.0 * kBeta)));
+      CHECK(slow.moment(s) ==
+            doctest::Approx(ref::hetenyi_moment(s, kQ, kEI, kK)).epsilon(1e-6).scale(kQ / (4.0 * kBeta)));
       // The free functions and the class share the code; with FMA contraction and inlining the
       // two call paths may round differently, so compare to a few ulps.
-      CHECK(ref::moving_load_moment(s, kQ, kEI, kM, kK, 0.0, v) == doctest::Approx(slow.moment(s)).epsilon(1e-13));
+      CHECK(ref::moving_load_moment(s, kQ, kEI, kM, kK, 0.0, v) ==
+            doctest::Approx(slow.moment(s)).epsilon(1e-13));
       CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, 0.0, v) ==
             doctest::Approx(slow.deflection(s)).epsilon(1e-13));
     }
     // Exactly v = 0 (no mass or damping term) is Hetényi to rounding.
     for (double s : {-3.0, -0.2, 0.0, 0.7, 5.0}) {
-      CHECK(
-          ref::moving_load_deflection(s, kQ, kEI, kM, kK, kC, 0.0) ==
-          doctest::Approx(ref::hetenyi_deflection(s, kQ, kEI, kK)).epsilon(1e-12).scale(kWstatic));
+      CHECK(ref::moving_load_deflection(s, kQ, kEI, kM, kK, kC, 0.0) ==
+            doctest::Approx(ref::hetenyi_deflection(s, kQ, kEI, kK)).epsilon(1e-12).scale(kWstatic));
     }
   }
 
@@ -267,8 +264,7 @@ TEST_SUITE("reference.closed_forms.moving_load") {
                   .scale(w0));
       }
       // Maximum exactly under the load.
-      CHECK(std::abs(ref::moving_load_derivative(1, 0.0, kQ, kEI, kM, kK, 0.0, v)) <
-            1e-12 * kBeta * w0);
+      CHECK(std::abs(ref::moving_load_derivative(1, 0.0, kQ, kEI, kM, kK, 0.0, v)) < 1e-12 * kBeta * w0);
     }
   }
 
@@ -288,8 +284,7 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     const double s_max = argmax_golden(w, -2.0 / kBeta, 2.0 / kBeta, 1e-9 / kBeta);
     const double a = kV / kVcr;
     MESSAGE("seed (c = 1e3): w_max = " << w(s_max) * 1e3 << " mm at s = " << s_max * 1e3
-                                       << " mm; Hetenyi w_max = " << kWstatic * 1e3
-                                       << " mm; undamped w(0) = "
+                                       << " mm; Hetenyi w_max = " << kWstatic * 1e3 << " mm; undamped w(0) = "
                                        << kWstatic / std::sqrt(1 - a * a) * 1e3 << " mm");
     // Light damping barely changes the undamped peak.
     CHECK(w(s_max) == doctest::Approx(kWstatic / std::sqrt(1 - a * a)).epsilon(1e-5));
@@ -299,8 +294,8 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     struct Case {
       double c, v;
     };
-    for (const Case cs : {Case{kC, kV}, Case{0.0, kV}, Case{0.0, 0.9 * kVcr},
-                          Case{1e5, 0.95 * kVcr}, Case{2e6, kV}}) {
+    for (const Case cs :
+         {Case{kC, kV}, Case{0.0, kV}, Case{0.0, 0.9 * kVcr}, Case{1e5, 0.95 * kVcr}, Case{2e6, kV}}) {
       const Fn w = moving(kQ, kEI, kM, kK, cs.c, cs.v);
       const double F = kK * integrate_split(w, 50.0 / kBeta, 40000);
       CHECK(std::abs(F - kQ) / kQ < 1e-6);
@@ -311,8 +306,8 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     struct Case {
       double c, v;
     };
-    for (const Case cs : {Case{kC, kV}, Case{0.0, 0.9 * kVcr}, Case{1e5, 0.7 * kVcr}, Case{2e6, kV},
-                          Case{3e5, 1.5 * kVcr}}) {
+    for (const Case cs :
+         {Case{kC, kV}, Case{0.0, 0.9 * kVcr}, Case{1e5, 0.7 * kVcr}, Case{2e6, kV}, Case{3e5, 1.5 * kVcr}}) {
       const Fn w = moving(kQ, kEI, kM, kK, cs.c, cs.v);
       const double h = 0.02 / max_root_modulus(cs.c, cs.v);  // resolve the shortest wave
       for (double bs : {-4.0, -2.5, -1.0, -0.3, 0.25, 0.8, 1.9, 3.7}) {
@@ -324,9 +319,7 @@ TEST_SUITE("reference.closed_forms.moving_load") {
         const double term_scale = std::abs(t4) + std::abs(t2) + std::abs(t1) + std::abs(t0);
         CHECK(std::abs(t4 + t2 + t1 + t0) < 1e-6 * (term_scale + 1e-3 * kK * kWstatic));
         // Analytic derivatives.
-        const auto D = [&](int n) {
-          return ref::moving_load_derivative(n, s, kQ, kEI, kM, kK, cs.c, cs.v);
-        };
+        const auto D = [&](int n) { return ref::moving_load_derivative(n, s, kQ, kEI, kM, kK, cs.c, cs.v); };
         const double res = kEI * D(4) + kM * cs.v * cs.v * D(2) - cs.c * cs.v * D(1) + kK * D(0);
         CHECK(std::abs(res) < 1e-12 * (term_scale + kK * kWstatic));
         CHECK(D(1) == doctest::Approx(d1(w, s, h)).epsilon(1e-8).scale(kBeta * kWstatic));
@@ -370,8 +363,7 @@ TEST_SUITE("reference.closed_forms.moving_load") {
       CHECK(w(s) == doctest::Approx(w_near).epsilon(1e-6).scale(kWstatic));
       if (bs != 0.0) {
         const double h = 0.02 / max_root_modulus(c, v);
-        const double res =
-            kEI * d4(w, s, h) + kM * v * v * d2(w, s, h) - c * v * d1(w, s, h) + kK * w(s);
+        const double res = kEI * d4(w, s, h) + kM * v * v * d2(w, s, h) - c * v * d1(w, s, h) + kK * w(s);
         CHECK(std::abs(res) < 1e-6 * kK * kWstatic);
       }
     }
@@ -384,12 +376,9 @@ TEST_SUITE("reference.closed_forms.moving_load") {
   }
 
   TEST_CASE("undamped at or above the critical speed throws; damped above is fine") {
-    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, kVcr),
-                    std::domain_error);
-    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 1.2 * kVcr),
-                    std::domain_error);
-    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, -kVcr),
-                    std::domain_error);
+    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, kVcr), std::domain_error);
+    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 1.2 * kVcr), std::domain_error);
+    CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, -kVcr), std::domain_error);
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, -1.0, kV), std::domain_error);
     CHECK_NOTHROW(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 0.999 * kVcr));
     const double w = ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 3e5, 1.5 * kVcr);
@@ -402,12 +391,11 @@ TEST_SUITE("reference.closed_forms.moving_load") {
 namespace {
 
 // One Newmark step for ẍ + ω²x = 0 (independent of the header's algebra).
-Eigen::Vector2d newmark_step(const Eigen::Vector2d& xv, double omega, double h, double beta,
-                             double gamma) {
+Eigen::Vector2d newmark_step(const Eigen::Vector2d& xv, double omega, double h, double beta, double gamma) {
   const double x0 = xv(0), v0 = xv(1), a0 = -omega * omega * x0;
   // Solve for a1: a1 = −ω² [x0 + h v0 + h²((½−β) a0 + β a1)].
-  const double a1 = -omega * omega * (x0 + h * v0 + h * h * (0.5 - beta) * a0) /
-                    (1.0 + beta * omega * omega * h * h);
+  const double a1 =
+      -omega * omega * (x0 + h * v0 + h * h * (0.5 - beta) * a0) / (1.0 + beta * omega * omega * h * h);
   const double x1 = x0 + h * v0 + h * h * ((0.5 - beta) * a0 + beta * a1);
   const double v1 = v0 + h * ((1.0 - gamma) * a0 + gamma * a1);
   return {x1, v1};
@@ -434,15 +422,13 @@ TEST_SUITE("reference.closed_forms.newmark") {
     const double ratio = ref::newmark_period_ratio(omega, W / omega, 0.25, 0.5);
     CHECK(std::abs(ratio - (1.0 + W * W / 12.0)) < W * W * W * W / 100.0);
     CHECK(ratio - (1.0 + W * W / 12.0) == doctest::Approx(-std::pow(W, 4) / 180.0).epsilon(1e-2));
-    MESSAGE("Omega = 0.1: T_num/T = " << ratio << " (1 + Omega^2/12 = " << 1.0 + W * W / 12.0
-                                      << ")");
+    MESSAGE("Omega = 0.1: T_num/T = " << ratio << " (1 + Omega^2/12 = " << 1.0 + W * W / 12.0 << ")");
   }
 
   TEST_CASE("spectral radius: 1 for average acceleration, < 1 for gamma > 1/2") {
     const double omega = 50.0;
     for (double W : {1e-3, 0.1, 1.0, 10.0, 1e3}) {
-      CHECK(ref::newmark_spectral_radius(omega, W / omega, 0.25, 0.5) ==
-            doctest::Approx(1.0).epsilon(1e-15));
+      CHECK(ref::newmark_spectral_radius(omega, W / omega, 0.25, 0.5) == doctest::Approx(1.0).epsilon(1e-15));
     }
     for (double gamma : {0.55, 0.6, 0.75, 1.0}) {
       const double beta = 0.25 * (gamma + 0.5) * (gamma + 0.5);
@@ -532,9 +518,7 @@ constexpr double kSpan = 5.0;  // m — simply supported span for the Frýba che
 double rk4_mode(double omega, double Omega, double F, double t_end, int steps) {
   const double h = t_end / static_cast<double>(steps);
   double q = 0.0, p = 0.0, t = 0.0;
-  const auto acc = [&](double tt, double qq) {
-    return F * std::sin(Omega * tt) - omega * omega * qq;
-  };
+  const auto acc = [&](double tt, double qq) { return F * std::sin(Omega * tt) - omega * omega * qq; };
   for (int i = 0; i < steps; ++i) {
     const double k1q = p, k1p = acc(t, q);
     const double k2q = p + 0.5 * h * k1p, k2p = acc(t + 0.5 * h, q + 0.5 * h * k1q);
@@ -561,17 +545,16 @@ TEST_SUITE("reference.closed_forms.fryba") {
     CHECK(std::abs(w1 - w_static) / w_static > 1e-2);  // one mode: 96/π⁴ − 1 = −1.45 %
     CHECK(w1 / w_static == doctest::Approx(96.0 / std::pow(pi, 4)).epsilon(1e-6));
     CHECK(std::abs(w99 - w_static) / w_static < 1e-6);
-    MESSAGE("L = " << L << " m: QL^3/(48EI) = " << w_static * 1e3 << " mm, 5 modes: " << w5 * 1e3
-                   << " mm");
+    MESSAGE("L = " << L << " m: QL^3/(48EI) = " << w_static * 1e3 << " mm, 5 modes: " << w5 * 1e3 << " mm");
   }
 
   TEST_CASE("quasi-static shape for an off-centre load equals the static beam formula") {
     const double L = kSpan, v = 1e-4, a = 0.3 * L, b = L - a;
     const double t = a / v;
     for (double x : {0.1 * L, 0.3 * L, 0.55 * L, 0.9 * L}) {
-      const double w_exact =
-          (x <= a) ? kQ * b * x * (L * L - b * b - x * x) / (6.0 * L * kEI)
-                   : kQ * a * (L - x) * (L * L - a * a - (L - x) * (L - x)) / (6.0 * L * kEI);
+      const double w_exact = (x <= a)
+                                 ? kQ * b * x * (L * L - b * b - x * x) / (6.0 * L * kEI)
+                                 : kQ * a * (L - x) * (L * L - a * a - (L - x) * (L - x)) / (6.0 * L * kEI);
       const double w = ref::fryba_simply_supported_deflection(x, t, kQ, kEI, kM, L, v, 200);
       CHECK(w == doctest::Approx(w_exact).epsilon(1e-6));
     }
@@ -582,13 +565,11 @@ TEST_SUITE("reference.closed_forms.fryba") {
     CHECK(ref::fryba_simply_supported_deflection(0.4 * L, 0.0, kQ, kEI, kM, L, kV, 50) == 0.0);
     for (double frac : {0.05, 0.5, 0.95}) {
       const double t = frac * L / kV;
-      CHECK(std::abs(ref::fryba_simply_supported_deflection(0.0, t, kQ, kEI, kM, L, kV, 50)) <
-            1e-18);
+      CHECK(std::abs(ref::fryba_simply_supported_deflection(0.0, t, kQ, kEI, kM, L, kV, 50)) < 1e-18);
       CHECK(std::abs(ref::fryba_simply_supported_deflection(L, t, kQ, kEI, kM, L, kV, 50)) < 1e-15);
     }
-    CHECK_THROWS_AS(
-        ref::fryba_simply_supported_deflection(0.5 * L, 1.01 * L / kV, kQ, kEI, kM, L, kV, 5),
-        std::domain_error);
+    CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(0.5 * L, 1.01 * L / kV, kQ, kEI, kM, L, kV, 5),
+                    std::domain_error);
     CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(0.5 * L, 0.1, kQ, kEI, kM, L, kV, 0),
                     std::domain_error);
     CHECK_THROWS_AS(ref::fryba_simply_supported_deflection(1.1 * L, 0.1, kQ, kEI, kM, L, kV, 5),

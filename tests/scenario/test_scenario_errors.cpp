@@ -10,6 +10,7 @@
 #include "scenario/input_error.hpp"
 #include "scenario/scenario.hpp"
 
+#include <unistd.h>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -18,37 +19,37 @@
 #include <sstream>
 #include <string>
 #include <vector>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using trackdyn::plugin::Registry;
 using trackdyn::scenario::FoundationType;
 using trackdyn::scenario::InputError;
-using trackdyn::scenario::Study;
 using trackdyn::scenario::load_study;
+using trackdyn::scenario::Study;
 
 // The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
 // and a helper that fails an assertion while being stringified would deadlock doctest's reporter.
-#define CHECK_CONTAINS(text, part)                                                            \
-  do {                                                                                        \
-    const std::string td_text_ = (text);                                                      \
-    const std::string td_part_ = (part);                                                      \
-    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                               \
-                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_);       \
+#define CHECK_CONTAINS(text, part)                                                      \
+  do {                                                                                  \
+    const std::string td_text_ = (text);                                                \
+    const std::string td_part_ = (part);                                                \
+    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                         \
+                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_); \
   } while (false)
-#define CHECK_STARTS_WITH(text, prefix)                                                       \
-  do {                                                                                        \
-    const std::string td_text_ = (text);                                                      \
-    const std::string td_prefix_ = (prefix);                                                  \
-    CHECK_MESSAGE(td_text_.rfind(td_prefix_, 0) == 0,                                         \
-                  "message:\n  " << td_text_ << "\ndoes not start with:\n  " << td_prefix_);  \
+#define CHECK_STARTS_WITH(text, prefix)                                                      \
+  do {                                                                                       \
+    const std::string td_text_ = (text);                                                     \
+    const std::string td_prefix_ = (prefix);                                                 \
+    CHECK_MESSAGE(td_text_.rfind(td_prefix_, 0) == 0,                                        \
+                  "message:\n  " << td_text_ << "\ndoes not start with:\n  " << td_prefix_); \
   } while (false)
 
 namespace {
 
 /// Built-in laws plus the `throwing` test plugin (law test_throwing).
 const Registry& registry() {
-  static const Registry reg({fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR), fs::path(TRACKDYN_TEST_PLUGIN_DIR) / "throwing"});
+  static const Registry reg(
+      {fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR), fs::path(TRACKDYN_TEST_PLUGIN_DIR) / "throwing"});
   return reg;
 }
 
@@ -178,7 +179,8 @@ TEST_CASE("scenario: the seed scenarios load") {
   REQUIRE(linear.runs[0].probes.size() == 1);
   CHECK(linear.runs[0].probes[0].name == "midspan");
 
-  const Study nonlinear = load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry());
+  const Study nonlinear =
+      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry());
   REQUIRE(nonlinear.runs.size() == 1);
   CHECK(nonlinear.runs[0].foundation == FoundationType::nodal);
   CHECK(nonlinear.runs[0].law == "zener_preload");
@@ -225,8 +227,8 @@ TEST_CASE("scenario: a missing scenario file names the file") {
 
 TEST_CASE("scenario: an unknown key gives file:line:column and 'did you mean'") {
   Workspace ws;
-  const std::string text = replaced(seed("linear.toml"), "length = 160.0                 # m",
-                                    "length = 160.0\nlenght = 160.0");
+  const std::string text =
+      replaced(seed("linear.toml"), "length = 160.0                 # m", "length = 160.0\nlenght = 160.0");
   const fs::path file = ws.write("unknown_key.toml", text);
   const std::string msg = load_error(file);
   // The position is that of the offending key on the `lenght` line.
@@ -279,7 +281,8 @@ TEST_CASE("scenario: a string where a number is expected gives file:line:column 
 
 TEST_CASE("scenario: an integer is a number but a fraction is not an integer") {
   Workspace ws;
-  const Study study = load_study(ws.write("int.toml", replaced(minimal, "length = 20.0", "length = 20")), registry());
+  const Study study =
+      load_study(ws.write("int.toml", replaced(minimal, "length = 20.0", "length = 20")), registry());
   CHECK(study.runs[0].length == 20.0);
   const std::string text = std::string(minimal) + "\n[integrator]\nmax_iterations = 30.5\n";
   const fs::path file = ws.write("frac.toml", text);
@@ -302,7 +305,8 @@ TEST_CASE("scenario: a negative speed is outside the allowed range with unit and
   const std::string text = replaced(seed("linear.toml"), "speed = 55.55555555555556", "speed = -5.0");
   const fs::path file = ws.write("speed.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "-5.0") + "key 'vehicle.speed': value -5 m/s is outside the allowed range");
+  CHECK_STARTS_WITH(
+      msg, at(file, text, "-5.0") + "key 'vehicle.speed': value -5 m/s is outside the allowed range");
   CHECK_CONTAINS(msg, "[1e-06, 300] m/s");
 }
 
@@ -311,7 +315,8 @@ TEST_CASE("scenario: x = 3 for zener_preload is outside the allowed range of its
   const std::string text = replaced(seed("nonlinear.toml"), "x = 0.21", "x = 3.0");
   const fs::path file = ws.write("x.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "3.0\npreload_measure") + "key 'foundation.parameters.x': value 3 - is outside the allowed range");
+  CHECK_STARTS_WITH(msg, at(file, text, "3.0\npreload_measure") +
+                             "key 'foundation.parameters.x': value 3 - is outside the allowed range");
   CHECK_CONTAINS(msg, "[-1, 1] -");
 }
 
@@ -347,7 +352,8 @@ TEST_CASE("scenario: a missing required table or law parameter is named") {
 
 TEST_CASE("scenario: an unknown law gives file:line:column and 'unknown foundation law'") {
   Workspace ws;
-  const std::string text = replaced(seed("nonlinear.toml"), "law = \"zener_preload\"", "law = \"zener_preloa\"");
+  const std::string text =
+      replaced(seed("nonlinear.toml"), "law = \"zener_preload\"", "law = \"zener_preloa\"");
   const fs::path file = ws.write("law.toml", text);
   const std::string msg = load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "\"zener_preloa\"") + "key 'foundation.law': ");
@@ -364,7 +370,8 @@ TEST_CASE("scenario: a law that refuses its parameters is an input error naming 
   const fs::path file = ws.write("refuse.toml", text);
   const std::string msg = load_error(file);
   CHECK_STARTS_WITH(msg, at_line(file, text, "[foundation.parameters]"));
-  CHECK_CONTAINS(msg, "key 'foundation.parameters': law 'test_throwing' (plugin trackdyn.test.throwing 1.2.0)");
+  CHECK_CONTAINS(msg,
+                 "key 'foundation.parameters': law 'test_throwing' (plugin trackdyn.test.throwing 1.2.0)");
   CHECK_CONTAINS(msg, "refuse = 1: test_throwing refuses to be created");
 }
 
@@ -384,8 +391,9 @@ TEST_CASE("scenario: a probe outside the rail is refused with the rail's extent"
 
 TEST_CASE("scenario: duplicate probe names are refused") {
   Workspace ws;
-  const std::string text = replaced(seed("linear.toml"), "probes = [{ name = \"midspan\", position = 80.0 }]",
-                                    "probes = [{ name = \"midspan\", position = 80.0 }, { name = \"midspan\", position = 40.0 }]");
+  const std::string text =
+      replaced(seed("linear.toml"), "probes = [{ name = \"midspan\", position = 80.0 }]",
+               "probes = [{ name = \"midspan\", position = 80.0 }, { name = \"midspan\", position = 40.0 }]");
   const fs::path file = ws.write("probes.toml", text);
   const std::string msg = load_error(file);
   CHECK_CONTAINS(msg, "key 'output.probes[1].name': probe name \"midspan\" is used twice");
@@ -417,7 +425,8 @@ TEST_CASE("scenario: a time step above the accuracy limit names the limit") {
     const fs::path file = ws.write("dt_contact.toml", text);
     const std::string msg = load_error(file);
     const double limit = 2.0 * M_PI * std::sqrt(750.0 / 1e9) / 20.0;
-    CHECK_STARTS_WITH(msg, at(file, text, "1e-3") + "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
+    CHECK_STARTS_WITH(msg, at(file, text, "1e-3") +
+                               "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
                                g4(limit) + " s");
     CHECK_CONTAINS(msg, "20 steps per wheel-on-contact-spring period");
     CHECK_CONTAINS(msg, "use time_step <= " + g4(limit));
@@ -428,7 +437,8 @@ TEST_CASE("scenario: a time step above the accuracy limit names the limit") {
     const fs::path file = ws.write("dt_mesh.toml", text);
     const std::string msg = load_error(file);
     const double limit = 0.1 / (4.0 * 55.55555555555556);
-    CHECK_STARTS_WITH(msg, at(file, text, "1e-3") + "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
+    CHECK_STARTS_WITH(msg, at(file, text, "1e-3") +
+                               "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
                                g4(limit) + " s");
     CHECK_CONTAINS(msg, "the wheel must cross at most h/4 = 0.025 m per step");
   }
@@ -505,10 +515,12 @@ TEST_CASE("scenario: the seed study's variants resolve to the seed single scenar
 TEST_CASE("scenario: duplicate or missing variant names are refused") {
   Workspace ws;
   {
-    const std::string text = seed("linear.toml") + "\n[[variants]]\nname = \"a\"\n\n[[variants]]\nname = \"a\"\n";
+    const std::string text =
+        seed("linear.toml") + "\n[[variants]]\nname = \"a\"\n\n[[variants]]\nname = \"a\"\n";
     const fs::path file = ws.write("dup.toml", text);
     const std::string msg = load_error(file);
-    CHECK_STARTS_WITH(msg, at(file, text, "\"a\"", true) + "key 'variants[1].name': \"a\" is used by an earlier variant");
+    CHECK_STARTS_WITH(
+        msg, at(file, text, "\"a\"", true) + "key 'variants[1].name': \"a\" is used by an earlier variant");
   }
   {
     const std::string text = seed("linear.toml") + "\n[[variants]]\ndescription = \"no name\"\n";
@@ -521,10 +533,12 @@ TEST_CASE("scenario: duplicate or missing variant names are refused") {
 
 TEST_CASE("scenario: an error inside a variant points into the variant") {
   Workspace ws;
-  const std::string text = seed("linear.toml") + "\n[[variants]]\nname = \"fast\"\nvehicle = { speed = 400.0 }\n";
+  const std::string text =
+      seed("linear.toml") + "\n[[variants]]\nname = \"fast\"\nvehicle = { speed = 400.0 }\n";
   const fs::path file = ws.write("variant_range.toml", text);
   const std::string msg = load_error(file);
-  CHECK_STARTS_WITH(msg, at(file, text, "400.0") + "key 'vehicle.speed': value 400 m/s is outside the allowed range");
+  CHECK_STARTS_WITH(
+      msg, at(file, text, "400.0") + "key 'vehicle.speed': value 400 m/s is outside the allowed range");
 }
 
 TEST_CASE("scenario: the resolved JSON includes every default") {
@@ -580,7 +594,8 @@ TEST_CASE("scenario: the resolved JSON includes every default") {
 TEST_CASE("scenario: the scenario hash follows the resolved values") {
   Workspace ws;
   const fs::path a = ws.write("a.toml", minimal);
-  const fs::path b = ws.write("b.toml", replaced(minimal, "speed = 50.0", "speed = 50.0\nstart_position = 0.0"));
+  const fs::path b =
+      ws.write("b.toml", replaced(minimal, "speed = 50.0", "speed = 50.0\nstart_position = 0.0"));
   const fs::path c = ws.write("c.toml", replaced(minimal, "speed = 50.0", "speed = 40.0"));
   const auto ha = load_study(a, registry()).runs[0].hash();
   CHECK(ha.size() == 16);

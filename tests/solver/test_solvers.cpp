@@ -14,14 +14,16 @@ using namespace trackdyn;
 namespace {
 solver::SymmetricBandMatrix rail_like(std::size_t elements, double mass_factor) {
   const auto mesh = track::Mesh::uniform(static_cast<double>(elements) * 0.1, 0.1);
-  auto r = track::assemble_rail(mesh, {6.4155e6, 60.21}, track::EndCondition::pinned, track::EndCondition::pinned);
+  auto r =
+      track::assemble_rail(mesh, {6.4155e6, 60.21}, track::EndCondition::pinned, track::EndCondition::pinned);
   r.stiffness.add_scaled(mass_factor, r.mass);
   for (auto d : r.constrained) r.stiffness.set_identity_row(d);
   return r.stiffness;
 }
 // Normwise backward error ||A x - b|| / (||A|| ||x|| + ||b||) (inf-norms): ~1e-16 for a
 // backward-stable solve, whatever the conditioning.
-double residual(const solver::SymmetricBandMatrix& a, const std::vector<double>& x, const std::vector<double>& b) {
+double residual(const solver::SymmetricBandMatrix& a, const std::vector<double>& x,
+                const std::vector<double>& b) {
   std::vector<double> ax(b.size());
   a.multiply(x, ax);
   double r = 0.0, nb = 0.0, nx = 0.0, na = 0.0;
@@ -93,6 +95,7 @@ TEST_CASE("solver: band operators reproduce the band product") {
   for (std::size_t i = 0; i < a.size(); ++i) ref[i] += tmp[i];
   c.multiply(w, tmp);
   for (std::size_t i = 0; i < a.size(); ++i) ref[i] += tmp[i];
-  solver::BandOperator::multiply3(solver::BandOperator(a), x, solver::BandOperator(b), u, solver::BandOperator(c), w, y);
+  solver::BandOperator::multiply3(solver::BandOperator(a), x, solver::BandOperator(b), u,
+                                  solver::BandOperator(c), w, y);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(y[i] == doctest::Approx(ref[i]).epsilon(1e-12).scale(1e3));
 }

@@ -66,8 +66,7 @@ inline double winkler_beta(double EI, double k) {
 ///   w(x) = Qβ/(2k) · e^{-β|x|}(cos β|x| + sin β|x|),  β = (k/(4EI))^{1/4}.
 /// x [m] measured from the load point (either side), EI [N·m²], k [N/m²].
 inline double hetenyi_deflection(double x, double Q, double EI, double k) {
-  detail::require(std::isfinite(x) && std::isfinite(Q),
-                  "hetenyi_deflection: x and Q must be finite");
+  detail::require(std::isfinite(x) && std::isfinite(Q), "hetenyi_deflection: x and Q must be finite");
   const double beta = winkler_beta(EI, k);
   const double bx = beta * std::abs(x);
   return Q * beta / (2.0 * k) * std::exp(-bx) * (std::cos(bx) + std::sin(bx));
@@ -150,9 +149,9 @@ inline std::complex<double> sinhc(std::complex<double> z) {
 
 /// Divided difference (F(a) − F(b)) / (a − b) of F(ρ) = ρⁿ e^{ρ t} / ((ρ − c)(ρ − d)),
 /// evaluated without cancellation; the limit a → b (= F'(a)) is handled exactly.
-inline std::complex<double> pair_divided_difference(int n, std::complex<double> a,
-                                                    std::complex<double> b, std::complex<double> c,
-                                                    std::complex<double> d, double t) {
+inline std::complex<double> pair_divided_difference(int n, std::complex<double> a, std::complex<double> b,
+                                                    std::complex<double> c, std::complex<double> d,
+                                                    double t) {
   const std::complex<double> ga = 1.0 / ((a - c) * (a - d));
   const std::complex<double> gb = 1.0 / ((b - c) * (b - d));
   const std::complex<double> g_dd = -(a + b - c - d) * ga * gb;  // (ga − gb)/(a − b), exact
@@ -171,8 +170,7 @@ inline std::complex<double> pair_divided_difference(int n, std::complex<double> 
   return e_dd * (0.5 * (ha + hb)) + (0.5 * (ea + eb)) * h_dd;
 }
 
-inline MovingLoadModel moving_load_model(double Q, double EI, double m, double k, double c,
-                                         double v) {
+inline MovingLoadModel moving_load_model(double Q, double EI, double m, double k, double c, double v) {
   require(std::isfinite(Q), "moving_load: Q must be finite");
   require(positive_finite(EI), "moving_load: EI must be positive and finite");
   require(nonnegative_finite(m), "moving_load: m must be >= 0 and finite");
@@ -263,8 +261,7 @@ inline double moving_load_eval(const MovingLoadModel& model, int order, double s
   if (s >= 0.0)
     sum = pair_divided_difference(order, model.lhp[0], model.lhp[1], model.rhp[0], model.rhp[1], t);
   else
-    sum =
-        -pair_divided_difference(order, model.rhp[0], model.rhp[1], model.lhp[0], model.lhp[1], t);
+    sum = -pair_divided_difference(order, model.rhp[0], model.rhp[1], model.lhp[0], model.lhp[1], t);
   return model.scale * std::pow(model.beta, order) * sum.real();
 }
 
@@ -304,17 +301,16 @@ class MovingLoadSteadyState {
 /// The four characteristic roots r [1/m] of EI r⁴ + m v² r² − c v r + k = 0, ordered as
 /// {two with Re < 0 (govern s > 0), two with Re > 0 (govern s < 0)}.  Same validity
 /// and exceptions as moving_load_deflection.
-inline std::array<std::complex<double>, 4> moving_load_characteristic_roots(double EI, double m,
-                                                                            double k, double c,
-                                                                            double v) {
+inline std::array<std::complex<double>, 4> moving_load_characteristic_roots(double EI, double m, double k,
+                                                                            double c, double v) {
   return MovingLoadSteadyState(1.0, EI, m, k, c, v).roots();
 }
 
 /// d^order w / ds^order [m^{1−order}] of the steady-state moving-load solution (see the
 /// section comment), order >= 0.  At s = 0 the s > 0 branch is used, i.e. order 3
 /// returns w'''(0+) (w, w', w'' are continuous; w''' jumps by Q/EI).
-inline double moving_load_derivative(int order, double s, double Q, double EI, double m, double k,
-                                     double c, double v) {
+inline double moving_load_derivative(int order, double s, double Q, double EI, double m, double k, double c,
+                                     double v) {
   return MovingLoadSteadyState(Q, EI, m, k, c, v).derivative(order, s);
 }
 
@@ -326,15 +322,13 @@ inline double moving_load_derivative(int order, double s, double Q, double EI, d
 /// Valid for any v if c > 0; throws std::domain_error for c = 0 and |v| >= v_cr.
 /// Properties: v → 0 gives hetenyi_deflection; c = 0 gives a shape symmetric in s;
 /// c > 0, v > 0 moves the maximum behind the load (s < 0).
-inline double moving_load_deflection(double s, double Q, double EI, double m, double k, double c,
-                                     double v) {
+inline double moving_load_deflection(double s, double Q, double EI, double m, double k, double c, double v) {
   return MovingLoadSteadyState(Q, EI, m, k, c, v).deflection(s);
 }
 
 /// Sagging bending moment M(s) = −EI w''(s) [N·m] of the steady-state moving-load solution
 /// (same arguments and conventions as moving_load_deflection).
-inline double moving_load_moment(double s, double Q, double EI, double m, double k, double c,
-                                 double v) {
+inline double moving_load_moment(double s, double Q, double EI, double m, double k, double c, double v) {
   return MovingLoadSteadyState(Q, EI, m, k, c, v).moment(s);
 }
 
@@ -404,8 +398,7 @@ inline NewmarkSpectrum newmark_spectrum(double omega, double h, double beta, dou
 inline double newmark_period_ratio(double omega, double h, double beta, double gamma) {
   const auto sp = detail::newmark_spectrum(omega, h, beta, gamma);
   if (!(sp.q > 0.0))
-    throw std::domain_error(
-        "newmark_period_ratio: real amplification eigenvalues (no oscillation)");
+    throw std::domain_error("newmark_period_ratio: real amplification eigenvalues (no oscillation)");
   const double phi = std::atan2(sp.sqrt_q, sp.half_trace);
   return omega * h / phi;
 }
@@ -447,8 +440,8 @@ inline double newmark_spectral_radius(double omega, double h, double beta, doubl
 /// downward force Q [N] entering at x = 0 at t = 0 and moving at v [m/s] >= 0, beam
 /// initially at rest.  x [m] from the left support (0 <= x <= L), t [s] >= 0, v t <= L.
 /// Modal series truncated after `modes` >= 1 terms (convergence ~ modes^{-3}).
-inline double fryba_simply_supported_deflection(double x, double t, double Q, double EI, double m,
-                                                double L, double v, int modes) {
+inline double fryba_simply_supported_deflection(double x, double t, double Q, double EI, double m, double L,
+                                                double v, int modes) {
   using detail::require;
   require(std::isfinite(Q), "fryba: Q must be finite");
   require(detail::positive_finite(EI), "fryba: EI must be positive and finite");

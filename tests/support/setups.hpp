@@ -11,8 +11,8 @@
 namespace trackdyn::testing {
 
 inline constexpr double kEI = 210e9 * 30.55e-6;  // UIC60, N m^2
-inline constexpr double kRailMass = 60.21;        // kg/m
-inline constexpr double kSpeed = 200.0 / 3.6;     // m/s
+inline constexpr double kRailMass = 60.21;       // kg/m
+inline constexpr double kSpeed = 200.0 / 3.6;    // m/s
 
 inline const plugin::Registry& builtin_registry() {
   static const plugin::Registry registry({TRACKDYN_BUILTIN_PLUGIN_DIR});

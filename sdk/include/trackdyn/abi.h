@@ -72,19 +72,19 @@ typedef struct td_param_spec {
 /* One batch evaluation: the host calls evaluate once per law group and Newton iteration, for all
  * points of the group. Arrays are contiguous; state arrays hold state_size doubles per point. */
 typedef struct td_batch {
-  int64_t count;          /* number of points */
-  int32_t state_size;     /* doubles of state per point (as returned by state_size) */
-  int32_t reserved;       /* zero */
+  int64_t count;           /* number of points */
+  int32_t state_size;      /* doubles of state per point (as returned by state_size) */
+  int32_t reserved;        /* zero */
   const double* committed; /* [count*state_size] state at t_n, read only */
-  double* trial;          /* [count*state_size] state at t_n+1, written */
-  const double* u;        /* [count] trial deflection, m */
-  const double* v;        /* [count] trial velocity, m/s */
-  const double* length;   /* [count] support length, m */
-  double dt;              /* time step t_n+1 - t_n, s (> 0) */
-  double* force;          /* [count] out: force, N */
-  double* dfdu;           /* [count] out: consistent tangent dF/du of the discrete update, N/m */
-  double* dfdv;           /* [count] out: dF/dv, N s/m */
-  int64_t failed_index;   /* out: first failing point when the status is not TD_OK, else -1 */
+  double* trial;           /* [count*state_size] state at t_n+1, written */
+  const double* u;         /* [count] trial deflection, m */
+  const double* v;         /* [count] trial velocity, m/s */
+  const double* length;    /* [count] support length, m */
+  double dt;               /* time step t_n+1 - t_n, s (> 0) */
+  double* force;           /* [count] out: force, N */
+  double* dfdu;            /* [count] out: consistent tangent dF/du of the discrete update, N/m */
+  double* dfdv;            /* [count] out: dF/dv, N s/m */
+  int64_t failed_index;    /* out: first failing point when the status is not TD_OK, else -1 */
 } td_batch;
 
 /* One foundation law. Function pointers marked optional may be NULL. */
@@ -109,18 +109,17 @@ typedef struct td_law {
   int32_t (*evaluate)(const void* instance, td_batch* batch, td_message* message);
   /* Optional: small-amplitude complex stiffness K*(omega) of one support of `length`, linearised
    * about a static force `static_force` (N) on that support. N/m, e^{+i w t}. */
-  int32_t (*complex_stiffness)(const void* instance, double omega, double static_force,
-                               double length, double* real_part, double* imag_part,
-                               td_message* message);
+  int32_t (*complex_stiffness)(const void* instance, double omega, double static_force, double length,
+                               double* real_part, double* imag_part, td_message* message);
 } td_law;
 
 /* The plugin descriptor returned by the entry point. */
 typedef struct td_plugin {
-  uint32_t abi_major;       /* TRACKDYN_ABI_MAJOR of the plugin's build */
-  uint32_t abi_minor;       /* TRACKDYN_ABI_MINOR of the plugin's build */
-  uint32_t struct_size;     /* sizeof(td_plugin) of the plugin's build */
-  uint32_t law_struct_size; /* sizeof(td_law) of the plugin's build */
-  const char* plugin_id;    /* e.g. "trackdyn.zener_preload" */
+  uint32_t abi_major;         /* TRACKDYN_ABI_MAJOR of the plugin's build */
+  uint32_t abi_minor;         /* TRACKDYN_ABI_MINOR of the plugin's build */
+  uint32_t struct_size;       /* sizeof(td_plugin) of the plugin's build */
+  uint32_t law_struct_size;   /* sizeof(td_law) of the plugin's build */
+  const char* plugin_id;      /* e.g. "trackdyn.zener_preload" */
   const char* plugin_version; /* semantic version of the plugin, e.g. "1.0.0" */
   const char* description;
   int32_t law_count;

@@ -99,27 +99,27 @@ namespace trackdyn::sdk {
 /// few mm, tributary lengths 0.15..1.5 m, frequencies 1..100 Hz).
 struct ContractOptions {
   // --- the history of checks (b), (c), (d) ---
-  double u_scale = 1e-3;                          ///< m: typical deflection of the law
-  std::vector<double> lengths{0.15, 0.6, 1.5};    ///< m: support lengths (one batch point each)
-  std::vector<double> time_steps{1e-4, 2e-3};     ///< s: one history per time step
-  int history_segments = 16;                      ///< random segments after the fixed ones
-  std::uint64_t seed = 0x7dc0ffeeULL;             ///< history seed (deterministic)
+  double u_scale = 1e-3;                        ///< m: typical deflection of the law
+  std::vector<double> lengths{0.15, 0.6, 1.5};  ///< m: support lengths (one batch point each)
+  std::vector<double> time_steps{1e-4, 2e-3};   ///< s: one history per time step
+  int history_segments = 16;                    ///< random segments after the fixed ones
+  std::uint64_t seed = 0x7dc0ffeeULL;           ///< history seed (deterministic)
   // --- (c) tangents ---
-  double tangent_tolerance = 1e-5;                ///< relative
-  double fd_step = 1e-6;                          ///< relative finite-difference step
+  double tangent_tolerance = 1e-5;  ///< relative
+  double fd_step = 1e-6;            ///< relative finite-difference step
   // --- (e) steady harmonic ---
-  bool harmonic = true;                           ///< run (e) when complex_stiffness exists
-  std::vector<double> frequencies{1.0, 10.0, 100.0};        ///< Hz
-  std::vector<double> static_deflections{0.0, 1.0, 2.5};    ///< u0 in units of u_scale
-  std::vector<double> harmonic_lengths{0.6, 1.5};           ///< m
-  double amplitude = 1e-3;                        ///< harmonic amplitude in units of u_scale
+  bool harmonic = true;                                   ///< run (e) when complex_stiffness exists
+  std::vector<double> frequencies{1.0, 10.0, 100.0};      ///< Hz
+  std::vector<double> static_deflections{0.0, 1.0, 2.5};  ///< u0 in units of u_scale
+  std::vector<double> harmonic_lengths{0.6, 1.5};         ///< m
+  double amplitude = 1e-3;                                ///< harmonic amplitude in units of u_scale
   int steps_per_period = 200;
-  int max_cycles = 400;                           ///< per run; not steady by then is a failure
-  double harmonic_tolerance = 5e-3;               ///< relative to |K*_law|
-  double ramp_time = 1.0;                         ///< s: static loading ramp
-  double relax_dt_max = 10.0;                     ///< s: largest time step of the relaxation sweeps
+  int max_cycles = 400;              ///< per run; not steady by then is a failure
+  double harmonic_tolerance = 5e-3;  ///< relative to |K*_law|
+  double ramp_time = 1.0;            ///< s: static loading ramp
+  double relax_dt_max = 10.0;        ///< s: largest time step of the relaxation sweeps
   // --- reporting ---
-  std::size_t max_reported = 8;                   ///< failures listed per check; the rest counted
+  std::size_t max_reported = 8;  ///< failures listed per check; the rest counted
 };
 
 struct ContractReport {
@@ -133,7 +133,8 @@ namespace contract_detail {
 #if defined(__GNUC__) || defined(__clang__)
 __attribute__((format(printf, 1, 2)))
 #endif
-inline std::string format(const char* fmt, ...) {
+inline std::string
+format(const char* fmt, ...) {
   char buffer[1024];
   va_list args;
   va_start(args, fmt);
@@ -229,9 +230,16 @@ struct Batch {
   std::string message;
 
   Batch(std::size_t points, std::size_t state_size)
-      : n(points), s(state_size), committed(points * state_size, 0.0),
-        trial(points * state_size, 0.0), u(points, 0.0), v(points, 0.0), length(points, 1.0),
-        force(points, 0.0), dfdu(points, 0.0), dfdv(points, 0.0) {}
+      : n(points),
+        s(state_size),
+        committed(points * state_size, 0.0),
+        trial(points * state_size, 0.0),
+        u(points, 0.0),
+        v(points, 0.0),
+        length(points, 1.0),
+        force(points, 0.0),
+        dfdu(points, 0.0),
+        dfdv(points, 0.0) {}
 
   int32_t evaluate(const td_law& law, const void* instance, double dt, std::size_t& calls) {
     std::fill(trial.begin(), trial.end(), std::numeric_limits<double>::quiet_NaN());
@@ -296,10 +304,10 @@ inline Path make_path(std::uint64_t seed, const std::vector<int>& steps, double 
     if (target != start) dir = target > start ? 1.0 : -1.0;
     cur = target;
   };
-  go(us, steps[0]);                  // slow preload
-  go(us, steps[1]);                  // hold (v = 0)
-  go(-0.5 * us, steps[2]);           // unload through zero into tension
-  go(2.0 * us, steps[3]);            // reload beyond the preload
+  go(us, steps[0]);         // slow preload
+  go(us, steps[1]);         // hold (v = 0)
+  go(-0.5 * us, steps[2]);  // unload through zero into tension
+  go(2.0 * us, steps[3]);   // reload beyond the preload
   for (std::size_t k = 4; k < steps.size(); ++k) {
     const double t = r.uniform();
     if (t < 0.15) {
@@ -346,7 +354,8 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
   for (std::size_t i = 0; i < np; ++i) {
     const td_param_spec& p = law.params[i];
     const std::string pname = p.name != nullptr ? p.name : format("#%zu", i);
-    if (p.name == nullptr || p.name[0] == '\0') fail.add("(f) schema", format("parameter %zu has no name", i));
+    if (p.name == nullptr || p.name[0] == '\0')
+      fail.add("(f) schema", format("parameter %zu has no name", i));
     for (std::size_t j = 0; j < i && p.name != nullptr; ++j)
       if (law.params[j].name != nullptr && std::strcmp(law.params[j].name, p.name) == 0)
         fail.add("(f) schema", "duplicate parameter name '" + pname + "'");
@@ -355,13 +364,13 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
     if (p.kind == TD_PARAM_REAL) {
       if (!(p.lower <= p.upper))
         fail.add("(f) schema", format("'%s': bounds [%g, %g] empty or NaN", pname.c_str(), p.lower, p.upper));
-      if (!p.required && !(std::isfinite(p.default_value) && p.default_value >= p.lower &&
-                           p.default_value <= p.upper))
+      if (!p.required &&
+          !(std::isfinite(p.default_value) && p.default_value >= p.lower && p.default_value <= p.upper))
         fail.add("(f) schema", format("'%s': default %g not finite or outside [%g, %g]", pname.c_str(),
                                       p.default_value, p.lower, p.upper));
       if (!(values[i] >= p.lower && values[i] <= p.upper))
-        fail.add("(f) schema", format("'%s': given value %g outside [%g, %g]", pname.c_str(), values[i],
-                                      p.lower, p.upper));
+        fail.add("(f) schema",
+                 format("'%s': given value %g outside [%g, %g]", pname.c_str(), values[i], p.lower, p.upper));
     } else if (p.kind == TD_PARAM_CHOICE) {
       int words = 0;
       bool empty_word = false;
@@ -384,10 +393,11 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
         return std::isfinite(d) && d == std::floor(d) && d >= 0.0 && d < static_cast<double>(words);
       };
       if (!p.required && !valid_index(p.default_value))
-        fail.add("(f) schema", format("'%s': default index %g not in [0, %d)", pname.c_str(),
-                                      p.default_value, words));
+        fail.add("(f) schema",
+                 format("'%s': default index %g not in [0, %d)", pname.c_str(), p.default_value, words));
       if (!valid_index(values[i]))
-        fail.add("(f) schema", format("'%s': given index %g not in [0, %d)", pname.c_str(), values[i], words));
+        fail.add("(f) schema",
+                 format("'%s': given index %g not in [0, %d)", pname.c_str(), values[i], words));
     } else {
       fail.add("(f) schema", format("'%s': unknown kind %d", pname.c_str(), p.kind));
     }
@@ -425,8 +435,8 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
                         std::vector<double>& state) -> bool {
     state.assign(lengths.size() * s, std::numeric_limits<double>::quiet_NaN());
     td_message m{};
-    const int32_t st = law.init_state(in.handle, static_cast<int64_t>(lengths.size()), lengths.data(),
-                                      state.data(), &m);
+    const int32_t st =
+        law.init_state(in.handle, static_cast<int64_t>(lengths.size()), lengths.data(), state.data(), &m);
     m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
     if (st != TD_OK) {
       fail.add("(a) life cycle", format("init_state returned %d: %s", st, m.text));
@@ -447,13 +457,14 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
     if (!same_bits(s1, s2) || !same_bits(s1, s3))
       fail.add("(a) life cycle", "init_state is not deterministic (repeated calls or instances differ)");
   }
-  report.notes.push_back(format("%s: %zu parameters, state_size %d, complex_stiffness %s", law_name, np,
-                                ss, law.complex_stiffness ? "yes" : "no"));
+  report.notes.push_back(format("%s: %zu parameters, state_size %d, complex_stiffness %s", law_name, np, ss,
+                                law.complex_stiffness ? "yes" : "no"));
 
   // ---------------------------------------------------------------- (b), (c), (d) history
   const std::vector<int> steps = segment_steps(opt.seed, opt.history_segments);
   std::vector<Path> paths;
-  for (std::size_t i = 0; i < npts; ++i) paths.push_back(make_path(opt.seed + 977 * (i + 1), steps, opt.u_scale));
+  for (std::size_t i = 0; i < npts; ++i)
+    paths.push_back(make_path(opt.seed + 977 * (i + 1), steps, opt.u_scale));
   const std::size_t nsteps = paths[0].u.size();
 
   double worst_u = 0.0, worst_v = 0.0;
@@ -484,10 +495,11 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       // (d) status, failed_index, finiteness
       if (a.evaluate(law, inst.handle, dt, calls) != TD_OK) {
         const std::size_t i = a.failed_index >= 0 && static_cast<std::size_t>(a.failed_index) < npts
-                                  ? static_cast<std::size_t>(a.failed_index) : 0;
-        fail.add("(d) finite outputs", format("evaluate returned %d (failed_index %lld: %s) at %s",
-                                              a.status, static_cast<long long>(a.failed_index),
-                                              a.message.c_str(), where(i).c_str()));
+                                  ? static_cast<std::size_t>(a.failed_index)
+                                  : 0;
+        fail.add("(d) finite outputs",
+                 format("evaluate returned %d (failed_index %lld: %s) at %s", a.status,
+                        static_cast<long long>(a.failed_index), a.message.c_str(), where(i).c_str()));
         break;
       }
       if (a.failed_index != -1)
@@ -516,15 +528,21 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           one.v[0] = vv;
           one.length[0] = a.length[i];
           if (one.evaluate(law, inst.handle, dt, calls) != TD_OK || !one.finite()) {
-            fail.add("(d) finite outputs", format("single-point evaluate at u %.9g, v %.9g returned %d (%s); ",
-                                                  uu, vv, one.status, one.message.c_str()) + where(i));
+            fail.add("(d) finite outputs",
+                     format("single-point evaluate at u %.9g, v %.9g returned %d (%s); ", uu, vv, one.status,
+                            one.message.c_str()) +
+                         where(i));
             return false;
           }
           return true;
         };
-        if (!single(a.u[i], a.v[i])) { aborted = true; break; }
+        if (!single(a.u[i], a.v[i])) {
+          aborted = true;
+          break;
+        }
         if (one.force[0] != a.force[i] || one.dfdu[0] != a.dfdu[i] || one.dfdv[0] != a.dfdv[i] ||
-            !std::equal(one.trial.begin(), one.trial.end(), a.trial.begin() + static_cast<std::ptrdiff_t>(i * s)))
+            !std::equal(one.trial.begin(), one.trial.end(),
+                        a.trial.begin() + static_cast<std::ptrdiff_t>(i * s)))
           fail.add("(b) purity", "the point evaluated alone differs from the batch at " + where(i));
         // (c) tangents
         const double F = a.force[i], Tu = a.dfdu[i], Tv = a.dfdv[i];
@@ -545,28 +563,46 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           bool broken = false;
           for (const double h : {h0, 10.0 * h0, 0.1 * h0}) {
             double fp = 0.0, fm = 0.0;
-            if (!f_at(x0 + h, fp) || !f_at(x0 - h, fm)) { broken = true; break; }
+            if (!f_at(x0 + h, fp) || !f_at(x0 - h, fm)) {
+              broken = true;
+              break;
+            }
             const double d = (fp - fm) / (2.0 * h);
             const double e = rel_err(T, d, floor);
-            if (e < best) { best = e; best_h = h; best_d = d; }
+            if (e < best) {
+              best = e;
+              best_h = h;
+              best_d = d;
+            }
             if (best <= opt.tangent_tolerance) break;
           }
-          if (broken) { aborted = true; break; }
+          if (broken) {
+            aborted = true;
+            break;
+          }
           ++tangent_checks;
           if (best > opt.tangent_tolerance) {
             double fp = 0.0, fm = 0.0;
-            if (!f_at(x0 + best_h, fp) || !f_at(x0 - best_h, fm)) { aborted = true; break; }
+            if (!f_at(x0 + best_h, fp) || !f_at(x0 - best_h, fm)) {
+              aborted = true;
+              break;
+            }
             const double dp = (fp - F) / best_h, dm = (F - fm) / best_h;
             const double loose = 100.0 * opt.tangent_tolerance;
-            if (rel_err(dp, dm, floor) > loose && (rel_err(T, dp, floor) <= loose || rel_err(T, dm, floor) <= loose)) {
+            if (rel_err(dp, dm, floor) > loose &&
+                (rel_err(T, dp, floor) <= loose || rel_err(T, dm, floor) <= loose)) {
               if (kinks++ < opt.max_reported)
                 report.notes.push_back(format("(c) kink: dF/d%s = %.9g matches a one-sided quotient "
-                                              "(%.9g | %.9g) at ", wrt_u ? "u" : "v", T, dm, dp) + where(i));
+                                              "(%.9g | %.9g) at ",
+                                              wrt_u ? "u" : "v", T, dm, dp) +
+                                       where(i));
               continue;
             }
-            fail.add("(c) tangents", format("dF/d%s = %.9g, central difference %.9g (h = %.3g), relative "
-                                            "error %.3g > %.3g at ", wrt_u ? "u" : "v", T, best_d, best_h,
-                                            best, opt.tangent_tolerance) + where(i));
+            fail.add("(c) tangents",
+                     format("dF/d%s = %.9g, central difference %.9g (h = %.3g), relative "
+                            "error %.3g > %.3g at ",
+                            wrt_u ? "u" : "v", T, best_d, best_h, best, opt.tangent_tolerance) +
+                         where(i));
           }
           (wrt_u ? worst_u : worst_v) = std::max(wrt_u ? worst_u : worst_v, std::min(best, 1.0));
         }
@@ -577,10 +613,10 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       u_prev = a.u;
     }
   }
-  report.notes.push_back(format("(c) %zu tangent checks over %zu steps x %zu points x %zu time steps: "
-                                "worst relative error dF/du %.3g, dF/dv %.3g (tolerance %.3g); %zu kinks",
-                                tangent_checks, nsteps, npts, opt.time_steps.size(), worst_u, worst_v,
-                                opt.tangent_tolerance, kinks));
+  report.notes.push_back(format(
+      "(c) %zu tangent checks over %zu steps x %zu points x %zu time steps: "
+      "worst relative error dF/du %.3g, dF/dv %.3g (tolerance %.3g); %zu kinks",
+      tangent_checks, nsteps, npts, opt.time_steps.size(), worst_u, worst_v, opt.tangent_tolerance, kinks));
 
   // ---------------------------------------------------------------- (e) harmonic
   if (law.complex_stiffness != nullptr && opt.harmonic) {
@@ -600,7 +636,8 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           bb.v[0] = vv;
           if (bb.evaluate(law, inst.handle, dt, calls) != TD_OK || !bb.finite()) {
             fail.add("(e) harmonic", format("evaluate returned %d (%s) at u %.9g m, v %.9g m/s, dt %g s, "
-                                            "length %g m", bb.status, bb.message.c_str(), uu, vv, dt, L));
+                                            "length %g m",
+                                            bb.status, bb.message.c_str(), uu, vv, dt, L));
             return false;
           }
           bb.commit();
@@ -622,8 +659,8 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
         }
         if (!good) continue;
         if (!relaxed)
-          report.notes.push_back(format("(e) static state at u0 %g m, length %g m not relaxed after 30 sweeps",
-                                        u0, L));
+          report.notes.push_back(
+              format("(e) static state at u0 %g m, length %g m not relaxed after 30 sweeps", u0, L));
         const double F0 = st.force[0];
         for (const double f : opt.frequencies) {
           const double w = 2.0 * pi * f;
@@ -632,13 +669,14 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           const int32_t cs = law.complex_stiffness(inst.handle, w, F0, L, &re, &im, &m);
           m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
           if (cs == TD_ERROR_UNSUPPORTED) {
-            report.notes.push_back(format("(e) complex_stiffness unsupported at f %g Hz, F0 %g N, length %g m: %s",
-                                          f, F0, L, m.text));
+            report.notes.push_back(format(
+                "(e) complex_stiffness unsupported at f %g Hz, F0 %g N, length %g m: %s", f, F0, L, m.text));
             continue;
           }
           if (cs != TD_OK || !std::isfinite(re) || !std::isfinite(im)) {
-            fail.add("(e) harmonic", format("complex_stiffness(%g rad/s, %g N, %g m) returned %d (%s), %g%+gi",
-                                            w, F0, L, cs, m.text, re, im));
+            fail.add("(e) harmonic",
+                     format("complex_stiffness(%g rad/s, %g N, %g m) returned %d (%s), %g%+gi", w, F0, L, cs,
+                            m.text, re, im));
             continue;
           }
           const std::complex<double> K_law(re, im);
@@ -677,22 +715,26 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           const std::string run = format("f %g Hz, u0 %g m, F0 %.6g N, length %g m", f, u0, F0, L);
           if (!steady) {
             fail.add("(e) harmonic", format("not steady after %d cycles (remaining transient ~ %.3g N/m) at ",
-                                            opt.max_cycles, remaining) + run);
+                                            opt.max_cycles, remaining) +
+                                         run);
             continue;
           }
           const std::complex<double> Km = K.back();
           const double err = std::abs(Km - K_law) / std::abs(K_law);
           worst = std::max(worst, err);
-          report.notes.push_back(format("(e) %s: K*_meas %.6g%+.6gi N/m, K*_law %.6g%+.6gi N/m, error %.2e "
-                                        "(%zu cycles)", run.c_str(), Km.real(), Km.imag(), K_law.real(),
-                                        K_law.imag(), err, K.size()));
+          report.notes.push_back(
+              format("(e) %s: K*_meas %.6g%+.6gi N/m, K*_law %.6g%+.6gi N/m, error %.2e "
+                     "(%zu cycles)",
+                     run.c_str(), Km.real(), Km.imag(), K_law.real(), K_law.imag(), err, K.size()));
           if (!(err <= opt.harmonic_tolerance))
-            fail.add("(e) harmonic", format("|K*_meas - K*_law| / |K*_law| = %.3g > %.3g: K*_meas %.6g%+.6gi, "
-                                            "K*_law %.6g%+.6gi N/m at ", err, opt.harmonic_tolerance, Km.real(),
-                                            Km.imag(), K_law.real(), K_law.imag()) + run);
+            fail.add("(e) harmonic",
+                     format("|K*_meas - K*_law| / |K*_law| = %.3g > %.3g: K*_meas %.6g%+.6gi, "
+                            "K*_law %.6g%+.6gi N/m at ",
+                            err, opt.harmonic_tolerance, Km.real(), Km.imag(), K_law.real(), K_law.imag()) +
+                         run);
           if (!(Km.imag() >= -opt.harmonic_tolerance * std::abs(Km)))
-            fail.add("(e) harmonic", format("Im K*_meas = %.6g N/m < 0: the support generates energy at ",
-                                            Km.imag()) + run);
+            fail.add("(e) harmonic",
+                     format("Im K*_meas = %.6g N/m < 0: the support generates energy at ", Km.imag()) + run);
         }
       }
     }

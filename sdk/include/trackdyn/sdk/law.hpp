@@ -70,18 +70,18 @@ struct Point {
 };
 
 /// Schema helpers (constexpr, so a law's schema is a compile-time table).
-constexpr td_param_spec real_param(const char* name, const char* unit, const char* doc,
-                                   double default_value, double lower, double upper) {
+constexpr td_param_spec real_param(const char* name, const char* unit, const char* doc, double default_value,
+                                   double lower, double upper) {
   return td_param_spec{name, unit, doc, TD_PARAM_REAL, 0, default_value, lower, upper, nullptr};
 }
-constexpr td_param_spec required_real(const char* name, const char* unit, const char* doc,
-                                      double lower, double upper) {
+constexpr td_param_spec required_real(const char* name, const char* unit, const char* doc, double lower,
+                                      double upper) {
   return td_param_spec{name, unit, doc, TD_PARAM_REAL, 1, 0.0, lower, upper, nullptr};
 }
 constexpr td_param_spec choice_param(const char* name, const char* doc, const char* choices,
                                      int default_index) {
-  return td_param_spec{name,  "-",  doc, TD_PARAM_CHOICE, 0, static_cast<double>(default_index),
-                       0.0,   0.0,  choices};
+  return td_param_spec{name, "-", doc,    TD_PARAM_CHOICE, 0, static_cast<double>(default_index),
+                       0.0,  0.0, choices};
 }
 inline constexpr double unbounded = HUGE_VAL;
 
@@ -128,8 +128,8 @@ struct Adapter {
   static int32_t state_size(const void* instance) noexcept {
     return static_cast<int32_t>(static_cast<const L*>(instance)->state_size());
   }
-  static int32_t init_state(const void* instance, int64_t count, const double* length,
-                            double* state, td_message* message) noexcept {
+  static int32_t init_state(const void* instance, int64_t count, const double* length, double* state,
+                            td_message* message) noexcept {
     try {
       const L& law = *static_cast<const L*>(instance);
       const int64_t s = law.state_size();
@@ -143,7 +143,8 @@ struct Adapter {
   static int32_t evaluate(const void* instance, td_batch* batch, td_message* message) noexcept {
     // Local copies (of a small law and of the batch header) tell the compiler that the output
     // stores cannot change them, so per-batch constants are hoisted out of the loop.
-    using LawCopy = std::conditional_t<std::is_trivially_copyable_v<L> && sizeof(L) <= 512, const L, const L&>;
+    using LawCopy =
+        std::conditional_t<std::is_trivially_copyable_v<L> && sizeof(L) <= 512, const L, const L&>;
     LawCopy law = *static_cast<const L*>(instance);
     const td_batch bb = *batch;
     const td_batch* b = &bb;
@@ -184,9 +185,8 @@ struct Adapter {
       return TD_ERROR_INTERNAL;
     }
   }
-  static int32_t complex_stiffness(const void* instance, double omega, double static_force,
-                                   double length, double* re, double* im,
-                                   td_message* message) noexcept {
+  static int32_t complex_stiffness(const void* instance, double omega, double static_force, double length,
+                                   double* re, double* im, td_message* message) noexcept {
     try {
       const std::complex<double> k =
           static_cast<const L*>(instance)->complex_stiffness(omega, static_force, length);
@@ -237,17 +237,12 @@ struct LawTable {
 
 /// Export a plugin made of one or more law classes:
 ///   TRACKDYN_PLUGIN("my.lab.my_law", "1.0.0", "What it is", MyLaw)
-#define TRACKDYN_PLUGIN(PLUGIN_ID, PLUGIN_VERSION, DESCRIPTION, ...)                            \
-  extern "C" __attribute__((visibility("default"))) const td_plugin* trackdyn_plugin_abi1(void) { \
-    using table = ::trackdyn::sdk::LawTable<__VA_ARGS__>;                                       \
-    static const td_plugin plugin{TRACKDYN_ABI_MAJOR,                                           \
-                                  TRACKDYN_ABI_MINOR,                                           \
-                                  sizeof(td_plugin),                                            \
-                                  sizeof(td_law),                                               \
-                                  PLUGIN_ID,                                                    \
-                                  PLUGIN_VERSION,                                               \
-                                  DESCRIPTION,                                                  \
-                                  static_cast<int32_t>(table::laws.size()),                     \
-                                  table::laws.data()};                                          \
-    return &plugin;                                                                             \
+#define TRACKDYN_PLUGIN(PLUGIN_ID, PLUGIN_VERSION, DESCRIPTION, ...)                                         \
+  extern "C" __attribute__((visibility("default"))) const td_plugin* trackdyn_plugin_abi1(void) {            \
+    using table = ::trackdyn::sdk::LawTable<__VA_ARGS__>;                                                    \
+    static const td_plugin plugin{                                                                           \
+        TRACKDYN_ABI_MAJOR, TRACKDYN_ABI_MINOR, sizeof(td_plugin), sizeof(td_law),                           \
+        PLUGIN_ID,          PLUGIN_VERSION,     DESCRIPTION,       static_cast<int32_t>(table::laws.size()), \
+        table::laws.data()};                                                                                 \
+    return &plugin;                                                                                          \
   }

@@ -32,24 +32,24 @@ enum class PreloadMeasure : int { per_unit_length = 0, per_support = 1, per_refe
 enum class PreloadForm : int { incremental = 0, total = 1 };
 
 struct PreloadDependence {
-  double P0 = 64e3;               ///< reference preload, in the unit of the measure (N/m or N)
-  double x = 0.0;                 ///< exponent, -
+  double P0 = 64e3;  ///< reference preload, in the unit of the measure (N/m or N)
+  double x = 0.0;    ///< exponent, -
   PreloadMeasure measure = PreloadMeasure::per_unit_length;
   double reference_length = 1.0;  ///< l_ref, m (per_reference_length only)
   PreloadForm form = PreloadForm::incremental;
 
   /// Schema block, appended to a law's own entries with sdk::concat.
   static constexpr std::array<td_param_spec, 5> schema{
-      real_param("P0", "N/m or N", "reference preload of g(P) = (1 + P/P0)^x, in the preload measure",
-                 64e3, 1e-6, unbounded),
-      real_param("x", "-", "preload exponent of g(P) = (1 + P/P0)^x (0: no preload dependence)", 0.0,
-                 -1.0, 1.0),
+      real_param("P0", "N/m or N", "reference preload of g(P) = (1 + P/P0)^x, in the preload measure", 64e3,
+                 1e-6, unbounded),
+      real_param("x", "-", "preload exponent of g(P) = (1 + P/P0)^x (0: no preload dependence)", 0.0, -1.0,
+                 1.0),
       choice_param("preload_measure",
                    "what P is: force per unit length (N/m), force on the support (N), or force on "
                    "reference_length (N)",
                    "per_unit_length|per_support|per_reference_length", 0),
-      real_param("reference_length", "m", "length l_ref for preload_measure = per_reference_length",
-                 1.0, 1e-6, unbounded),
+      real_param("reference_length", "m", "length l_ref for preload_measure = per_reference_length", 1.0,
+                 1e-6, unbounded),
       choice_param("form", "time-domain form: dF = g dF_ref (incremental) or F = g F_ref (total)",
                    "incremental|total", 0)};
 
@@ -87,9 +87,12 @@ struct PreloadDependence {
   /// m in P = m p, for a support of length l (m).
   [[nodiscard]] double measure_factor(double length) const {
     switch (measure) {
-      case PreloadMeasure::per_support: return length;
-      case PreloadMeasure::per_reference_length: return reference_length;
-      case PreloadMeasure::per_unit_length: break;
+      case PreloadMeasure::per_support:
+        return length;
+      case PreloadMeasure::per_reference_length:
+        return reference_length;
+      case PreloadMeasure::per_unit_length:
+        break;
     }
     return 1.0;
   }
@@ -103,8 +106,8 @@ struct PreloadDependence {
   }
 
   struct Mapped {
-    double p;       ///< actual force per unit length, N/m
-    double dp_dref; ///< dp / dp_ref
+    double p;        ///< actual force per unit length, N/m
+    double dp_dref;  ///< dp / dp_ref
     bool ok;
   };
 
