@@ -58,7 +58,7 @@ struct ZenerPreload {
     const double f2_n = p.committed[1];
     const double a = 0.5 * k2 * p.dt / c2;
     const double inv = 1.0 / (1.0 + a);
-    const double f2 = ((1.0 - a) * f2_n + k2 * (p.u - u_n)) * inv;
+    const double f2 = ((1.0 - a) * inv) * f2_n + (k2 * inv) * (p.u - u_n);  // as in evaluate_batch
     const double p_ref = k1 * p.u + f2;
     const auto mapped = preload.map(p_ref, p.length, p.committed[2]);
     p.trial[0] = p.u;
@@ -69,6 +69,67 @@ struct ZenerPreload {
     p.dfdv = 0.0;
     return mapped.ok;
   }
+  /// The same update, four points at a time (GCC vector extensions: AVX2 where available) for
+  /// the incremental form's common case; any point that needs the general map (large load) or the
+  /// total form goes through evaluate(). Every operation is the one evaluate() performs, in the
+  /// same order and without contraction, so the results are identical bit for bit.
+  [[nodiscard]] int64_t evaluate_batch(const td_batch& b) const {
+    using v4 = double __attribute__((vector_size(32)));
+    const int64_t n = b.count;
+    int64_t failed = -1;
+    auto scalar = [&](int64_t i) {
+      Point p{b.committed + 3 * i, b.trial + 3 * i, b.u[i], b.v[i], b.length[i], b.dt};
+      const bool ok = evaluate(p);
+      b.force[i] = p.force;
+      b.dfdu[i] = p.dfdu;
+      b.dfdv[i] = p.dfdv;
+      if (!ok && failed < 0) failed = i;
+    };
+    const PreloadDependence& pd = preload;
+    int64_t i = 0;
+    if (pd.form == PreloadForm::incremental && pd.x != 0.0) {
+      const double a = 0.5 * k2 * b.dt / c2;
+      const double inv = 1.0 / (1.0 + a);
+      const double c_f2 = (1.0 - a) * inv, c_du = k2 * inv, kt = k1 + k2 * inv;
+      const double e = 1.0 - pd.x;
+      const bool unit = pd.measure == PreloadMeasure::per_unit_length;
+      for (; i + 4 <= n; i += 4) {
+        const double* c = b.committed + 3 * i;
+        const v4 u_n = {c[0], c[3], c[6], c[9]}, f2_n = {c[1], c[4], c[7], c[10]};
+        v4 u, l;
+        __builtin_memcpy(&u, b.u + i, sizeof u);
+        __builtin_memcpy(&l, b.length + i, sizeof l);
+        const v4 f2 = c_f2 * f2_n + c_du * (u - u_n);
+        const v4 p_ref = k1 * u + f2;
+        v4 m;
+        for (int k = 0; k < 4; ++k) m[k] = pd.measure_factor(l[k]);
+        const v4 s = m * p_ref * pd.inv_P0;
+        const v4 ym1 = pd.series_ym1(s);
+        const v4 g_fast = (1.0 + ym1) / (1.0 + e * s);
+        const v4 p_fast = unit ? ym1 * pd.P0 : ym1 * pd.P0 / m;
+        const auto tension = p_ref <= 0.0;
+        const v4 p = tension ? p_ref : p_fast;
+        const v4 g = tension ? v4{1.0, 1.0, 1.0, 1.0} : g_fast;
+        const v4 force = l * p;
+        const v4 dfdu = l * g * kt;
+        __builtin_memcpy(b.force + i, &force, sizeof force);
+        __builtin_memcpy(b.dfdu + i, &dfdu, sizeof dfdu);
+        double* t = b.trial + 3 * i;
+        for (int k = 0; k < 4; ++k) {
+          t[3 * k] = u[k];
+          t[3 * k + 1] = f2[k];
+          t[3 * k + 2] = p[k];
+          b.dfdv[i + k] = 0.0;
+        }
+        const auto slow = (p_ref > 0.0) & !(s <= pd.series_limit);
+        for (int k = 0; k < 4; ++k)
+          if (slow[k]) scalar(i + k);
+      }
+    }
+    for (; i < n; ++i) scalar(i);
+    return failed;
+  }
+
   [[nodiscard]] std::complex<double> complex_stiffness(double omega, double static_force,
                                                        double length) const {
     const std::complex<double> iwc(0.0, omega * c2);

@@ -677,3 +677,63 @@ TEST_CASE("laws: PreloadDependence::map is accurate for 0 < 1 - x < 1e-12") {
     CHECK(static_cast<double>(std::abs((pd.map(p_ref, 1.0, 0.0).p - p_exact) / p_exact)) <= 1e-14);
   }
 }
+
+TEST_CASE("laws: zener_preload batch evaluation equals point-by-point evaluation bit for bit") {
+  // The SIMD batch path (4 points at a time) must reproduce the per-point update exactly, for
+  // tension, small loads (series), large loads (general map) and every preload measure.
+  const auto& law = registry().find("zener_preload");
+  for (double measure : {0.0, 1.0, 2.0}) {
+    for (double form : {0.0, 1.0}) {
+      const std::vector<double> values{62e6, 9.6e6, 0.7e6, 64e3, 0.21, measure, 0.75, form};
+      const auto inst = law.create(values);
+      const std::size_t n = 103;
+      std::vector<double> lengths(n), committed(3 * n), u(n), v(n, 0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double t = static_cast<double>(i);
+        lengths[i] = 0.05 + 0.01 * static_cast<double>(i % 7);
+        u[i] = 2e-3 * std::sin(0.37 * t) * std::exp(-0.02 * t);  // tension, small and large loads
+        committed[3 * i] = 0.9 * u[i];
+        committed[3 * i + 1] = 1e4 * std::cos(0.11 * t);
+        committed[3 * i + 2] = 62e6 * committed[3 * i];
+      }
+      std::vector<double> trial(3 * n), force(n), dfdu(n), dfdv(n);
+      td_batch b{static_cast<int64_t>(n),
+                 3,
+                 0,
+                 committed.data(),
+                 trial.data(),
+                 u.data(),
+                 v.data(),
+                 lengths.data(),
+                 2e-5,
+                 force.data(),
+                 dfdu.data(),
+                 dfdv.data(),
+                 -1};
+      td_message m{};
+      REQUIRE(inst->evaluate(b, m) == TD_OK);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double> t1(3), f1(1), k1(1), d1(1);
+        td_batch one{1,
+                     3,
+                     0,
+                     committed.data() + 3 * i,
+                     t1.data(),
+                     u.data() + i,
+                     v.data() + i,
+                     lengths.data() + i,
+                     2e-5,
+                     f1.data(),
+                     k1.data(),
+                     d1.data(),
+                     -1};
+        REQUIRE(inst->evaluate(one, m) == TD_OK);
+        CHECK(f1[0] == force[i]);
+        CHECK(k1[0] == dfdu[i]);
+        CHECK(d1[0] == dfdv[i]);
+        for (int k = 0; k < 3; ++k)
+          CHECK(t1[static_cast<std::size_t>(k)] == trial[3 * i + static_cast<std::size_t>(k)]);
+      }
+    }
+  }
+}

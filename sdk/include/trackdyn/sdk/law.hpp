@@ -28,6 +28,7 @@
 #include <array>
 #include <cmath>
 #include <complex>
+#include <concepts>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -107,6 +108,14 @@ concept HasComplexStiffness = requires(const L& law) {
   { law.complex_stiffness(1.0, 0.0, 1.0) } -> std::convertible_to<std::complex<double>>;
 };
 
+/// Optional batch hook for speed: `int64_t evaluate_batch(const td_batch&) const` updates every
+/// point at once (e.g. with SIMD) and must give bit for bit what evaluate() gives point by point;
+/// it returns the first point whose update failed, or -1. The SDK still checks the outputs.
+template <class L>
+concept HasBatch = requires(const L& law, const td_batch& b) {
+  { law.evaluate_batch(b) } -> std::same_as<int64_t>;
+};
+
 template <class L>
 struct Adapter {
   static int32_t create(const double* values, void** instance, td_message* message) noexcept {
@@ -156,13 +165,18 @@ struct Adapter {
       // if something went wrong, by evaluating again (the update is pure).
       bool all_ok = true;
       double poison = 0.0;
-      for (int64_t i = 0; i < b->count; ++i) {
-        Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
-        all_ok &= law.evaluate(p);
-        poison += (p.force + p.dfdu + p.dfdv) * 0.0;
-        b->force[i] = p.force;
-        b->dfdu[i] = p.dfdu;
-        b->dfdv[i] = p.dfdv;
+      if constexpr (HasBatch<L>) {
+        all_ok = law.evaluate_batch(bb) < 0;
+        for (int64_t i = 0; i < b->count; ++i) poison += (b->force[i] + b->dfdu[i] + b->dfdv[i]) * 0.0;
+      } else {
+        for (int64_t i = 0; i < b->count; ++i) {
+          Point p{b->committed + i * s, b->trial + i * s, b->u[i], b->v[i], b->length[i], b->dt};
+          all_ok &= law.evaluate(p);
+          poison += (p.force + p.dfdu + p.dfdv) * 0.0;
+          b->force[i] = p.force;
+          b->dfdu[i] = p.dfdu;
+          b->dfdv[i] = p.dfdv;
+        }
       }
       if (all_ok && poison == 0.0) [[likely]]
         return TD_OK;

@@ -111,6 +111,20 @@ struct PreloadDependence {
     bool ok;
   };
 
+  /// y - 1 by the 14-term series (see map()), Estrin's scheme. A template so that scalar and
+  /// SIMD callers (T = double or a GCC vector of doubles) evaluate exactly the same operations.
+  template <class T>
+  [[nodiscard, gnu::always_inline]] inline T series_ym1(T s) const {
+    const double* c = series.data();
+    const T s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
+    const T p12 = c[1] + c[2] * s, p34 = c[3] + c[4] * s, p56 = c[5] + c[6] * s;
+    const T p78 = c[7] + c[8] * s, p910 = c[9] + c[10] * s, p1112 = c[11] + c[12] * s;
+    const T p1314 = c[13] + c[14] * s;
+    const T q1 = p12 + p34 * s2, q2 = p56 + p78 * s2, q3 = p910 + p1112 * s2;
+    const T r1 = q1 + q2 * s4, r2 = q3 + p1314 * s4;
+    return s * (r1 + r2 * s8);
+  }
+
   /// Map the reference force per unit length p_ref to the actual one. `p_guess` (e.g. the
   /// committed value) starts the local Newton iteration of the total form.
   [[nodiscard, gnu::always_inline]] inline Mapped map(double p_ref, double length, double p_guess) const {
@@ -125,14 +139,7 @@ struct PreloadDependence {
       // supports take this branch, several times cheaper than log1p + expm1. Estrin's scheme
       // keeps the dependency depth at 5 (Horner: 14), so consecutive supports overlap.
       const double e = 1.0 - x;
-      const double* c = series.data();
-      const double s2 = s * s, s4 = s2 * s2, s8 = s4 * s4;
-      const double p12 = c[1] + c[2] * s, p34 = c[3] + c[4] * s, p56 = c[5] + c[6] * s;
-      const double p78 = c[7] + c[8] * s, p910 = c[9] + c[10] * s, p1112 = c[11] + c[12] * s;
-      const double p1314 = c[13] + c[14] * s;
-      const double q1 = p12 + p34 * s2, q2 = p56 + p78 * s2, q3 = p910 + p1112 * s2;
-      const double r1 = q1 + q2 * s4, r2 = q3 + p1314 * s4;
-      const double ym1 = s * (r1 + r2 * s8);
+      const double ym1 = series_ym1(s);
       const double gP = (1.0 + ym1) / (1.0 + e * s);
       return {measure == PreloadMeasure::per_unit_length ? ym1 * P0 : ym1 * P0 / m, gP, true};
     }
