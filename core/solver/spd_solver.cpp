@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <Eigen/SparseCore>
 
+#include <array>
 #include <stdexcept>
 #include <vector>
 
@@ -170,141 +171,173 @@ struct Band3Factor {
   }
 };
 
-/// Forward and backward substitution of two independent band-3 systems in one loop: the two
-/// dependency chains interleave, so the pair costs about as much as one (latency-bound) chain.
-/// Coefficients outside a block are stored as zero, so the first rows need no special case.
-void band3_substitute_pair(const Band3Factor& f1, double* __restrict b1, const Band3Factor& f2,
-                           double* __restrict b2) {
-  const std::size_t n = std::max(f1.n, f2.n);
-  double a1 = 0, a2 = 0, a3 = 0, c1 = 0, c2 = 0, c3 = 0;  // x[j-1..j-3] of each system
-  for (std::size_t j = 0; j < n; ++j) {
-    if (j < f1.n) {
-      const double* l = f1.lrow.data() + 3 * j;
-      const double xj = b1[j] * f1.inv_diag[j] - l[2] * a3 - l[1] * a2 - l[0] * a1;
-      b1[j] = xj;
-      a3 = a2;
-      a2 = a1;
-      a1 = xj;
-    }
-    if (j < f2.n) {
-      const double* l = f2.lrow.data() + 3 * j;
-      const double xj = b2[j] * f2.inv_diag[j] - l[2] * c3 - l[1] * c2 - l[0] * c1;
-      b2[j] = xj;
-      c3 = c2;
-      c2 = c1;
-      c1 = xj;
-    }
+/// Forward and backward substitution of NB independent band-3 systems in one loop, so their
+/// dependency chains interleave (the group costs about as much as its longest chain).
+template <std::size_t NB>
+void band3_substitute_group(const std::array<const Band3Factor*, NB>& f, const std::array<double*, NB>& b) {
+  std::size_t n = 0, nmin = f[0]->n;
+  const double* lr[NB];
+  const double* lc[NB];
+  const double* dg[NB];
+  double* x[NB];
+  std::size_t len[NB];
+  for (std::size_t k = 0; k < NB; ++k) {
+    lr[k] = f[k]->lrow.data();
+    lc[k] = f[k]->lcol.data();
+    dg[k] = f[k]->inv_diag.data();
+    x[k] = b[k];
+    len[k] = f[k]->n;
+    n = std::max(n, len[k]);
+    nmin = std::min(nmin, len[k]);
   }
-  a1 = a2 = a3 = c1 = c2 = c3 = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    if (r < f1.n) {
-      const std::size_t j = f1.n - 1 - r;
-      const double* l = f1.lcol.data() + 3 * j;
-      const double xj = b1[j] * f1.inv_diag[j] - l[2] * a3 - l[1] * a2 - l[0] * a1;
-      b1[j] = xj;
-      a3 = a2;
-      a2 = a1;
-      a1 = xj;
-    }
-    if (r < f2.n) {
-      const std::size_t j = f2.n - 1 - r;
-      const double* l = f2.lcol.data() + 3 * j;
-      const double xj = b2[j] * f2.inv_diag[j] - l[2] * c3 - l[1] * c2 - l[0] * c1;
-      b2[j] = xj;
-      c3 = c2;
-      c2 = c1;
-      c1 = xj;
-    }
-  }
+  double x1[NB] = {}, x2[NB] = {}, x3[NB] = {};
+  auto fwd = [&](std::size_t k, std::size_t j) {
+    const double* l = lr[k] + 3 * j;
+    const double xj = x[k][j] * dg[k][j] - l[2] * x3[k] - l[1] * x2[k] - l[0] * x1[k];
+    x[k][j] = xj;
+    x3[k] = x2[k];
+    x2[k] = x1[k];
+    x1[k] = xj;
+  };
+  auto bwd = [&](std::size_t k, std::size_t j) {
+    const double* l = lc[k] + 3 * j;
+    const double xj = x[k][j] * dg[k][j] - l[2] * x3[k] - l[1] * x2[k] - l[0] * x1[k];
+    x[k][j] = xj;
+    x3[k] = x2[k];
+    x2[k] = x1[k];
+    x1[k] = xj;
+  };
+  for (std::size_t j = 0; j < nmin; ++j)
+    for (std::size_t k = 0; k < NB; ++k) fwd(k, j);
+  for (std::size_t j = nmin; j < n; ++j)
+    for (std::size_t k = 0; k < NB; ++k)
+      if (j < len[k]) fwd(k, j);
+  for (std::size_t k = 0; k < NB; ++k) x1[k] = x2[k] = x3[k] = 0.0;
+  // Backward: rows counted from each block's end, so the common part is again check-free.
+  for (std::size_t r = 0; r < nmin; ++r)
+    for (std::size_t k = 0; k < NB; ++k) bwd(k, len[k] - 1 - r);
+  for (std::size_t r = nmin; r < n; ++r)
+    for (std::size_t k = 0; k < NB; ++k)
+      if (r < len[k]) bwd(k, len[k] - 1 - r);
 }
 
-/// Band-3 SPD solve split at a separator of 3 DOFs into two independent halves (a Schur
-/// complement / domain decomposition), so one right-hand side runs as two interleaved chains:
-///   A = [A11 A1s 0; As1 Ass As2; 0 A2s A22],  y_i = A_ii^{-1} b_i (together),
-///   x_s = S^{-1} (b_s - As1 y1 - As2 y2),  S = Ass - As1 Z1 - As2 Z2,  Z_i = A_ii^{-1} A_is,
-///   x_i = y_i - Z_i x_s.
-/// Exact (no approximation); the extra work is two 3-column updates of O(n), which vectorise.
+/// Band-3 SPD solve split by NS = NB - 1 separators of 3 DOFs into NB independent blocks (a
+/// Schur complement / domain decomposition), so one right-hand side runs as NB interleaved
+/// dependency chains:
+///   y_b = A_bb^{-1} r_b (all blocks together),  x_s = S^{-1} (r_s - sum_b A_sb y_b),
+///   S = A_ss - sum_b A_sb Z_b,  Z_b = A_bb^{-1} A_bs,  x_b = y_b - Z_b x_s.
+/// Exact (no approximation); the extra work is O(n) updates with the Z columns, which vectorise.
+template <std::size_t NB>
 class SplitBandedCholesky final : public SpdSolver {
+  static constexpr std::size_t NS = NB - 1;   // separators
+  static constexpr std::size_t NSD = 3 * NS;  // separator DOFs
+
  public:
   void factor(const SymmetricBandMatrix& a) override {
     n_ = a.size();
-    if (a.bandwidth() != 3 || n_ < 64)
-      throw std::invalid_argument("split solver needs band width 3, n >= 64");
-    n1_ = (n_ - 3) / 2;
-    s0_ = n1_;
-    n2_ = n_ - n1_ - 3;
-    f1_.factor(a, 0, n1_);
-    f2_.factor(a, s0_ + 3, n2_);
-    // Z_i = A_ii^{-1} A_is, solved column by column with the pair kernel.
-    z1_.assign(3 * n1_, 0.0);
-    z2_.assign(3 * n2_, 0.0);
-    for (std::size_t c = 0; c < 3; ++c) {
-      double* z1 = z1_.data() + c * n1_;
-      double* z2 = z2_.data() + c * n2_;
-      for (std::size_t i = 0; i < n1_; ++i) z1[i] = a(i, s0_ + c);
-      for (std::size_t i = 0; i < n2_; ++i) z2[i] = a(s0_ + 3 + i, s0_ + c);
-      band3_substitute_pair(f1_, z1, f2_, z2);
+    if (a.bandwidth() != 3 || n_ < 32 * NB)
+      throw std::invalid_argument("split solver: band width 3, n >= 32 NB");
+    const std::size_t interior = n_ - NSD;
+    for (std::size_t k = 0, start = 0; k < NB; ++k) {
+      const std::size_t len = interior / NB + (k < interior % NB ? 1 : 0);
+      lo_[k] = start;
+      len_[k] = len;
+      start += len + (k < NS ? 3 : 0);
+      if (k < NS) sep_[k] = lo_[k] + len;
     }
-    // Coupling rows (only the 3 DOFs next to the separator on each side are non-zero).
-    for (std::size_t r = 0; r < 3; ++r)
-      for (std::size_t k = 0; k < 3; ++k) {
-        c1_[r][k] = a(s0_ + r, n1_ - 3 + k);  // A_s1 restricted to the last 3 rows of block 1
-        c2_[r][k] = a(s0_ + r, s0_ + 3 + k);  // A_s2 restricted to the first 3 rows of block 2
-      }
-    double S[3][3];
-    for (std::size_t r = 0; r < 3; ++r)
-      for (std::size_t c = 0; c < 3; ++c) {
-        double v = a(s0_ + r, s0_ + c);
-        for (std::size_t k = 0; k < 3; ++k) {
-          v -= c1_[r][k] * z1_[c * n1_ + n1_ - 3 + k];
-          v -= c2_[r][k] * z2_[c * n2_ + k];
+    for (std::size_t k = 0; k < NB; ++k) f_[k].factor(a, lo_[k], len_[k]);
+    // Z columns: block k touches separator k-1 (its first rows) and k (its last rows).
+    for (std::size_t k = 0; k < NB; ++k) {
+      z_[k].assign(NSD * len_[k], 0.0);
+      for (std::size_t c = 0; c < NSD; ++c) {
+        double* z = z_[k].data() + c * len_[k];
+        const std::size_t col = sep_[c / 3] + c % 3;
+        bool any = false;
+        for (std::size_t i = 0; i < len_[k]; ++i) {
+          z[i] = a(lo_[k] + i, col);
+          any = any || z[i] != 0.0;
         }
-        S[r][c] = v;
+        touches_[k][c] = any;
       }
-    // S is SPD (a Schur complement of an SPD matrix): invert by Cholesky.
-    Eigen::Matrix3d Sm;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) Sm(r, c) = S[r][c];
-    Eigen::LLT<Eigen::Matrix3d> llt(Sm);
+    }
+    for (std::size_t c = 0; c < NSD; ++c) {
+      std::array<const Band3Factor*, NB> fs;
+      std::array<double*, NB> bs;
+      for (std::size_t k = 0; k < NB; ++k) {
+        fs[k] = &f_[k];
+        bs[k] = z_[k].data() + c * len_[k];
+      }
+      band3_substitute_group<NB>(fs, bs);
+    }
+    // S = A_ss - sum_k A_sk Z_k (A_sk non-zero only within 3 rows of the separator).
+    Eigen::Matrix<double, NSD, NSD> S;
+    for (std::size_t r = 0; r < NSD; ++r) {
+      const std::size_t row = sep_[r / 3] + r % 3;
+      for (std::size_t c = 0; c < NSD; ++c) {
+        double v = a(row, sep_[c / 3] + c % 3);
+        for (std::size_t k = 0; k < NB; ++k)
+          for (std::size_t i = 0; i < len_[k]; ++i) {
+            const std::size_t gi = lo_[k] + i;
+            if (gi + 3 < row || gi > row + 3) continue;
+            v -= a(row, gi) * z_[k][c * len_[k] + i];
+          }
+        S(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = v;
+      }
+    }
+    Eigen::LLT<Eigen::Matrix<double, NSD, NSD>> llt(S);
     if (llt.info() != Eigen::Success)
       throw std::runtime_error("banded Cholesky: matrix not positive definite");
-    const Eigen::Matrix3d Si = llt.solve(Eigen::Matrix3d::Identity());
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) s_inv_[r][c] = Si(r, c);
+    s_inv_ = llt.solve(Eigen::Matrix<double, NSD, NSD>::Identity());
+    // Coupling of each separator row to the block rows next to it (for r_s - A_sb y_b).
+    for (std::size_t r = 0; r < NSD; ++r) {
+      const std::size_t row = sep_[r / 3] + r % 3;
+      coupling_[r].clear();
+      for (std::size_t gi = (row > 3 ? row - 3 : 0); gi <= std::min(n_ - 1, row + 3); ++gi) {
+        bool is_sep = false;
+        for (std::size_t j = 0; j < NS; ++j) is_sep = is_sep || (gi >= sep_[j] && gi < sep_[j] + 3);
+        if (!is_sep && a(row, gi) != 0.0) coupling_[r].push_back({gi, a(row, gi)});
+      }
+    }
   }
   void solve_in_place(std::span<double> b) const override {
-    double* b1 = b.data();
-    double* bs = b.data() + s0_;
-    double* b2 = b.data() + s0_ + 3;
-    band3_substitute_pair(f1_, b1, f2_, b2);
-    double r[3];
-    for (std::size_t i = 0; i < 3; ++i) {
-      double v = bs[i];
-      for (std::size_t k = 0; k < 3; ++k) v -= c1_[i][k] * b1[n1_ - 3 + k] + c2_[i][k] * b2[k];
-      r[i] = v;
+    std::array<const Band3Factor*, NB> fs;
+    std::array<double*, NB> bs;
+    for (std::size_t k = 0; k < NB; ++k) {
+      fs[k] = &f_[k];
+      bs[k] = b.data() + lo_[k];
     }
-    double xs[3];
-    for (std::size_t i = 0; i < 3; ++i)
-      xs[i] = s_inv_[i][0] * r[0] + s_inv_[i][1] * r[1] + s_inv_[i][2] * r[2];
-    const double* __restrict z10 = z1_.data();
-    const double* __restrict z11 = z1_.data() + n1_;
-    const double* __restrict z12 = z1_.data() + 2 * n1_;
-    for (std::size_t i = 0; i < n1_; ++i) b1[i] -= z10[i] * xs[0] + z11[i] * xs[1] + z12[i] * xs[2];
-    const double* __restrict z20 = z2_.data();
-    const double* __restrict z21 = z2_.data() + n2_;
-    const double* __restrict z22 = z2_.data() + 2 * n2_;
-    for (std::size_t i = 0; i < n2_; ++i) b2[i] -= z20[i] * xs[0] + z21[i] * xs[1] + z22[i] * xs[2];
-    bs[0] = xs[0];
-    bs[1] = xs[1];
-    bs[2] = xs[2];
+    band3_substitute_group<NB>(fs, bs);
+    Eigen::Matrix<double, NSD, 1> r;
+    for (std::size_t i = 0; i < NSD; ++i) {
+      double v = b[sep_[i / 3] + i % 3];
+      for (const auto& [gi, coef] : coupling_[i]) v -= coef * b[gi];
+      r(static_cast<Eigen::Index>(i)) = v;
+    }
+    const Eigen::Matrix<double, NSD, 1> xs = s_inv_ * r;
+    for (std::size_t k = 0; k < NB; ++k) {
+      double* __restrict x = b.data() + lo_[k];
+      for (std::size_t c = 0; c < NSD; ++c) {
+        if (!touches_[k][c]) continue;
+        const double w = xs(static_cast<Eigen::Index>(c));
+        const double* __restrict z = z_[k].data() + c * len_[k];
+        for (std::size_t i = 0; i < len_[k]; ++i) x[i] -= z[i] * w;
+      }
+    }
+    for (std::size_t i = 0; i < NSD; ++i) b[sep_[i / 3] + i % 3] = xs(static_cast<Eigen::Index>(i));
   }
-  [[nodiscard]] std::string name() const override { return "banded, split in two chains (LAPACK dpbtrf)"; }
+  [[nodiscard]] std::string name() const override {
+    return "banded, " + std::to_string(NB) + " interleaved chains (LAPACK dpbtrf)";
+  }
 
  private:
-  std::size_t n_ = 0, n1_ = 0, n2_ = 0, s0_ = 0;
-  Band3Factor f1_, f2_;
-  std::vector<double> z1_, z2_;
-  double c1_[3][3]{}, c2_[3][3]{}, s_inv_[3][3]{};
+  std::size_t n_ = 0;
+  std::array<std::size_t, NB> lo_{}, len_{};
+  std::array<std::size_t, NS> sep_{};
+  std::array<Band3Factor, NB> f_;
+  std::array<std::vector<double>, NB> z_;
+  std::array<std::array<bool, NSD>, NB> touches_{};
+  std::array<std::vector<std::pair<std::size_t, double>>, NSD> coupling_;
+  Eigen::Matrix<double, NSD, NSD> s_inv_;
 };
 
 class SparseCholesky final : public SpdSolver {
@@ -339,12 +372,12 @@ class SparseCholesky final : public SpdSolver {
 }  // namespace
 
 namespace {
-/// Banded: the split two-chain solver for the rail's band width 3 when the system is large
+/// Banded: the split four-chain solver for the rail's band width 3 when the system is large
 /// enough, otherwise LAPACK + the single-chain kernel.
 class AutoBanded final : public SpdSolver {
  public:
   void factor(const SymmetricBandMatrix& a) override {
-    use_split_ = a.bandwidth() == 3 && a.size() >= 64;
+    use_split_ = a.bandwidth() == 3 && a.size() >= 128;  // 4 blocks of >= 32 rows
     if (use_split_)
       split_.factor(a);
     else
@@ -368,7 +401,7 @@ class AutoBanded final : public SpdSolver {
 
  private:
   bool use_split_ = false;
-  SplitBandedCholesky split_;
+  SplitBandedCholesky<4> split_;
   BandedCholesky plain_;
 };
 }  // namespace
