@@ -1,9 +1,11 @@
 // Factorisation and solution of symmetric positive definite systems A x = b.
 //
 // Two implementations behind one interface (a virtual call per solve, never per entry):
-//   - BandedCholesky: LAPACK dpbtrf factorises the band storage (the track's natural structure,
-//     O(n kd^2)); the O(n kd) substitutions run in a kernel specialised for the rail's kd = 3
-//     (reference BLAS dtbsv costs ~3x more here), with two right-hand sides fused;
+//   - banded: LAPACK dpbtrf factorises the band storage (the track's natural structure,
+//     O(n kd^2)). For the rail's kd = 3 and n >= 128 the matrix is split by three 3-DOF
+//     separators into four blocks (an exact Schur complement), so a solve runs as four
+//     interleaved dependency chains in a specialised kernel (reference BLAS dtbsv is a single
+//     chain and ~3x slower here); smaller or wider bands use one chain or LAPACK dpbtrs;
 //   - SparseCholesky: CHOLMOD (SuiteSparse) through Eigen, for topologies that are not banded.
 // factor() copies what it needs; the matrix may change afterwards. Not thread safe.
 #pragma once
