@@ -94,3 +94,32 @@ TEST_CASE("engine: the wheel loses contact and the contact force is never tensil
   CHECK(fmin >= 0.0);
   CHECK(opened);
 }
+
+TEST_CASE("engine: a nonlinear solve that cannot converge stops with time, step, position and cause") {
+  // One iteration is never enough for the non-linear track (the first correction, from the
+  // predictor, is not a converged state): the run must stop with a clear error, not carry on.
+  auto setup = seed_setup(20.0, 0.1, 2e-5, true, 0.01);
+  setup.solver.max_iterations = 1;
+  engine::Simulation sim(setup);
+  std::vector<recorder::Recorder*> none;
+  try {
+    sim.run(none);
+    FAIL("the run should have stopped");
+  } catch (const engine::NumericalFailure& e) {
+    const std::string what = e.what();
+    CHECK(what.find("did not converge in 1 iterations") != std::string::npos);
+    CHECK(what.find("at t = ") != std::string::npos);
+    CHECK(what.find("step 1") != std::string::npos);
+    CHECK(what.find("wheel at x = ") != std::string::npos);
+    CHECK(e.step() == 1);
+  }
+}
+
+TEST_CASE("engine: a diverging response is stopped and named") {
+  // A tiny max_deflection turns the ordinary passage into a "diverging response" at once.
+  auto setup = seed_setup(20.0, 0.1, 2e-5, false, 0.01);
+  setup.solver.max_deflection = 1e-9;
+  engine::Simulation sim(setup);
+  std::vector<recorder::Recorder*> none;
+  CHECK_THROWS_WITH_AS(sim.run(none), doctest::Contains("diverging response"), engine::NumericalFailure);
+}
