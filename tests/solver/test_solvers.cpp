@@ -32,7 +32,9 @@ double residual(const solver::SymmetricBandMatrix& a, const std::vector<double>&
     nb = std::max(nb, std::abs(b[i]));
     nx = std::max(nx, std::abs(x[i]));
     double row = 0.0;
-    for (std::size_t j = (i > 3 ? i - 3 : 0); j < std::min(b.size(), i + 4); ++j) row += std::abs(a(i, j));
+    for (std::size_t j = (i > a.bandwidth() ? i - a.bandwidth() : 0);
+         j < std::min(b.size(), i + a.bandwidth() + 1); ++j)
+      row += std::abs(a(i, j));
     na = std::max(na, row);
   }
   return r / (na * nx + nb);
@@ -98,4 +100,26 @@ TEST_CASE("solver: band operators reproduce the band product") {
   solver::BandOperator::multiply3(solver::BandOperator(a), x, solver::BandOperator(b), u,
                                   solver::BandOperator(c), w, y);
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(y[i] == doctest::Approx(ref[i]).epsilon(1e-12).scale(1e3));
+}
+
+TEST_CASE("solver: other band widths go through LAPACK and agree with CHOLMOD") {
+  // A tridiagonal SPD matrix (band width 1): 2 on the diagonal, -1 beside it.
+  const std::size_t n = 300;
+  solver::SymmetricBandMatrix a(n, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    a.add(i, i, 2.0 + 1e-3);
+    if (i + 1 < n) a.add(i + 1, i, -1.0);
+  }
+  std::vector<double> b(n), x1, x2;
+  for (std::size_t i = 0; i < n; ++i) b[i] = std::cos(0.05 * static_cast<double>(i));
+  x1 = b;
+  x2 = b;
+  auto banded = solver::make_spd_solver(solver::SolverKind::banded);
+  auto sparse = solver::make_spd_solver(solver::SolverKind::sparse);
+  banded->factor(a);
+  sparse->factor(a);
+  banded->solve_in_place(x1);
+  sparse->solve_in_place(x2);
+  for (std::size_t i = 0; i < n; ++i) CHECK(x1[i] == doctest::Approx(x2[i]).epsilon(1e-10));
+  CHECK(residual(a, x1, b) < 1e-13);
 }
