@@ -57,3 +57,12 @@ if(CLANG_FORMAT)
            )
   set_tests_properties(clang_format PROPERTIES LABELS "unit")
 endif()
+
+# No allocation in the step loop (counts operator new in its own executable).
+add_executable(trackdyn_alloc_test alloc/alloc_main.cpp)
+target_include_directories(trackdyn_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core)
+target_compile_definitions(trackdyn_alloc_test PRIVATE TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}")
+add_dependencies(trackdyn_alloc_test trackdyn_plugin_zener_preload)
+add_test(NAME no_allocation_in_step_loop COMMAND trackdyn_alloc_test)
+set_tests_properties(no_allocation_in_step_loop PROPERTIES LABELS "unit")

@@ -79,10 +79,10 @@ struct Simulation::Impl {
   std::optional<foundation::LawHost> host;
   std::vector<double> kref;  // tangent used in A (per node)
   // rail state and work vectors
-  std::vector<double> u, v, a, uk, d0, rhs_hist, rhs, hm, hc, tmp;
+  std::vector<double> u, v, a, uk, d0, rhs_hist;
   // vehicle
   Eigen::MatrixXd Mv, Cv, Kv, Avv, Avv_inv;
-  Eigen::VectorXd Q, z, zd, zdd, zk, rv, z_new;
+  Eigen::VectorXd Q, z, zd, zdd, zk, rv, z_new, zfree;
   // contacts
   std::vector<vehicle::ContactPoint> points;
   std::vector<std::size_t> contact_dof;
@@ -230,8 +230,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.solver = solver::make_spd_solver(setup_.solver.linear_solver);
   s.solver->factor(s.A);
 
-  for (auto* vec : {&s.u, &s.v, &s.a, &s.uk, &s.d0, &s.rhs_hist, &s.rhs, &s.hm, &s.hc, &s.tmp})
-    vec->assign(s.n, 0.0);
+  for (auto* vec : {&s.u, &s.v, &s.a, &s.uk, &s.d0, &s.rhs_hist}) vec->assign(s.n, 0.0);
 
   const auto& veh = *setup_.vehicle;
   s.nv = veh.dofs();
@@ -247,6 +246,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.zk = s.z;
   s.rv = s.z;
   s.z_new = s.z;
+  s.zfree = s.z;
 
   s.points = veh.contact_points();
   s.nc = s.points.size();
@@ -322,8 +322,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   const auto& opt = setup_.solver;
   const bool nonlinear_supports = s.host.has_value();
   const auto& nw = s.newmark;
-  const double a0 = nw.mass_factor(), a1 = nw.damping_factor();
-  (void)a0;
+  const double a1 = nw.damping_factor();
   RunStatistics stats;
   const auto t_start = std::chrono::steady_clock::now();
 #if defined(__SSE__)
@@ -390,9 +389,12 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     {
       const Eigen::Map<const Eigen::VectorXd> mh(zhm.data(), static_cast<Eigen::Index>(s.nv));
       const Eigen::Map<const Eigen::VectorXd> ch(zhc.data(), static_cast<Eigen::Index>(s.nv));
-      s.rv = s.Q + s.Mv * mh + s.Cv * ch;
+      s.rv = s.Q;  // (noalias products: no temporaries, no allocation in the step loop)
+      s.rv.noalias() += s.Mv * mh;
+      s.rv.noalias() += s.Cv * ch;
     }
-    const Eigen::VectorXd zfree = s.Avv_inv * s.rv;  // vehicle response with no contact force
+    s.zfree.noalias() = s.Avv_inv * s.rv;  // vehicle response with no contact force
+    const Eigen::VectorXd& zfree = s.zfree;
 
     // Predictor.
     {
