@@ -66,3 +66,38 @@ TEST_CASE("track: static point load on a Winkler beam matches Hetényi (deflecti
   const std::size_t e1 = mid + static_cast<std::size_t>(std::llround(1.0 / sol.mesh.h));
   CHECK(moment_at_end(e1, 0.0) == doctest::Approx(reference::hetenyi_moment(1.0, Q, EI, k)).epsilon(0.01));
 }
+
+TEST_CASE("track: end conditions hold and do not disturb a load far from the ends") {
+  // Pinned: w = 0 at the ends; clamped: w = 0 and theta = 0; free: neither. 30 m from the ends
+  // the Hetényi solution is unaffected by the choice (beta * 30 m ~ 40).
+  const double EI = 6.4155e6, k = 80e6, Q = 55e3;
+  for (auto end : {track::EndCondition::pinned, track::EndCondition::clamped, track::EndCondition::free}) {
+    const auto mesh = track::Mesh::uniform(60.0, 0.1);
+    auto rail = track::assemble_rail(mesh, {EI, 60.21}, end, end);
+    solver::SymmetricBandMatrix damping(mesh.dofs(), 3);
+    track::add_winkler_foundation(mesh, k, 0.0, rail.stiffness, damping);
+    for (auto d : rail.constrained) rail.stiffness.set_identity_row(d);
+    std::vector<double> u(mesh.dofs(), 0.0);
+    u[2 * (mesh.elements / 2)] = Q;
+    u[2] = 0.3 * Q;  // a load next to the left end, so the end condition matters there
+    auto s = solver::make_spd_solver(solver::SolverKind::banded);
+    s->factor(rail.stiffness);
+    s->solve_in_place(u);
+    const std::size_t last = mesh.elements;
+    if (end == track::EndCondition::free) {
+      CHECK(rail.constrained.empty());
+      CHECK(std::abs(u[0]) > 1e-6);
+    } else {
+      CHECK(u[0] == 0.0);
+      CHECK(u[2 * last] == 0.0);
+    }
+    if (end == track::EndCondition::clamped) {
+      CHECK(u[1] == 0.0);
+      CHECK(u[2 * last + 1] == 0.0);
+    } else {
+      CHECK(std::abs(u[1]) > 1e-9);
+    }
+    CHECK(u[2 * (mesh.elements / 2)] ==
+          doctest::Approx(reference::hetenyi_deflection(0.0, Q, EI, k)).epsilon(5e-3));
+  }
+}
