@@ -68,22 +68,18 @@ void band3_substitute_group(const std::array<const Band3Factor*, NB>& f, const s
     nmin = std::min(nmin, len[k]);
   }
   double x1[NB] = {}, x2[NB] = {}, x3[NB] = {};
-  auto fwd = [&](std::size_t k, std::size_t j) {
-    const double* l = lr[k] + 3 * j;
+  // One row of block k: x_j = b_j / L_jj - sum_{i=1..3} (L_{j,j-+i} / L_jj) x_{j-+i}, with the three
+  // previous unknowns of that block in registers; `coef` is lrow (forward) or lcol (backward).
+  auto row = [&](const double* const* coef, std::size_t k, std::size_t j) {
+    const double* l = coef[k] + 3 * j;
     const double xj = x[k][j] * dg[k][j] - l[2] * x3[k] - l[1] * x2[k] - l[0] * x1[k];
     x[k][j] = xj;
     x3[k] = x2[k];
     x2[k] = x1[k];
     x1[k] = xj;
   };
-  auto bwd = [&](std::size_t k, std::size_t j) {
-    const double* l = lc[k] + 3 * j;
-    const double xj = x[k][j] * dg[k][j] - l[2] * x3[k] - l[1] * x2[k] - l[0] * x1[k];
-    x[k][j] = xj;
-    x3[k] = x2[k];
-    x2[k] = x1[k];
-    x1[k] = xj;
-  };
+  auto fwd = [&](std::size_t k, std::size_t j) { row(lr, k, j); };
+  auto bwd = [&](std::size_t k, std::size_t j) { row(lc, k, j); };
   for (std::size_t j = 0; j < nmin; ++j)
     for (std::size_t k = 0; k < NB; ++k) fwd(k, j);
   for (std::size_t j = nmin; j < n; ++j)

@@ -5,6 +5,8 @@
 // The broken plugins live in tests/plugins/, one per subfolder of TRACKDYN_TEST_PLUGIN_DIR.
 #include <doctest/doctest.h>
 
+#include "support/temp_dir.hpp"
+
 #include "plugin/registry.hpp"
 
 #include <trackdyn/abi.h>
@@ -94,26 +96,10 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
-/// A fresh empty folder under the system temp dir, removed at scope exit.
-class TempDir {
+/// A fresh empty folder for one test.
+class TempDir : public trackdyn::testing::TempDir {
  public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() /
-            ("trackdyn_loader_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+  TempDir() : trackdyn::testing::TempDir("trackdyn_loader_test") {}
 };
 
 /// Is `file` currently mapped into this process (i.e. loaded)?

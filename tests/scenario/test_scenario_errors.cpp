@@ -6,6 +6,8 @@
 // temporary folder, so the expected line and column of each error follow from the text itself.
 #include <doctest/doctest.h>
 
+#include "support/temp_dir.hpp"
+
 #include "plugin/registry.hpp"
 #include "scenario/input_error.hpp"
 #include "scenario/scenario.hpp"
@@ -111,29 +113,9 @@ std::string g4(double v) {
 }
 
 /// A fresh folder for one test's scenario files.
-class Workspace {
+class Workspace : public trackdyn::testing::TempDir {
  public:
-  Workspace() {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() /
-           ("trackdyn_scenario_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Workspace() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  Workspace(const Workspace&) = delete;
-  Workspace& operator=(const Workspace&) = delete;
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = dir_ / name;
-    std::ofstream(file) << text;
-    return file;
-  }
-
- private:
-  fs::path dir_;
+  Workspace() : TempDir("trackdyn_scenario_test") {}
 };
 
 /// The InputError message of load_study(file); fails the test if it loads or throws another type.
