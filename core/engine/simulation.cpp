@@ -294,13 +294,21 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
       std::size_t lo = 0, hi = s.n;
       while (lo < hi && std::abs(x[lo]) <= 1e-17 * xmax) ++lo;
       while (hi > lo && std::abs(x[hi - 1]) <= 1e-17 * xmax) --hi;
+      if (!s.local_columns) continue;  // over budget: only the norm is still needed
+      // Budget: the columns decay fast when a0 M dominates A (small dt); if they do not, keeping
+      // them would cost O(n^2) memory, so fall back to one extra solve per step for Y.
+      if (s.col_val.size() + (hi - lo) > setup_.solver.column_budget) {
+        s.local_columns = false;
+        std::vector<double>().swap(s.col_val);
+        continue;
+      }
       s.col_lo[c] = lo;
       s.col_len[c] = hi - lo;
       s.col_off[c] = s.col_val.size();
       s.col_val.insert(s.col_val.end(), x.begin() + static_cast<std::ptrdiff_t>(lo),
                        x.begin() + static_cast<std::ptrdiff_t>(hi));
     }
-    s.y_hi.assign(s.nc, 0);
+    s.y_hi.assign(s.nc, s.local_columns ? 0 : s.n);
     if (tm.nodal_law && setup_.contact.kind == contact::ContactKind::linear) {
       s.bound_test = true;
       // |B_j . x| <= (|N1| + |N3| + |N2| + |N4|) ||x||_inf <= (1 + h/4) ||x||_inf per wheel.

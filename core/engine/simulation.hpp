@@ -54,6 +54,9 @@ struct SolverOptions {
   bool full_newton = false;  ///< refactorise every iteration (reference / tests)
   solver::SolverKind linear_solver = solver::SolverKind::banded;
   double max_deflection = 1.0;  ///< m; a larger |w| or |z| is reported as a diverging response
+  /// Doubles of memory for the kept columns of A^{-1} (default 4 Mi = 32 MB); beyond it the
+  /// engine solves for each wheel's column every step instead (same results, slower).
+  std::size_t column_budget = std::size_t{1} << 22;
 };
 
 struct SimulationSetup {

@@ -123,3 +123,15 @@ TEST_CASE("engine: a diverging response is stopped and named") {
   std::vector<recorder::Recorder*> none;
   CHECK_THROWS_WITH_AS(sim.run(none), doctest::Contains("diverging response"), engine::NumericalFailure);
 }
+
+TEST_CASE("engine: without the kept columns of A^-1 (memory budget 0) the passage is the same") {
+  for (bool nonlinear : {false, true}) {
+    auto kept = seed_setup(20.0, 0.1, 2e-5, nonlinear, 0.1);
+    auto solved = kept;
+    solved.solver.column_budget = 0;
+    const auto a = run_trace(kept, 10.0);
+    const auto b = run_trace(solved, 10.0);
+    CHECK(max_rel_diff(a.contact_force, b.contact_force) < 1e-9);
+    CHECK(max_rel_diff(a.w_probe, b.w_probe) < 1e-9);
+  }
+}
