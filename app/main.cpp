@@ -1,6 +1,7 @@
 // trackdyn command line: run scenarios, list and describe plugins, analyse results.
 #include "analysis/signal.hpp"
 #include "engine/simulation.hpp"
+#include "lab/protocol.hpp"
 #include "plugin/registry.hpp"
 #include "runner/run_study.hpp"
 #include "scenario/scenario.hpp"
@@ -156,6 +157,14 @@ int main(int argc, char** argv) {
 
   auto* keys = app.add_subcommand("scenario-keys", "list every scenario key with its unit and default");
 
+  auto* lab = app.add_subcommand("lab", "virtual lab bench: harmonic tests of a law from a TOML protocol");
+  std::string lab_file, lab_out;
+  bool lab_quiet = false;
+  lab->add_option("FILE", lab_file, "lab protocol TOML file")->required();
+  lab->add_option("--out", lab_out, "results folder (written atomically)")->required();
+  lab->add_flag("--quiet", lab_quiet, "no progress output");
+  lab->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");
+
   auto* spec = app.add_subcommand("spectrogram", "short-time spectrum of a CSV column (Hann windows)");
   std::string spec_in, spec_col = "acceleration_m_per_s2", spec_out;
   double spec_window = 0.1, spec_overlap = 0.5, spec_fmax = 1000.0;
@@ -180,6 +189,15 @@ int main(int argc, char** argv) {
     if (*plugins) {
       if (*describe) return cmd_plugins_describe(registry, law_name);
       return cmd_plugins_list(registry);
+    }
+    if (*lab) {
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      const auto protocol = lab::load_lab_protocol(lab_file, registry);
+      const std::size_t n = lab::run_lab(protocol, lab_out, join_args(argc, argv), lab_quiet);
+      std::cout << "lab: " << n << " cases of law '" << protocol.law.name << "' in " << lab_out
+                << "/lab_results.csv\n";
+      return 0;
     }
     if (*run) {
       std::signal(SIGINT, on_signal);

@@ -21,6 +21,8 @@ add_library(trackdyn_core STATIC
   io/atomic_dir.cpp
   recorder/standard.cpp
   runner/run_study.cpp
+  lab/harmonic_test.cpp
+  lab/protocol.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

@@ -137,6 +137,36 @@ double Reader::real(std::string_view key, std::string_view unit, std::string_vie
   return value;
 }
 
+std::vector<double> Reader::reals(std::string_view key, std::string_view unit, std::string_view doc,
+                                  double lower, double upper) {
+  used_.insert(std::string(key));
+  const toml::node* n = node(key);
+  const std::string range = "[" + num(lower) + ", " + num(upper) + "] " + std::string(unit);
+  if (n == nullptr) missing(key, std::string(doc) + ", a list in " + std::string(unit));
+  const toml::array* arr = n->as_array();
+  if (arr == nullptr && n->is_number()) {
+    const double v = n->value<double>().value_or(0.0);
+    if (!(v >= lower && v <= upper)) fail(key, "value " + num(v) + " is outside the allowed range " + range);
+    resolved[std::string(key)] = nlohmann::json::array({v});
+    return {v};
+  }
+  if (arr == nullptr || arr->empty())
+    fail(key, "expected a non-empty list of numbers in " + std::string(unit) + " (" + std::string(doc) + ")");
+  std::vector<double> out;
+  for (const auto& item : *arr) {
+    if (!item.is_number())
+      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': expected a number, found " +
+                       type_name(item) + " " + render(item));
+    const double v = item.value<double>().value_or(0.0);
+    if (!std::isfinite(v) || v < lower || v > upper)
+      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': value " + num(v) + " " +
+                       std::string(unit) + " is outside the allowed range " + range);
+    out.push_back(v);
+  }
+  resolved[std::string(key)] = out;
+  return out;
+}
+
 long long Reader::integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
                           long long lower, long long upper) {
   used_.insert(std::string(key));

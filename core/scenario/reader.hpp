@@ -26,6 +26,9 @@ class Reader {
   /// A real value in SI units within [lower, upper]; `fallback` empty means required.
   double real(std::string_view key, std::string_view unit, std::string_view doc,
               std::optional<double> fallback, double lower, double upper);
+  /// A non-empty array of real values, each within [lower, upper] (required).
+  std::vector<double> reals(std::string_view key, std::string_view unit, std::string_view doc, double lower,
+                            double upper);
   /// A positive integer in [lower, upper].
   long long integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
                     long long lower, long long upper);

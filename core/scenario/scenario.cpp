@@ -59,6 +59,53 @@ void read_track(Reader& root, Scenario& s) {
   root.resolved["track"] = t->resolved;
 }
 
+}  // namespace
+
+LawChoice read_law(Reader& table, const plugin::Registry& registry) {
+  LawChoice out;
+  out.name = table.text("law", "foundation law plugin name (see `trackdyn plugins`)", std::nullopt, true);
+  const plugin::Law* law = nullptr;
+  try {
+    law = &registry.find(out.name);
+  } catch (const plugin::PluginError& e) {
+    throw InputError(table.where("law") + "key '" + table.path("law") + "': " + e.what());
+  }
+  const auto schema = law->schema();
+  auto p = table.table("parameters", false, "the law's parameters");
+  static const toml::table empty;
+  Reader params = p ? *p : Reader({&empty}, table.path("parameters"), table.file());
+  std::vector<std::string> names;
+  for (const auto& spec : schema) names.emplace_back(spec.name);
+  params.expect(names);
+  for (const auto& spec : schema) {
+    if (spec.kind == TD_PARAM_CHOICE) {
+      const auto words = split(spec.choices);
+      const std::string w =
+          params.word(spec.name, spec.doc, words, words[static_cast<std::size_t>(spec.default_value)]);
+      out.values.push_back(static_cast<double>(std::find(words.begin(), words.end(), w) - words.begin()));
+    } else {
+      const std::optional<double> def =
+          spec.required ? std::nullopt : std::optional<double>(spec.default_value);
+      if (spec.required && !params.has(spec.name))
+        params.report_missing(spec.name, std::string(spec.doc) + ", " + spec.unit, "law parameter",
+                              " of law '" + out.name + "'");
+      out.values.push_back(params.real(spec.name, spec.unit, spec.doc, def, spec.lower, spec.upper));
+    }
+  }
+  params.finish(names);
+  try {
+    out.instance = law->create(out.values);
+  } catch (const plugin::PluginError& e) {
+    throw InputError(table.where("parameters") + "key '" + table.path("parameters") + "': " + e.what());
+  }
+  table.resolved["parameters"] = params.resolved;
+  table.resolved["plugin"] = {
+      {"id", law->plugin().id}, {"version", law->plugin().version}, {"file_hash", law->plugin().file_hash}};
+  return out;
+}
+
+namespace {
+
 void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
   auto f = root.table("foundation", true, "the rail support: continuous Kelvin-Voigt or nodal law");
   f->expect({"type", "stiffness", "damping", "law", "parameters"});
@@ -73,48 +120,10 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     f->finish({"type", "stiffness", "damping"});
   } else {
     s.foundation = FoundationType::nodal;
-    s.law = f->text("law", "foundation law plugin name (see `trackdyn plugins`)", std::nullopt, true);
-    const plugin::Law* law = nullptr;
-    try {
-      law = &registry.find(s.law);
-    } catch (const plugin::PluginError& e) {
-      throw InputError(f->where("law") + "key 'foundation.law': " + e.what());
-    }
-    const auto schema = law->schema();
-    auto p = f->table("parameters", false, "the law's parameters");
-    std::vector<const toml::table*> none;
-    static const toml::table empty;
-    Reader params = p ? *p : Reader({&empty}, "foundation.parameters", root.file());
-    std::vector<std::string> names;
-    for (const auto& spec : schema) names.emplace_back(spec.name);
-    params.expect(names);
-    names.clear();
-    s.law_values.clear();
-    for (const auto& spec : schema) {
-      names.emplace_back(spec.name);
-      if (spec.kind == TD_PARAM_CHOICE) {
-        const auto words = split(spec.choices);
-        const std::string w =
-            params.word(spec.name, spec.doc, words, words[static_cast<std::size_t>(spec.default_value)]);
-        s.law_values.push_back(static_cast<double>(std::find(words.begin(), words.end(), w) - words.begin()));
-      } else {
-        const std::optional<double> def =
-            spec.required ? std::nullopt : std::optional<double>(spec.default_value);
-        if (spec.required && !params.has(spec.name))
-          params.report_missing(spec.name, std::string(spec.doc) + ", " + spec.unit, "law parameter",
-                                " of law '" + s.law + "'");
-        s.law_values.push_back(params.real(spec.name, spec.unit, spec.doc, def, spec.lower, spec.upper));
-      }
-    }
-    params.finish(names);
-    try {
-      s.law_instance = law->create(s.law_values);
-    } catch (const plugin::PluginError& e) {
-      throw InputError(f->where("parameters") + "key 'foundation.parameters': " + e.what());
-    }
-    f->resolved["parameters"] = params.resolved;
-    f->resolved["plugin"] = {
-        {"id", law->plugin().id}, {"version", law->plugin().version}, {"file_hash", law->plugin().file_hash}};
+    LawChoice choice = read_law(*f, registry);
+    s.law = choice.name;
+    s.law_values = choice.values;
+    s.law_instance = choice.instance;
     f->finish({"type", "law", "parameters"});
   }
   root.resolved["foundation"] = f->resolved;

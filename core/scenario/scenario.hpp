@@ -83,6 +83,17 @@ struct Study {
   std::vector<Scenario> runs;  ///< one per variant, or the single scenario
 };
 
+class Reader;
+
+/// A law named in a table (`law = "NAME"` + `[...parameters]`), validated against its schema
+/// and instantiated; errors point at the table's keys. Shared by scenarios and lab protocols.
+struct LawChoice {
+  std::string name;
+  std::vector<double> values;
+  std::shared_ptr<const plugin::LawInstance> instance;
+};
+[[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry);
+
 /// Parse and validate a scenario file. Laws are looked up in `registry` and instantiated, so
 /// every error — syntax, key, type, range, unknown law, bad plugin — is raised here.
 [[nodiscard]] Study load_study(const std::filesystem::path& file, const plugin::Registry& registry);

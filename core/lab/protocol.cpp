@@ -1,0 +1,176 @@
+#include "lab/protocol.hpp"
+
+#include "io/atomic_dir.hpp"
+#include "io/csv_writer.hpp"
+#include "scenario/reader.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+
+#ifndef TRACKDYN_VERSION
+#define TRACKDYN_VERSION "0.0.0"
+#endif
+
+namespace trackdyn::lab {
+
+namespace fs = std::filesystem;
+
+LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& registry) {
+  const std::string f = file.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    throw scenario::InputError(f + ": cannot read lab protocol: the file could not be opened");
+  toml::table doc;
+  try {
+    doc = toml::parse_file(f);
+  } catch (const toml::parse_error& e) {
+    throw scenario::InputError(scenario::location(f, static_cast<long>(e.source().begin.line),
+                                                  static_cast<long>(e.source().begin.column)) +
+                               "TOML syntax error: " + std::string(e.description()));
+  }
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  LabProtocol p;
+  p.file = file;
+  scenario::Reader root({&doc}, "", f);
+  root.text("description", "free text", "", false);
+  auto law = root.table("law", true, "the law under test: law = NAME and [law.parameters]");
+  law->expect({"law", "parameters"});
+  p.law = scenario::read_law(*law, registry);
+  law->finish({"law", "parameters"});
+  root.resolved["law"] = law->resolved;
+
+  static const toml::table empty;
+  auto sample = root.table("sample", false, "the sample");
+  scenario::Reader sr = sample ? *sample : scenario::Reader({&empty}, "sample", f);
+  p.base.sample_length = sr.real("length", "m", "sample length", 0.75, 1e-6, 1e3);
+  p.base.mass = sr.real("mass", "kg", "rigid mass on the sample", 0.0, 0.0, inf);
+  sr.finish({"length", "mass"});
+  root.resolved["sample"] = sr.resolved;
+
+  auto proto = root.table("protocol", true, "the test matrix");
+  const std::string control =
+      proto->word("control", "force- or displacement-controlled", {"force", "displacement"}, "force");
+  p.base.control = control == "force" ? Control::force : Control::displacement;
+  p.preloads = proto->reals("preloads", "N", "static force on the sample", 0.0, inf);
+  p.amplitudes = proto->reals("amplitudes", control == "force" ? "N" : "m", "dynamic amplitude", 0.0, inf);
+  p.frequencies = proto->reals("frequencies", "Hz", "test frequency", 1e-3, 1e4);
+  p.base.cycles = static_cast<int>(proto->integer("cycles", "measured cycles", 4, 1, 1000));
+  p.base.settle_cycles =
+      static_cast<int>(proto->integer("settle_cycles", "cycles before measuring", 6, 0, 10000));
+  p.base.steps_per_cycle =
+      static_cast<int>(proto->integer("steps_per_cycle", "time steps per cycle", 400, 16, 100000));
+  p.base.preload_ramp = proto->real("preload_ramp", "s", "linear ramp of the preload", 1.0, 1e-6, 1e4);
+  p.base.preload_hold =
+      proto->real("preload_hold", "s", "hold of the preload before the harmonic", 2.0, 0.0, 1e5);
+  proto->finish({"control", "preloads", "amplitudes", "frequencies", "cycles", "settle_cycles",
+                 "steps_per_cycle", "preload_ramp", "preload_hold"});
+  for (double a : p.amplitudes)
+    if (!(a > 0.0))
+      throw scenario::InputError(proto->where("amplitudes") +
+                                 "key 'protocol.amplitudes': an amplitude must be > 0");
+  root.resolved["protocol"] = proto->resolved;
+  root.finish({"description", "law", "sample", "protocol"});
+  p.resolved = root.resolved;
+  return p;
+}
+
+std::size_t run_lab(const LabProtocol& p, const fs::path& out, const std::string& command_line, bool quiet) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  io::AtomicDirectory dir(out);
+  const bool force = p.base.control == Control::force;
+  const double L = p.base.sample_length;
+  io::CsvWriter csv(dir.path() / "lab_results.csv", {"preload_N",
+                                                     force ? "amplitude_N" : "amplitude_m",
+                                                     "frequency_Hz",
+                                                     "k_storage_N_per_m",
+                                                     "k_loss_N_per_m",
+                                                     "k_abs_N_per_m",
+                                                     "loss_factor",
+                                                     "k_eq_N_per_m",
+                                                     "c_eq_Ns_per_m",
+                                                     "c_energy_Ns_per_m",
+                                                     "k_secant_N_per_m",
+                                                     "k_eq_N_per_m2",
+                                                     "c_eq_Ns_per_m2",
+                                                     "c_energy_Ns_per_m2",
+                                                     "k_secant_N_per_m2",
+                                                     "static_displacement_m",
+                                                     "displacement_amplitude_m",
+                                                     "force_amplitude_N",
+                                                     "loop_energy_J",
+                                                     "model_k_storage_N_per_m",
+                                                     "model_k_loss_N_per_m"});
+  std::size_t cases = 0;
+  const std::size_t total = p.preloads.size() * p.amplitudes.size() * p.frequencies.size();
+  for (double P : p.preloads)
+    for (double A : p.amplitudes)
+      for (double fr : p.frequencies) {
+        HarmonicTest t = p.base;
+        t.preload = P;
+        t.amplitude = A;
+        t.frequency = fr;
+        const HarmonicResult r = run_harmonic_test(*p.law.instance, t);
+        // The law's own linearisation about the preload (NaN when it offers none).
+        double mk = std::numeric_limits<double>::quiet_NaN(), ml = mk;
+        if (const auto K = p.law.instance->complex_stiffness(2.0 * M_PI * fr, P, L)) {
+          mk = K->real();
+          ml = K->imag();
+        }
+        csv.row({P,
+                 A,
+                 fr,
+                 r.k_storage,
+                 r.k_loss,
+                 r.k_abs,
+                 r.loss_factor,
+                 r.k_eq,
+                 r.c_eq,
+                 r.c_energy,
+                 r.k_secant,
+                 r.k_eq / L,
+                 r.c_eq / L,
+                 r.c_energy / L,
+                 r.k_secant / L,
+                 r.static_displacement,
+                 r.displacement_amplitude,
+                 r.force_amplitude,
+                 r.loop_energy,
+                 mk,
+                 ml});
+        ++cases;
+        if (!quiet) spdlog::info("lab: case {}/{}: P = {} N, f = {} Hz", cases, total, P, fr);
+      }
+  csv.close();
+  nlohmann::json run;
+  run["trackdyn_version"] = TRACKDYN_VERSION;
+  run["protocol_file"] = fs::absolute(p.file).string();
+  run["protocol"] = p.resolved;
+  const auto& info = p.law.instance->law().plugin();
+  run["plugins"] = nlohmann::json::array({{{"law", p.law.name},
+                                           {"id", info.id},
+                                           {"version", info.version},
+                                           {"file_hash_fnv1a64", info.file_hash}}});
+  run["cases"] = cases;
+  run["definitions"] = {
+      {"k_storage/k_loss", "first harmonic K* = F1/U1 over whole measured cycles, e^{+iwt}"},
+      {"k_eq/c_eq", "k_eq = Re K*, c_eq = Im K* / w"},
+      {"c_energy", "loop area W per cycle / (pi w |U1|^2)"},
+      {"k_secant", "(F_max - F_min) / (u_max - u_min) over the measured cycles"},
+      {"per_m2", "per unit length: the per-sample value divided by the sample length"},
+      {"model", "the law's complex_stiffness about the preload, when the law offers it"}};
+  run["command_line"] = command_line;
+  run["timings_s"] = {
+      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};
+  std::ofstream rj(dir.path() / "run.json");
+  rj << std::setw(2) << run << '\n';
+  rj.close();
+  if (!rj) throw std::runtime_error("write failed for run.json");
+  dir.commit();
+  return cases;
+}
+
+}  // namespace trackdyn::lab
