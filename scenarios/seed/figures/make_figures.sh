@@ -64,5 +64,8 @@ for name in "${scripts[@]}"; do
   "$gnuplot_bin" -e "results='$results'; out='$out'" "$here/$name.gp" ||
     die "gnuplot failed on $name.gp"
   [[ -s $png ]] || die "$name.gp did not produce '$png'"
-  echo "wrote $png"
+  # The script goes next to its figure, so a user can restyle and rerun it there:
+  #   gnuplot -e "results='..'; out='.'" fig07_midspan_deflection.gp
+  cp "$here/$name.gp" "$out/$name.gp"
+  echo "wrote $png (script: $out/$name.gp)"
 done
