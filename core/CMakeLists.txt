@@ -23,6 +23,7 @@ add_library(trackdyn_core STATIC
   runner/run_study.cpp
   lab/harmonic_test.cpp
   lab/protocol.cpp
+  lab/measured_table.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)
