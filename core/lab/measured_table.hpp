@@ -9,9 +9,10 @@
 // temperature_C. Response columns, per sample (N/m, N s/m) or per unit length (N/m^2, N s/m^2):
 // k_eq_N_per_m + c_eq_Ns_per_m, or k_storage_N_per_m + k_loss_N_per_m (c_eq = k_loss / w), or
 // the same names with _per_m2. Everything is converted to per unit length, SI.
-// Errors name file:line, the column, the value and the fix; an empty file, a
-// missing or unknown column, non-numeric, NaN/Inf, a non-positive frequency, duplicated rows
-// (replicates of a condition with other values are kept) and implausible magnitudes (e.g. kN/mm or MN/m where N/m is declared) are refused.
+// Errors name file:line, the column, the value and the fix: an empty file, a missing or unknown
+// column, non-numeric, NaN/Inf, a non-positive frequency, duplicated rows (replicates of a
+// condition with other values are kept) and implausible magnitudes (e.g. kN/mm or MN/m where N/m
+// is declared) are refused.
 #pragma once
 
 #include <filesystem>
