@@ -61,7 +61,7 @@ endif()
 # No allocation in the step loop (counts operator new in its own executable).
 add_executable(trackdyn_alloc_test alloc/alloc_main.cpp)
 target_include_directories(trackdyn_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core)
+target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core doctest::doctest)
 target_compile_definitions(trackdyn_alloc_test PRIVATE TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}")
 add_dependencies(trackdyn_alloc_test trackdyn_plugin_zener_preload)
 add_test(NAME no_allocation_in_step_loop COMMAND trackdyn_alloc_test)

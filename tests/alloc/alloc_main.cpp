@@ -1,6 +1,9 @@
 // No allocation in the time loop: this executable counts every operator new and checks that
 // 1000 steps of the non-linear and the linear seed passage (with the standard recorders
 // streaming to disk) allocate nothing after the first steps.
+#define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
+#include <doctest/doctest.h>
+
 #include "engine/simulation.hpp"
 #include "recorder/standard.hpp"
 #include "support/setups.hpp"
@@ -33,15 +36,7 @@ extern "C" void* realloc(void* p, std::size_t n) {
   return __libc_realloc(p, n);
 }
 
-void* operator new(std::size_t n) {
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+// (operator new calls malloc, so C++ allocations are counted too.)
 
 namespace {
 /// Reads the counter at two steps; allocates nothing itself.
@@ -54,7 +49,7 @@ class Window final : public trackdyn::recorder::Recorder {
   long at_100 = -1, at_1100 = -1;
 };
 
-int check(bool nonlinear) {
+long allocations_in_window(bool nonlinear) {
   using namespace trackdyn;
   auto setup = testing::seed_setup(40.0, 0.1, 2e-5, nonlinear, 0.03);
   engine::Simulation sim(setup);
@@ -67,14 +62,15 @@ int check(bool nonlinear) {
   recorder::Recorder* recs[] = {&probe, &wheel, &summary, &window};
   sim.run(recs);
   std::filesystem::remove_all(dir);
-  const long n = window.at_1100 - window.at_100;
-  std::printf("%s passage: %ld allocations in steps 101..1100\n", nonlinear ? "non-linear" : "linear", n);
-  return (window.at_100 >= 0 && n == 0) ? 0 : 1;
+  REQUIRE(window.at_100 >= 0);
+  REQUIRE(window.at_1100 >= 0);
+  return window.at_1100 - window.at_100;
 }
 }  // namespace
 
-int main() {
-  const int failures = check(true) + check(false);
-  std::printf("%d passed, %d failed\n", 2 - failures, failures);
-  return failures;
+TEST_CASE("engine: no heap allocation in the step loop (non-linear and linear passage, recorders on)") {
+  for (bool nonlinear : {true, false}) {
+    CAPTURE(nonlinear);
+    CHECK(allocations_in_window(nonlinear) == 0);
+  }
 }
