@@ -29,15 +29,7 @@ using trackdyn::plugin::LawInstance;
 using trackdyn::plugin::PluginError;
 using trackdyn::plugin::Registry;
 
-// The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
-// and a helper that fails an assertion while being stringified would deadlock doctest's reporter.
-#define CHECK_CONTAINS(text, part)                                                      \
-  do {                                                                                  \
-    const std::string td_text_ = (text);                                                \
-    const std::string td_part_ = (part);                                                \
-    CHECK_MESSAGE(td_text_.find(td_part_) != std::string::npos,                         \
-                  "message:\n  " << td_text_ << "\ndoes not contain:\n  " << td_part_); \
-  } while (false)
+#include "support/message_checks.hpp"
 
 namespace {
 
