@@ -8,8 +8,10 @@
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -32,6 +34,20 @@ class LoadedLibrary {
 };
 
 namespace {
+
+// Entry i of a plugin's law table: the stride is the plugin's td_law size (smaller for ABI 1.0).
+const td_law* law_entry(const td_plugin* desc, int i) {
+  return reinterpret_cast<const td_law*>(reinterpret_cast<const unsigned char*>(desc->laws) +
+                                         static_cast<std::size_t>(i) * desc->law_struct_size);
+}
+
+// A host-sized copy of a (possibly shorter, older) td_law: members the plugin does not have are
+// null, so the host reads only what the plugin wrote.
+std::shared_ptr<const td_law> host_copy(const td_law& law) {
+  auto copy = std::make_shared<td_law>();
+  std::memcpy(copy.get(), &law, std::min<std::size_t>(law.struct_size, sizeof(td_law)));
+  return copy;
+}
 
 std::string num(double v) {
   char b[32];
@@ -126,18 +142,23 @@ std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(
   if (desc->struct_size != sizeof(td_plugin))
     throw mismatch("td_plugin struct size", std::to_string(desc->struct_size) + " bytes",
                    std::to_string(sizeof(td_plugin)) + " bytes");
-  if (desc->law_struct_size != sizeof(td_law))
-    throw mismatch("td_law struct size", std::to_string(desc->law_struct_size) + " bytes",
-                   std::to_string(sizeof(td_law)) + " bytes");
+  // ABI 1.0 laws end before harmonic_stiffness (appended in 1.1); never read beyond a law's size.
+  constexpr std::size_t law_size_1_0 = offsetof(td_law, harmonic_stiffness);
+  const auto law_size_ok = [&](std::size_t size) { return size == sizeof(td_law) || size == law_size_1_0; };
+  const std::string law_sizes = std::to_string(sizeof(td_law)) + " bytes (ABI 1.1) or " +
+                                std::to_string(law_size_1_0) + " bytes (ABI 1.0)";
+  if (!law_size_ok(desc->law_struct_size))
+    throw mismatch("td_law struct size", std::to_string(desc->law_struct_size) + " bytes", law_sizes);
   if (desc->plugin_id == nullptr || desc->plugin_version == nullptr)
     throw PluginError("plugin " + f + ": missing plugin id or version");
   if (desc->law_count < 1 || desc->laws == nullptr)
     throw PluginError("plugin " + f + " (" + desc->plugin_id + ") declares no laws");
   for (int i = 0; i < desc->law_count; ++i) {
-    const td_law& law = desc->laws[i];
-    if (law.struct_size != sizeof(td_law))
-      throw mismatch("td_law[" + std::to_string(i) + "] struct size", std::to_string(law.struct_size),
-                     std::to_string(sizeof(td_law)));
+    const td_law& law = *law_entry(desc, i);
+    if (!law_size_ok(law.struct_size) || law.struct_size != desc->law_struct_size)
+      throw mismatch("td_law[" + std::to_string(i) + "] struct size",
+                     std::to_string(law.struct_size) + " bytes",
+                     std::to_string(desc->law_struct_size) + " bytes (the plugin's law_struct_size)");
     if (law.name == nullptr || *law.name == '\0')
       throw PluginError("plugin " + f + ": law " + std::to_string(i) + " has no name");
     check_schema(file, law);
@@ -195,10 +216,10 @@ Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders))
         const auto& pi = infos_.back();
         const td_plugin* desc = lib->lib_.get<const td_plugin*()>(TRACKDYN_ENTRY_SYMBOL)();
         for (int i = 0; i < desc->law_count; ++i) {
-          const td_law* law = &desc->laws[i];
+          const td_law* law = law_entry(desc, i);
           const bool duplicate =
               std::any_of(laws_.begin(), laws_.end(), [&](const Law& l) { return l.name() == law->name; });
-          if (!duplicate) laws_.emplace_back(lib, law, pi);
+          if (!duplicate) laws_.emplace_back(lib, host_copy(*law), pi);
         }
       } catch (const PluginError& e) {
         rejected_.push_back({file, e.what()});
@@ -255,6 +276,19 @@ std::optional<std::complex<double>> LawInstance::complex_stiffness(double omega,
   if (status != TD_OK)
     throw PluginError("law '" + law_.name() + "' (plugin " + law_.plugin().id +
                       "): complex stiffness failed: " + message.text);
+  return std::complex<double>(re, im);
+}
+
+std::optional<std::complex<double>> LawInstance::harmonic_stiffness(double omega, double static_force,
+                                                                    double amplitude, double length) const {
+  const auto fn = law_.harmonic_stiffness_fn();
+  if (fn == nullptr) return complex_stiffness(omega, static_force, length);
+  td_message message{};
+  double re = 0, im = 0;
+  const int32_t status = fn(instance_, omega, static_force, amplitude, length, &re, &im, &message);
+  if (status != TD_OK)
+    throw PluginError("law '" + law_.name() + "' (plugin " + law_.plugin().id +
+                      "): harmonic stiffness failed: " + message.text);
   return std::complex<double>(re, im);
 }
 

@@ -48,8 +48,10 @@ class LawInstance;
 /// A law offered by a loaded plugin (cheap to copy).
 class Law {
  public:
-  Law(std::shared_ptr<const LoadedLibrary> library, const td_law* law, std::shared_ptr<const PluginInfo> info)
-      : library_(std::move(library)), law_(law), info_(std::move(info)) {}
+  /// `law`: a host-sized copy of the plugin's descriptor (members an older plugin lacks are null).
+  Law(std::shared_ptr<const LoadedLibrary> library, std::shared_ptr<const td_law> law,
+      std::shared_ptr<const PluginInfo> info)
+      : library_(std::move(library)), law_(std::move(law)), info_(std::move(info)) {}
   [[nodiscard]] std::string name() const { return law_->name; }
   [[nodiscard]] std::string summary() const { return law_->summary ? law_->summary : ""; }
   [[nodiscard]] std::string equations() const { return law_->equations ? law_->equations : ""; }
@@ -57,6 +59,13 @@ class Law {
     return {law_->params, static_cast<std::size_t>(law_->param_count)};
   }
   [[nodiscard]] bool has_complex_stiffness() const { return law_->complex_stiffness != nullptr; }
+  /// The law's amplitude-dependent first-harmonic stiffness (ABI 1.1), or nullptr (a 1.0 plugin or
+  /// a law without it).
+  [[nodiscard]] decltype(td_law::harmonic_stiffness) harmonic_stiffness_fn() const {
+    return law_->harmonic_stiffness;
+  }
+  /// True when the law states how its first-harmonic stiffness depends on the amplitude.
+  [[nodiscard]] bool has_harmonic_stiffness() const { return harmonic_stiffness_fn() != nullptr; }
   [[nodiscard]] const PluginInfo& plugin() const { return *info_; }
   [[nodiscard]] const td_law& raw() const { return *law_; }
   /// Create an instance from values in schema order; throws PluginError naming plugin and law.
@@ -64,7 +73,7 @@ class Law {
 
  private:
   std::shared_ptr<const LoadedLibrary> library_;
-  const td_law* law_;
+  std::shared_ptr<const td_law> law_;
   std::shared_ptr<const PluginInfo> info_;  // shared: outlives the Registry
 };
 
@@ -89,6 +98,11 @@ class LawInstance {
   /// K*(omega) of one support of `length` about `static_force`; nullopt if the law lacks it.
   [[nodiscard]] std::optional<std::complex<double>> complex_stiffness(double omega, double static_force,
                                                                       double length) const;
+  /// First-harmonic stiffness F1/U1 (N/m) of one support of `length` about `static_force` under
+  /// u = u0 + a sin(omega t), a = `amplitude` (m): the law's harmonic_stiffness when it has one,
+  /// else complex_stiffness (amplitude independent); nullopt when it has neither.
+  [[nodiscard]] std::optional<std::complex<double>> harmonic_stiffness(double omega, double static_force,
+                                                                       double amplitude, double length) const;
 
  private:
   Law law_;

@@ -436,3 +436,29 @@ TEST_CASE("loader: a failing evaluate() reports TD_ERROR_NUMERICAL with the poin
   CHECK_CONTAINS(msg, "test_throwing: update failed at point 1");
   CHECK_CONTAINS(msg, "u = 0.002 m");
 }
+
+TEST_CASE("loader: a plugin built against ABI 1.0 (shorter td_law) loads, and has no harmonic stiffness") {
+  Registry reg({test_plugin_dir("abi_1_0")});
+  REQUIRE(reg.rejected().empty());
+  REQUIRE(reg.laws().size() == 2);  // the table is walked with the plugin's own stride
+  const Law& a = reg.find("abi10_law");
+  const Law& b = reg.find("abi10_law_b");
+  CHECK(a.plugin().abi_minor == 0);
+  CHECK(!a.has_harmonic_stiffness());  // the bytes after a 1.0 entry are never read
+  CHECK(!b.has_harmonic_stiffness());
+  const double k = 1.0;
+  const auto instance = b.create(std::span<const double>(&k, 1));
+  CHECK(!instance->harmonic_stiffness(1.0, 0.0, 1e-4, 1.0).has_value());  // no K* either
+}
+
+TEST_CASE("loader: an amplitude-dependent law states its harmonic stiffness, the others fall back to K*") {
+  Registry reg({builtin_dir()});
+  const Law& kv = reg.find("kelvin_voigt");
+  CHECK(!kv.has_harmonic_stiffness());
+  const std::vector<double> values{2e6, 3e3};
+  const auto instance = kv.create(values);
+  const auto K = instance->harmonic_stiffness(10.0, 0.0, 1e-3, 0.5);
+  REQUIRE(K.has_value());
+  CHECK(K->real() == doctest::Approx(1e6));
+  CHECK(K->imag() == doctest::Approx(0.5 * 10.0 * 3e3));
+}

@@ -12,9 +12,10 @@
 #   bad_schema_duplicate   a parameter declared twice
 #   good_extra             valid SDK plugin, law "test_spring"
 #   throwing               valid SDK plugin, law "test_throwing" (constructor throws / evaluate fails)
+#   abi_1_0                a plugin built against ABI 1.0 (shorter td_law, two laws): must load
 
 # Raw C plugins: the descriptor is filled by hand, so each can be broken in one way.
-set(_td_raw_plugins wrong_abi_major wrong_abi_major_field wrong_abi_minor wrong_struct_size not_a_plugin
+set(_td_raw_plugins abi_1_0 wrong_abi_major wrong_abi_major_field wrong_abi_minor wrong_struct_size not_a_plugin
     bad_schema_default bad_schema_duplicate)
 set(_td_targets "")
 foreach(name IN LISTS _td_raw_plugins)

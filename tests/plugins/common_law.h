@@ -46,7 +46,7 @@ static int32_t td_test_evaluate(const void* instance, td_batch* batch, td_messag
 #define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                \
   {                                                                                                     \
     sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy, \
-        td_test_state_size, td_test_init_state, td_test_evaluate, NULL                                  \
+        td_test_state_size, td_test_init_state, td_test_evaluate, NULL, NULL                            \
   }
 
 #endif

@@ -1,9 +1,11 @@
-/* trackdyn foundation-law plugin ABI, version 1.0.
+/* trackdyn foundation-law plugin ABI, version 1.1.
  *
  * This plain-C header is the whole binary contract between trackdyn and a plugin. A plugin is a
  * shared library exporting one function, TRACKDYN_ENTRY_SYMBOL, that returns a pointer to a static
  * td_plugin descriptor. trackdyn checks abi_major (must equal), abi_minor (plugin's must be <= the
- * host's), struct_size and law_struct_size before it touches anything else.
+ * host's), struct_size and law_struct_size before it touches anything else. Minor versions only
+ * append optional members to td_law: a 1.0 plugin's law_struct_size ends before harmonic_stiffness,
+ * and the host never reads a member beyond the plugin's struct_size.
  *
  * Conventions every law follows:
  *   - u   : deflection of the support, m, positive = compression (the rail moves down).
@@ -30,7 +32,7 @@ extern "C" {
 #endif
 
 #define TRACKDYN_ABI_MAJOR 1
-#define TRACKDYN_ABI_MINOR 0
+#define TRACKDYN_ABI_MINOR 1
 /* The entry point carries the ABI major in its name, so a host never calls an incompatible one. */
 #define TRACKDYN_ENTRY_SYMBOL "trackdyn_plugin_abi1"
 #define TRACKDYN_ENTRY_PREFIX "trackdyn_plugin_abi"
@@ -111,6 +113,13 @@ typedef struct td_law {
    * about a static force `static_force` (N) on that support. N/m, e^{+i w t}. */
   int32_t (*complex_stiffness)(const void* instance, double omega, double static_force, double length,
                                double* real_part, double* imag_part, td_message* message);
+  /* Optional (ABI 1.1): first-harmonic ("describing function") stiffness K = F1/U1 of one support
+   * of `length` in the periodic steady state under u = u0 + a sin(omega t) about a static force
+   * `static_force` (N), for a displacement amplitude a = `amplitude` (m, > 0). N/m, e^{+i w t}.
+   * For laws whose response depends on the amplitude (friction, polynomial springs); the host
+   * uses complex_stiffness for laws without it. */
+  int32_t (*harmonic_stiffness)(const void* instance, double omega, double static_force, double amplitude,
+                                double length, double* real_part, double* imag_part, td_message* message);
 } td_law;
 
 /* The plugin descriptor returned by the entry point. */

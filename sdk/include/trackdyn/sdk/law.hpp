@@ -12,6 +12,8 @@
 //   bool evaluate(const trackdyn::sdk::Point& p) const;    // the pure per-point update
 //   // optional:
 //   std::complex<double> complex_stiffness(double omega, double static_force, double length) const;
+//   std::complex<double> harmonic_stiffness(double omega, double static_force, double amplitude,
+//                                           double length) const;  // amplitude-dependent laws
 //
 // evaluate() is called from a loop the SDK generates (one C call per batch, no virtual call and
 // no allocation per point). It must read only p.committed and write only p.trial and the outputs:
@@ -106,6 +108,11 @@ inline void write_message(td_message* message, const char* text) {
 template <class L>
 concept HasComplexStiffness = requires(const L& law) {
   { law.complex_stiffness(1.0, 0.0, 1.0) } -> std::convertible_to<std::complex<double>>;
+};
+
+template <class L>
+concept HasHarmonicStiffness = requires(const L& law) {
+  { law.harmonic_stiffness(1.0, 0.0, 1e-4, 1.0) } -> std::convertible_to<std::complex<double>>;
 };
 
 /// Optional batch hook for speed: `int64_t evaluate_batch(const td_batch&) const` updates every
@@ -215,6 +222,22 @@ struct Adapter {
       return TD_ERROR_INTERNAL;
     }
   }
+  static int32_t harmonic_stiffness(const void* instance, double omega, double static_force, double amplitude,
+                                    double length, double* re, double* im, td_message* message) noexcept {
+    try {
+      const std::complex<double> k =
+          static_cast<const L*>(instance)->harmonic_stiffness(omega, static_force, amplitude, length);
+      *re = k.real();
+      *im = k.imag();
+      return TD_OK;
+    } catch (const InvalidParameter& e) {
+      write_message(message, e.what());
+      return TD_ERROR_UNSUPPORTED;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    }
+  }
 };
 
 }  // namespace detail
@@ -238,6 +261,11 @@ constexpr td_law describe_law() {
     law.complex_stiffness = &detail::Adapter<L>::complex_stiffness;
   } else {
     law.complex_stiffness = nullptr;
+  }
+  if constexpr (detail::HasHarmonicStiffness<L>) {
+    law.harmonic_stiffness = &detail::Adapter<L>::harmonic_stiffness;
+  } else {
+    law.harmonic_stiffness = nullptr;
   }
   return law;
 }
