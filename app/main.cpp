@@ -1,5 +1,7 @@
 // trackdyn command line: run scenarios, list and describe plugins, analyse results.
 #include "analysis/signal.hpp"
+#include "diagnose/campaign_command.hpp"
+#include "diagnose/diagnose_command.hpp"
 #include "engine/simulation.hpp"
 #include "fit/fit_command.hpp"
 #include "io/text.hpp"
@@ -200,7 +202,7 @@ int main(int argc, char** argv) {
   fitc->add_option("--out", fit_out, "results folder (written atomically)")->required();
   fitc->add_option("--config", fit_config,
                    "fit configuration TOML (fixed/free parameters, objective, noise study)");
-  fitc->add_option("--objective", fit_objective, "eq2 (the paper's eq. 2, MN units) or relative");
+  fitc->add_option("--objective", fit_objective, "eq2 (the paper's eq. 2, MN units), relative or log");
   fitc->add_option("--weight", fit_weight, "weight on the c_eq errors (eq2: 10)")
       ->check(CLI::NonNegativeNumber);
   fitc->add_option("--model", fit_model, "auto, analytic (the law's K*) or bench (virtual lab bench)");
@@ -221,6 +223,35 @@ int main(int argc, char** argv) {
   extract->add_option("--out", extract_out, "results folder: table.csv, extraction.csv, run.json (atomic)")
       ->required();
   extract->add_flag("--quiet", extract_quiet, "no per-test output");
+
+  auto* campaignc = app.add_subcommand(
+      "campaign", "synthetic measured lab campaign: a known truth law on the virtual bench, plus noise");
+  diagnose::CampaignRequest campaign_rq;
+  campaignc->add_option("FILE", campaign_rq.file, "campaign TOML ([truth] or [draw], [protocol], [noise])")
+      ->required();
+  campaignc->add_option("--out", campaign_rq.out, "results folder: table.csv, truth.toml, run.json (atomic)")
+      ->required();
+  campaignc->add_flag("--quiet", campaign_rq.quiet, "no progress output");
+  campaignc->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");
+
+  auto* diag = app.add_subcommand(
+      "diagnose",
+      "what a law gets wrong on measured data: residual tests, the named cause, the extended law, the gain");
+  diagnose::DiagnoseRequest diag_rq;
+  std::string diag_scenario, diag_config;
+  bool diag_no_figure = false;
+  diag->add_option("DATA", diag_rq.data, "measured table (.csv) or time-history index (.toml)")->required();
+  diag->add_option("--law", diag_rq.law, "baseline law (default zener_preload)");
+  diag->add_option(
+      "--scenario", diag_scenario,
+      "a single scenario (e.g. the seed passage) to rerun with the baseline and the extended law");
+  diag->add_option("--config", diag_config,
+                   "TOML: [diagnose] thresholds, [baseline.parameters] fixed values");
+  diag->add_option("--out", diag_rq.out, "results folder: diagnosis.json, report.md, figures (atomic)")
+      ->required();
+  diag->add_flag("--no-figure", diag_no_figure, "do not run gnuplot (the .gp scripts are still written)");
+  diag->add_flag("--quiet", diag_rq.quiet, "no progress output");
+  diag->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");
 
   auto* spec = app.add_subcommand("spectrogram", "short-time spectrum of a CSV column (Hann windows)");
   std::string spec_in, spec_col = "acceleration_m_per_s2", spec_out;
@@ -277,6 +308,21 @@ int main(int argc, char** argv) {
       const std::size_t n = lab::run_lab(protocol, lab_out, join_args(argc, argv), lab_quiet);
       std::cout << "lab: " << n << " cases of law '" << protocol.law.name << "' in " << lab_out
                 << "/table.csv\n";
+      return 0;
+    }
+    if (*diag) {
+      diag_rq.command_line = join_args(argc, argv);
+      if (!diag_scenario.empty()) diag_rq.scenario = diag_scenario;
+      if (!diag_config.empty()) diag_rq.config = diag_config;
+      diag_rq.figure = !diag_no_figure;
+      const auto d = diagnose::run_diagnose(diag_rq, registry);
+      return d.cause.empty() ? 1 : 0;
+    }
+    if (*campaignc) {
+      campaign_rq.command_line = join_args(argc, argv);
+      const auto c = diagnose::run_campaign_command(campaign_rq, registry);
+      std::cout << "campaign: " << c.rows.size() << " rows (" << c.tests.size() << " tests) of truth '"
+                << c.truth.law << "' in " << campaign_rq.out.string() << "/table.csv\n";
       return 0;
     }
     if (*fitc) {

@@ -5,3 +5,10 @@ target_compile_definitions(bench_passage PRIVATE TRACKDYN_SOURCE_DIR="${PROJECT_
 foreach(law IN LISTS TRACKDYN_BUILTIN_PLUGINS)
   add_dependencies(bench_passage trackdyn_plugin_${law})
 endforeach()
+
+# Success rate of the diagnosis on synthetic campaigns with hidden effects (README: "Diagnose").
+add_executable(bench_diagnose bench_diagnose.cpp)
+target_link_libraries(bench_diagnose PRIVATE trackdyn::core)
+foreach(law IN LISTS TRACKDYN_BUILTIN_PLUGINS)
+  add_dependencies(bench_diagnose trackdyn_plugin_${law})
+endforeach()

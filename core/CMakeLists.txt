@@ -22,6 +22,7 @@ add_library(trackdyn_core STATIC
   io/fnv1a.cpp
   io/text.cpp
   io/json_file.cpp
+  io/gnuplot.cpp
   recorder/standard.cpp
   runner/run_study.cpp
   lab/harmonic_test.cpp
@@ -32,6 +33,11 @@ add_library(trackdyn_core STATIC
   lab/measured_histories.cpp
   fit/law_fit.cpp
   fit/fit_command.cpp
+  diagnose/diagnose.cpp
+  diagnose/diagnose_command.cpp
+  diagnose/hidden_effect.cpp
+  diagnose/campaign.cpp
+  diagnose/campaign_command.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

@@ -3,6 +3,7 @@
 #include "fit/law_fit.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
+#include "io/gnuplot.hpp"
 #include "io/json_file.hpp"
 #include "io/text.hpp"
 #include "lab/measured_histories.hpp"
@@ -38,13 +39,7 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+std::string num(double v) { return io::number_text(v); }
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -97,12 +92,14 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   }
   s.fit.law = law;
 
-  const std::string objective = rq.objective.value_or(
-      fr.word("objective", "eq2: the paper's eq. (2) in MN units; relative: relative errors",
-              {"eq2", "relative"}, "eq2"));
-  if (objective != "eq2" && objective != "relative")
-    throw scenario::InputError("--objective: '" + objective + "' is not one of eq2, relative");
-  s.fit.objective = objective == "eq2" ? Objective::eq2 : Objective::relative;
+  const std::string objective = rq.objective.value_or(fr.word(
+      "objective", "eq2: the paper's eq. (2) in MN units; relative: relative errors; log: ln(model/measured)",
+      {"eq2", "relative", "log"}, "eq2"));
+  if (objective != "eq2" && objective != "relative" && objective != "log")
+    throw scenario::InputError("--objective: '" + objective + "' is not one of eq2, relative, log");
+  s.fit.objective = objective == "eq2"        ? Objective::eq2
+                    : objective == "relative" ? Objective::relative
+                                              : Objective::log;
   s.fit.damping_weight = rq.damping_weight.value_or(fr.real(
       "damping_weight", "1", "weight on the c_eq errors", objective == "eq2" ? 10.0 : 1.0, 0.0, 1e12));
   const std::string model =
@@ -256,19 +253,6 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   return s;
 }
 
-std::string value_text(const td_param_spec& spec, double v) {
-  if (spec.kind == TD_PARAM_CHOICE)
-    return "\"" + io::split(spec.choices ? spec.choices : "", '|')[static_cast<std::size_t>(v)] + "\"";
-  return num(v);
-}
-
-void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream o(file);
-  o << text;
-  o.close();
-  if (!o) throw std::runtime_error("write failed for " + file.string());
-}
-
 void write_parameters(const fs::path& dir, const FitOutcome& r, double confidence) {
   std::ostringstream o;
   const std::string c = num(confidence);
@@ -279,7 +263,7 @@ void write_parameters(const fs::path& dir, const FitOutcome& r, double confidenc
       << num(p.ci_lower) << ',' << num(p.ci_upper) << ',' << c << ',' << num(p.initial) << ',' << num(p.lower)
       << ',' << num(p.upper) << '\n';
   }
-  write_text(dir / "parameters.csv", o.str());
+  io::write_text_file(dir / "parameters.csv", o.str());
 }
 
 void write_residuals(const fs::path& dir, const lab::MeasuredTable& t, const FitOutcome& r) {
@@ -358,15 +342,7 @@ void write_figure(const fs::path& dir, const lab::MeasuredTable& t, bool curves,
     }
   }
   g << "unset multiplot\n";
-  write_text(dir / "fit.gp", g.str());
-  if (!run_gnuplot) return;
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot fit.gp > gnuplot.log 2>&1";
-  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    if (!quiet) spdlog::warn("fit: gnuplot not found; fit.gp written, fit.png not drawn");
-    return;
-  }
-  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("gnuplot failed on fit.gp (see gnuplot.log)");
-  fs::remove(dir / "gnuplot.log");
+  io::render_gnuplot(dir, "fit", g.str(), run_gnuplot, quiet);
 }
 
 void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutcome& r, const FitRequest& rq) {
@@ -381,7 +357,7 @@ void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutco
     << "[foundation]\ntype = \"nodal\"\nlaw = \"" << setup.law->name() << "\"\n[foundation.parameters]\n";
   for (std::size_t k = 0; k < schema.size(); ++k) {
     const auto& e = r.parameters[k];
-    o << schema[k].name << " = " << value_text(schema[k], r.values[k]);
+    o << schema[k].name << " = " << plugin::value_text(schema[k], r.values[k]);
     if (e.free && std::isfinite(e.std_error))
       o << "  # " << schema[k].unit << ", fitted, +- " << num(e.std_error) << " (1 sigma)";
     else if (e.free)
@@ -390,7 +366,7 @@ void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutco
       o << "  # fixed";
     o << '\n';
   }
-  write_text(dir / "fitted_law.toml", o.str());
+  io::write_text_file(dir / "fitted_law.toml", o.str());
 }
 
 nlohmann::json goodness(const FitOutcome& r) {
@@ -466,7 +442,7 @@ void write_noise(const fs::path& dir, const Setup& s, const FitOutcome& clean, c
     for (double v : ns.std_errors[i]) d << ',' << num(v);
     d << '\n';
   }
-  write_text(dir / "noise_draws.csv", d.str());
+  io::write_text_file(dir / "noise_draws.csv", d.str());
   std::ostringstream o;
   o << "parameter,reference,mean,std,relative_std_percent,mean_bias_percent,mean_stated_std_error,"
        "interval_coverage,confidence,draws\n";
@@ -493,7 +469,7 @@ void write_noise(const fs::path& dir, const Setup& s, const FitOutcome& clean, c
                        {"relative_std_percent", 100 * sd / std::abs(ref)},
                        {"interval_coverage", cov}});
   }
-  write_text(dir / "noise_summary.csv", o.str());
+  io::write_text_file(dir / "noise_summary.csv", o.str());
 }
 
 }  // namespace
@@ -553,7 +529,7 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
       for (double v : r.correlation[i]) c << ',' << num(v);
       c << '\n';
     }
-    write_text(dir.path() / "correlation.csv", c.str());
+    io::write_text_file(dir.path() / "correlation.csv", c.str());
   }
   const bool curves = write_curves(dir.path(), s.fit, r, table);
   write_fitted_law(dir.path(), s.fit, r, rq);
@@ -605,7 +581,7 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
     const auto schema = s.fit.law->schema();
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
       const auto& p = r.parameters[k];
-      o << "  " << p.name << " = " << value_text(schema[k], p.value);
+      o << "  " << p.name << " = " << plugin::value_text(schema[k], p.value);
       if (schema[k].kind == TD_PARAM_REAL) o << " " << p.unit;
       if (!p.free)
         o << " (fixed)";

@@ -2,7 +2,7 @@
 // measured table, the outputs a user needs to judge it, and an optional noise study.
 //
 // FIT.toml (every key optional; command-line options override it):
-//   [fit]   law, objective ("eq2" | "relative"), damping_weight (10 for eq2, 1 for relative),
+//   [fit]   law, objective ("eq2" | "relative" | "log"), damping_weight (10 for eq2, else 1),
 //           model ("auto" | "analytic" | "bench"; auto = analytic when the law offers K*),
 //           starts (6), seed (1), confidence (0.95), max_iterations (200)
 //   [fit.parameters]  fixed values, as in a scenario's [law.parameters] (choices included)

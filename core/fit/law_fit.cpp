@@ -59,6 +59,9 @@ struct Problem {
       if (setup.objective == Objective::eq2) {
         rk = (m.k_eq - p.k_eq) / kMega;
         rc = wc * (m.c_eq - p.c_eq) / kMega;
+      } else if (setup.objective == Objective::log) {
+        rk = std::log(m.k_eq / p.k_eq);
+        rc = wc * std::log(m.c_eq / p.c_eq);
       } else {
         rk = (m.k_eq - p.k_eq) / p.k_eq;
         rc = wc * (m.c_eq - p.c_eq) / p.c_eq;
@@ -71,10 +74,7 @@ struct Problem {
     return true;
   }
   PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& p) const {
-    const double w = 2.0 * M_PI * p.frequency;
-    const auto K = law.complex_stiffness(w, p.preload.value_or(0.0), length);
-    if (!K) throw std::runtime_error("no analytic K*");
-    return {K->real() / length, K->imag() / (w * length)};
+    return fit::analytic_point(law, p, length);
   }
 };
 
@@ -158,18 +158,64 @@ std::vector<std::vector<double>> start_points(const FitSetup& setup) {
 
 }  // namespace
 
-const char* to_string(Objective o) { return o == Objective::eq2 ? "eq2" : "relative"; }
+const char* to_string(Objective o) {
+  switch (o) {
+    case Objective::eq2:
+      return "eq2";
+    case Objective::relative:
+      return "relative";
+    case Objective::log:
+      return "log";
+  }
+  return "?";
+}
+
+std::complex<double> first_harmonic_stiffness(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                                              double sample_length) {
+  const double w = 2.0 * M_PI * point.frequency;
+  const double P = point.preload.value_or(0.0);
+  const bool amplitude_law = law.law().has_harmonic_stiffness() && point.amplitude && *point.amplitude > 0.0;
+  if (!amplitude_law) {
+    const auto K = law.complex_stiffness(w, P, sample_length);
+    if (!K) throw std::runtime_error("law '" + law.law().name() + "' has no analytic complex stiffness");
+    return *K;
+  }
+  const double amp = *point.amplitude;
+  if (!point.force_amplitude) return *law.harmonic_stiffness(w, P, amp, sample_length);
+  // Force control: the displacement amplitude a solves a |K(a)| = Fa. g(a) = a |K(a)| increases
+  // with a for a passive law (the first-harmonic force grows with the amplitude), so a
+  // bracketed secant/bisection on ln a converges; start from the small-amplitude K*.
+  const auto K0 = law.complex_stiffness(w, P, sample_length);
+  double a = K0 && std::abs(*K0) > 0.0 ? amp / std::abs(*K0) : amp * 1e-8;
+  std::complex<double> K = *law.harmonic_stiffness(w, P, a, sample_length);
+  for (int it = 0; it < 200; ++it) {  // fixed point a <- Fa/|K(a)|: a contraction when |K| varies slowly
+    const double next = amp / std::abs(K);
+    const bool done = std::abs(next - a) <= 1e-13 * a;
+    a = next;
+    K = *law.harmonic_stiffness(w, P, a, sample_length);
+    if (done) return K;
+  }
+  // Not contracting: bisection on ln a for a|K(a)| = Fa.
+  double lo = a * 1e-3, hi = a * 1e3;
+  for (int it = 0; it < 200 && hi - lo > 1e-13 * hi; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (mid * std::abs(*law.harmonic_stiffness(w, P, mid, sample_length)) < amp ? lo : hi) = mid;
+  }
+  return *law.harmonic_stiffness(w, P, std::sqrt(lo * hi), sample_length);
+}
+
+PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                          double sample_length) {
+  const double w = 2.0 * M_PI * point.frequency;
+  const auto K = first_harmonic_stiffness(law, point, sample_length);
+  return {K.real() / sample_length, K.imag() / (w * sample_length)};
+}
 const char* to_string(ModelKind m) { return m == ModelKind::analytic ? "analytic" : "bench"; }
 
 PointModel model_point(const FitSetup& setup, std::span<const double> values, const lab::MeasuredPoint& point,
                        double sample_length) {
   const auto law = setup.law->create(values);
-  const double w = 2.0 * M_PI * point.frequency;
-  if (setup.model == ModelKind::analytic) {
-    const auto K = law->complex_stiffness(w, point.preload.value_or(0.0), sample_length);
-    if (!K) throw std::runtime_error("law '" + setup.law->name() + "' has no analytic complex stiffness");
-    return {K->real() / sample_length, K->imag() / (w * sample_length)};
-  }
+  if (setup.model == ModelKind::analytic) return analytic_point(*law, point, sample_length);
   lab::HarmonicTest t = setup.bench;
   t.sample_length = sample_length;
   t.frequency = point.frequency;

@@ -5,14 +5,19 @@
 // Data: MeasuredTable points, per unit length (k_eq N/m^2, c_eq N s/m^2), each with a frequency
 // f (Hz), an optional preload P (N, the force on the sample; 0 when absent) and amplitude.
 // Model of one point, for parameter values p (schema order):
-//   analytic: K* = law.complex_stiffness(w, P, L) / L        (the law's linearisation about P)
+//   analytic: K* = law.complex_stiffness(w, P, L) / L        (the law's linearisation about P);
+//             for an amplitude-dependent law (harmonic_stiffness, ABI 1.1) and a point with an
+//             amplitude: its first-harmonic stiffness at that amplitude (a force amplitude Fa is
+//             turned into the displacement amplitude a that solves a |K(a)| = Fa)
 //   bench   : the virtual lab bench (lab/harmonic_test.hpp) on a sample of length L with the
 //             point's preload and amplitude, same code path as a track support;
 //   k_eq = Re K*, c_eq = Im K* / w, w = 2 pi f. L = the table's sample length (1 m if absent).
 // Objectives (sum of squared residuals, two residuals per point):
 //   eq2      : r_k = (k_model - k_meas) / 1e6,  r_c = sqrt(wc) (c_model - c_meas) / 1e6
 //              — the seed paper's eq. (2) in MN units, damping weight wc = 10 by default;
-//   relative : r_k = (k_model - k_meas) / k_meas,  r_c = sqrt(wc) (c_model - c_meas) / c_meas (wc = 1).
+//   relative : r_k = (k_model - k_meas) / k_meas,  r_c = sqrt(wc) (c_model - c_meas) / c_meas (wc = 1);
+//   log      : r_k = ln(k_model / k_meas),           r_c = sqrt(wc) ln(c_model / c_meas) — relative
+//              errors on the scale lab noise lives on (DESIGN §10); wc = (sigma_k / sigma_c)^2.
 // Free parameters are scaled by a typical magnitude (FreeParameter::scale, else the starting
 // value) for the optimiser and by their optimum for the covariance; bounds come from the law's schema,
 // narrowed by the user. Starts: the given initial point, then (starts - 1) points drawn
@@ -28,13 +33,14 @@
 #include "lab/measured_table.hpp"
 #include "plugin/registry.hpp"
 
+#include <complex>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace trackdyn::fit {
 
-enum class Objective { eq2, relative };
+enum class Objective { eq2, relative, log };
 enum class ModelKind { analytic, bench };
 
 struct FreeParameter {
@@ -106,6 +112,15 @@ struct FitOutcome {
 /// plugin::PluginError when the law rejects the values, std::runtime_error when the bench fails.
 [[nodiscard]] PointModel model_point(const FitSetup& setup, std::span<const double> values,
                                      const lab::MeasuredPoint& point, double sample_length);
+
+/// First-harmonic stiffness (N/m, per sample of `sample_length`) of `law` at a point's frequency,
+/// preload and amplitude, as the analytic model above; throws std::runtime_error without K*.
+[[nodiscard]] std::complex<double> first_harmonic_stiffness(const plugin::LawInstance& law,
+                                                            const lab::MeasuredPoint& point,
+                                                            double sample_length);
+/// k_eq, c_eq per unit length from first_harmonic_stiffness.
+[[nodiscard]] PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                                        double sample_length);
 
 /// Fit; throws std::invalid_argument for an impossible setup (no free parameter, fewer residuals
 /// than free parameters, a bench model without amplitudes) and std::runtime_error when no start

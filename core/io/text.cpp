@@ -1,5 +1,11 @@
 #include "io/text.hpp"
 
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
 namespace trackdyn::io {
 
 std::string trim(std::string_view s) {
@@ -26,6 +32,27 @@ std::vector<std::string> split_csv(std::string_view line) {
   std::vector<std::string> out = split(line, ',');
   for (auto& cell : out) cell = trim(cell);
   return out;
+}
+
+void write_text_file(const std::filesystem::path& file, std::string_view text) {
+  std::ofstream o(file);
+  o << text;
+  o.close();
+  if (!o) throw std::runtime_error("write failed for " + file.string());
+}
+
+std::string number_text(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string round_trip_text(double v) {
+  char b[40];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  return {b, r.ptr};
 }
 
 }  // namespace trackdyn::io

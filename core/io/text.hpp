@@ -1,7 +1,8 @@
-// Small text helpers shared by the readers: trimming, splitting CSV lines and '|'-separated
-// choice lists (a plugin schema's `choices`).
+// Small text helpers shared by the readers and writers: trimming, splitting CSV lines and
+// '|'-separated choice lists (a plugin schema's `choices`), writing a whole text file.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -14,5 +15,11 @@ namespace trackdyn::io {
 [[nodiscard]] std::vector<std::string> split_csv(std::string_view line);
 /// Items of `s` separated by `sep` (an empty string gives no items).
 [[nodiscard]] std::vector<std::string> split(std::string_view s, char sep);
+/// Write `text` to `file` (replacing it); throws std::runtime_error naming the file on failure.
+void write_text_file(const std::filesystem::path& file, std::string_view text);
+/// Text of a number for CSV and reports: %.10g (nan, inf, -inf).
+[[nodiscard]] std::string number_text(double v);
+/// The shortest text that reads back to the same double (std::to_chars; valid TOML for finite v).
+[[nodiscard]] std::string round_trip_text(double v);
 
 }  // namespace trackdyn::io

@@ -43,12 +43,7 @@ std::string num(double v) {
   return b;
 }
 
-// Shortest text that reads back to the same double.
-std::string full(double v) {
-  char b[40];
-  const auto r = std::to_chars(b, b + sizeof b, v);
-  return {b, r.ptr};
-}
+std::string full(double v) { return io::round_trip_text(v); }
 
 std::string at(const std::string& file, std::size_t line) { return file + ":" + std::to_string(line) + ": "; }
 

@@ -1,6 +1,7 @@
 #include "plugin/registry.hpp"
 
 #include "io/fnv1a.hpp"
+#include "io/text.hpp"
 
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/shared_library.hpp>
@@ -277,6 +278,12 @@ std::optional<std::complex<double>> LawInstance::complex_stiffness(double omega,
     throw PluginError("law '" + law_.name() + "' (plugin " + law_.plugin().id +
                       "): complex stiffness failed: " + message.text);
   return std::complex<double>(re, im);
+}
+
+std::string value_text(const td_param_spec& spec, double value) {
+  if (spec.kind == TD_PARAM_CHOICE)
+    return "\"" + io::split(spec.choices ? spec.choices : "", '|')[static_cast<std::size_t>(value)] + "\"";
+  return io::round_trip_text(value);
 }
 
 std::optional<std::complex<double>> LawInstance::harmonic_stiffness(double omega, double static_force,

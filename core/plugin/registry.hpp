@@ -110,6 +110,10 @@ class LawInstance {
   std::vector<double> values_;
 };
 
+/// A parameter value as scenario TOML text: a choice as its quoted word, a number in the shortest
+/// text that reads back to the same double.
+[[nodiscard]] std::string value_text(const td_param_spec& spec, double value);
+
 class Registry {
  public:
   /// Scan `folders` in order. Files that fail the checks are kept as `rejected` entries.

@@ -17,6 +17,10 @@
 // K*(w; P) = l [k1 + 3 k3 u0^2 + i w c + k2 i w c2 / (k2 + i w c2)],  e^{+iwt}, with u0 the
 // relaxed static deflection under the static force P on the support: k1 u0 + k3 u0^3 = P/l
 // (monotone Newton, started on the side from which it converges without overshoot).
+// First harmonic under u = u0 + a sin(w t) (displacement about that u0; exact, the elastic part
+// has no memory and sin^3 = (3 sin - sin 3)/4):
+//   K(w, a; P) = l [k1 + 3 k3 (u0^2 + a^2/4) + i w c + k2 i w c2 / (k2 + i w c2)].
+// (The mean force of that test is P + 1.5 l k3 u0 a^2, not P: the curve is not symmetric about u0.)
 //
 // State per point: none without the Maxwell branch (k2 = 0); { u_n (m), f2_n (N/m) } with it.
 #include <trackdyn/sdk/law.hpp>
@@ -47,6 +51,7 @@ struct Cubic {
       "k3 < 0 (softening): valid for |u| <= u_max, requires k1 + 3 k3 u_max^2 > 0; beyond u_max the\n"
       "  update fails\n"
       "K*(w;P) = l [k1 + 3 k3 u0^2 + i w c + k2 i w c2/(k2 + i w c2)],  k1 u0 + k3 u0^3 = P/l; e^{+iwt}\n"
+      "first harmonic of u = u0 + a sin(wt): K = l [k1 + 3 k3 (u0^2 + a^2/4) + i w c + Maxwell] (exact)\n"
       "u: deflection (m, + = compression), v = du/dt (m/s), l: support length (m), P: static force on "
       "the support (N)";
   static constexpr std::array<td_param_spec, 6> schema{
@@ -149,8 +154,20 @@ struct Cubic {
 
   [[nodiscard]] std::complex<double> complex_stiffness(double omega, double static_force,
                                                        double length) const {
+    return harmonic_stiffness(omega, static_force, 0.0, length);
+  }
+
+  /// First harmonic under u = u0 + a sin(w t) about the static deflection u0 of static_force (N):
+  /// exact, u^3 = u0^3 + 3 u0^2 a sin + 3 u0 a^2 sin^2 + a^3 sin^3 and sin^3 = (3 sin - sin 3)/4.
+  [[nodiscard]] std::complex<double> harmonic_stiffness(double omega, double static_force, double amplitude,
+                                                        double length) const {
+    if (!std::isfinite(amplitude)) throw InvalidParameter("cubic: amplitude must be finite");
     const double u0 = static_deflection(static_force / length);
-    std::complex<double> k(k1 + 3.0 * k3 * u0 * u0, omega * c);
+    if (k3 < 0.0 && std::abs(u0) + std::abs(amplitude) > u_max)
+      throw InvalidParameter("cubic: u0 + a = " + number(std::abs(u0) + std::abs(amplitude)) +
+                             " m is beyond the softening law's range (|u| <= u_max = " + number(u_max) +
+                             " m)");
+    std::complex<double> k(k1 + 3.0 * k3 * (u0 * u0 + 0.25 * amplitude * amplitude), omega * c);
     if (maxwell()) {
       const std::complex<double> iwc(0.0, omega * c2);
       k += k2 * iwc / (k2 + iwc);
@@ -161,5 +178,5 @@ struct Cubic {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.cubic", "1.0.0",
+TRACKDYN_PLUGIN("trackdyn.cubic", "1.1.0",
                 "Cubic elastic support k1 u + k3 u^3 with a dashpot and an optional Maxwell branch", Cubic)

@@ -323,4 +323,97 @@ for dir in "$SRC"/scenarios/laws/*/; do
   ok "$law: lab and passage"
 done
 
+# ------------------------------------------------------------------------------------------------
+check "trackdyn campaign: the example writes a synthetic table, truth.toml and histories that extract; bad input is one line, exit 2"
+run "$BIN" campaign "$SRC/scenarios/diagnose/campaign_example.toml" --out "$WORK/campaign"
+expect_rc 0
+expect_contains stdout "campaign: 36 rows (18 tests) of truth"
+expect_contains stderr "campaign: test 18/18"
+for f in table.csv truth.toml run.json histories/index.toml histories/row_0036.csv; do
+  [[ -s $WORK/campaign/$f ]] || fail "campaign output $f missing"
+done
+grep -q '^# SYNTHETIC measured table' "$WORK/campaign/table.csv" || fail "table.csv lacks the SYNTHETIC header"
+ok "campaign outputs written"
+run "$BIN" extract "$WORK/campaign/histories/index.toml" --out "$WORK/campaign_extract" --quiet
+expect_rc 0
+expect_out_line "extract: 36 tests of $WORK/campaign/histories/index.toml in $WORK/campaign_extract/table.csv"
+printf '[draw]\neffects = ["amplitude"]\n' > "$WORK/badcampaign.toml"
+run "$BIN" campaign "$WORK/badcampaign.toml" --out "$WORK/badcampaign" --quiet
+expect_rc 2
+expect_one_error_line
+expect_contains stderr "badcampaign.toml:2:12: key 'draw.effects': \"amplitude\" is not an effect"
+expect_no_results "$WORK/badcampaign"
+
+# ------------------------------------------------------------------------------------------------
+check "trackdyn diagnose: a hidden friction is named from the table and from the histories; outputs complete"
+run "$BIN" diagnose "$WORK/campaign/table.csv" --out "$WORK/diag_table"
+expect_rc 0
+expect_contains stdout "diagnose: cause amplitude_dependence; extension zener_extended"
+for f in diagnosis.json report.md residuals.csv residual_tests.csv candidates.csv curves.csv extended_law.toml \
+  residual_map.gp curves.gp run.json; do
+  [[ -s $WORK/diag_table/$f ]] || fail "diagnose output $f missing"
+done
+python3 - "$WORK/diag_table/diagnosis.json" <<'PY' || fail "diagnosis.json lacks the documented fields"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["cause"] == "amplitude_dependence", j["cause"]
+c = j["causes"][0]
+for k in ("effect", "evidence", "extension", "heldout_error_before", "heldout_error_after"):
+    assert k in c, k
+assert c["extension"]["law"] == "zener_extended" and c["extension"]["parameters"]["F_fmax"] > 0
+assert 0.2 < j["gain"] < 1 and c["heldout_error_after"] < c["heldout_error_before"]
+assert all("verdict" in x for x in j["candidates"]) and len(j["candidates"]) >= 5
+assert j["noise"]["method"] == "replicates"
+PY
+ok "diagnosis.json: cause, causes, extension, held-out errors, gain, candidates"
+run "$BIN" diagnose "$WORK/campaign/histories/index.toml" --out "$WORK/diag_hist" --quiet --no-figure
+expect_rc 0
+[[ -s $WORK/diag_hist/loop_shape.csv && -s $WORK/diag_hist/loops.csv ]] || fail "no loops from histories"
+python3 - "$WORK/diag_hist" <<'PY' || fail "histories: wrong cause or loop shapes"
+import csv, json, sys
+d = sys.argv[1]
+assert json.load(open(d + "/diagnosis.json"))["cause"] == "amplitude_dependence"
+rows = [r for r in csv.reader(l for l in open(d + "/loop_shape.csv") if not l.startswith("#"))][1:]
+# friction distorts the loops: measured and extended carry higher harmonics, the linear baseline does not
+assert all(float(r[4]) > 3 * float(r[5]) and abs(float(r[6]) / float(r[4]) - 1) < 0.3 for r in rows), rows[:3]
+PY
+ok "diagnose from histories: cause named, loops distorted as measured by the extension only"
+
+check "trackdyn diagnose: bad input is one error line, exit 2, no results"
+run "$BIN" diagnose "$WORK/campaign/table.csv" --law no_such_law --out "$WORK/diag_bad1" --quiet
+expect_rc 2
+expect_one_error_line
+expect_contains stderr "unknown foundation law 'no_such_law'"
+expect_no_results "$WORK/diag_bad1"
+printf '[diagnose]\nmin_gian = 0.2\n' > "$WORK/diag_bad.toml"
+run "$BIN" diagnose "$WORK/campaign/table.csv" --config "$WORK/diag_bad.toml" --out "$WORK/diag_bad2" --quiet
+expect_rc 2
+expect_one_error_line
+expect_contains stderr "diag_bad.toml:2:1"
+expect_contains stderr "min_gian"
+expect_contains stderr "min_gain"
+expect_no_results "$WORK/diag_bad2"
+run "$BIN" diagnose "$WORK/campaign/table.csv" --scenario "$SRC/scenarios/seed/study.toml" --out "$WORK/diag_bad3" --quiet
+expect_rc 2
+expect_one_error_line
+expect_contains stderr "--scenario needs a single scenario"
+expect_no_results "$WORK/diag_bad3"
+
+check "the shipped example campaign is reproduced by its TOML, and its diagnosis names both hidden effects"
+run "$BIN" campaign "$SRC/scenarios/diagnose/ers_campaign.toml" --out "$WORK/ers_campaign" --quiet
+expect_rc 0
+cmp -s <(grep -v '^# truth drawn\|^#.*seed' "$WORK/ers_campaign/table.csv") \
+  <(grep -v '^# truth drawn\|^#.*seed' "$SRC/scenarios/diagnose/ers_campaign/table.csv") ||
+  fail "scenarios/diagnose/ers_campaign/table.csv is not what ers_campaign.toml makes"
+ok "shipped table reproduced"
+run "$BIN" diagnose "$SRC/scenarios/diagnose/ers_campaign/table.csv" --out "$WORK/ers_diag" --quiet --no-figure
+expect_rc 0
+python3 - "$WORK/ers_diag/diagnosis.json" <<'PY' || fail "the example's diagnosis changed"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert sorted(c["effect"] for c in j["causes"]) == ["amplitude_dependence", "frequency_dependence"], j["causes"]
+assert j["causes"][-1]["heldout_error_after"] < 1.5, j["causes"][-1]["heldout_error_after"]
+PY
+ok "example: both hidden effects named, held-out error within 1.5 noise units"
+
 echo "all $CHECKS checks passed"

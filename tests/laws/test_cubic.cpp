@@ -264,3 +264,77 @@ TEST_CASE("laws: the cubic example scenarios load") {
   const auto study = trackdyn::scenario::load_study(dir + "passage.toml", registry());
   CHECK(study.runs.size() == 1);
 }
+
+TEST_CASE(
+    "laws: cubic harmonic_stiffness on the lab bench: k1 + 3 k3 (u0^2 + a^2/4) about the static deflection") {
+  // Expectation: displacement control u_P + a sin(w t) about the deflection u_P the preload left
+  // (0.75 m sample, 6 and 37 kN, 5 Hz): the first harmonic is exactly
+  // l [k1 + 3 k3 (u0^2 + a^2/4) + i w c] (no memory; u^3 projected on sin), u0 = u_P = Cardano's
+  // static deflection, so harmonic_stiffness(w, P, a, l) equals the bench's K to the static
+  // solve's and the extraction's rounding (tolerance 1e-9, measured below) at a = 0.1 and 0.5 mm,
+  // where the amplitude term 0.75 k3 a^2 is 0.12 % and 3 % of k1. With the Maxwell branch the
+  // trapezoidal update's (w dt)^2/12 = 2e-5 on the branch remains (tolerance 1e-5 of |K|).
+  // complex_stiffness (a -> 0) misses the amplitude term by exactly 0.75 k3 a^2 l.
+  // Force control (P +- 10 kN) is another test: the mean force is P, so the mean deflection is not
+  // u0 but u_m with k1 u_m + k3 (u_m^3 + 1.5 u_m a^2) = P/l (the mean of u^3), and u is not
+  // sinusoidal. harmonic_stiffness (about u0 by definition) is then off by O(6 k3 u0 (u0 - u_m)):
+  // measured 2.6e-4 at 6 kN but 3.4e-3 at 37 kN, where u0 is large (tolerance 5e-3); the same
+  // formula about u_m instead is within 9e-5 and 1.1e-3 (tolerance 2e-3): what remains is the
+  // distortion of u, whose second harmonic is ~ 3 k3 u0 a / k_t = 5 % of the first at 37 kN.
+  const double L = 0.75, f = 5.0, w = 2.0 * pi * f;
+  for (const Params& p : {kHard, kHardMaxwell}) {
+    const auto inst = cubic().create(cubic_values(p));
+    const double tolerance = p.k2 > 0.0 ? 1e-5 : 1e-9;
+    double worst = 0.0;
+    for (const double P : {6e3, 37e3}) {
+      for (const double a : {0.1e-3, 0.5e-3}) {
+        const auto r =
+            trackdyn::lab::run_harmonic_test(*inst, {.preload = P,
+                                                     .amplitude = a,
+                                                     .control = trackdyn::lab::Control::displacement,
+                                                     .frequency = f,
+                                                     .settle_cycles = 2,
+                                                     .steady_tolerance = 1e-12});
+        const cplx K(r.k_storage, r.k_loss);
+        const cplx H = *inst->harmonic_stiffness(w, P, a, L);
+        const double err = std::abs(K - H) / std::abs(H);
+        worst = std::max(worst, err);
+        CHECK(err <= tolerance);
+        CHECK(r.static_displacement == doctest::Approx(cardano(kK1, kK3, P / L)).epsilon(1e-8));
+        const cplx K0 = *inst->complex_stiffness(w, P, L);
+        CHECK((H - K0).real() == doctest::Approx(0.75 * kK3 * a * a * L).epsilon(1e-9));
+        CHECK((H - K0).imag() == 0.0);
+      }
+    }
+    MESSAGE((p.k2 > 0.0 ? std::string("cubic with") : std::string("cubic without"))
+            << " Maxwell, displacement control: worst |K - H|/|H| " << worst << " (tolerance " << tolerance
+            << ")");
+  }
+  const auto inst = cubic().create(cubic_values(kHard));
+  for (const double P : {6e3, 37e3}) {
+    const auto r = trackdyn::lab::run_harmonic_test(
+        *inst,
+        {.preload = P, .amplitude = 10e3, .frequency = f, .settle_cycles = 2, .steady_tolerance = 1e-12});
+    const cplx K(r.k_storage, r.k_loss);
+    const double a = r.displacement_amplitude;
+    const cplx H = *inst->harmonic_stiffness(w, P, a, L);
+    // The same first harmonic about the mean deflection of a test whose mean force is P (Newton).
+    double um = cardano(kK1, kK3, P / L);
+    for (int it = 0; it < 50; ++it)
+      um -= (kK1 * um + kK3 * (um * um * um + 1.5 * um * a * a) - P / L) /
+            (kK1 + kK3 * (3.0 * um * um + 1.5 * a * a));
+    const cplx H_mean = L * cplx(kK1 + 3.0 * kK3 * (um * um + 0.25 * a * a), w * kC);
+    const double err = std::abs(K - H) / std::abs(H), err_mean = std::abs(K - H_mean) / std::abs(H_mean);
+    MESSAGE("cubic, force control P " << P << " N +- 10 kN: |U1| " << a << " m, mean deflection " << um
+                                      << " m (u0 " << r.static_displacement
+                                      << " m): |K - harmonic_stiffness|/|H| " << err
+                                      << "; about the mean deflection " << err_mean);
+    CHECK(err <= 5e-3);
+    CHECK(err_mean <= 2e-3);
+  }
+  // Softening: the first harmonic needs |u0| + a <= u_max; beyond, it is refused like the update.
+  const auto soft = cubic().create(cubic_values(kSoft));
+  const double q = elastic(kSoft, 2e-3);  // u0 = 2 mm
+  CHECK(soft->harmonic_stiffness(w, q * 0.6, 0.9e-3, 0.6).has_value());
+  CHECK_THROWS_AS((void)soft->harmonic_stiffness(w, q * 0.6, 1.1e-3, 0.6), trackdyn::plugin::PluginError);
+}

@@ -136,6 +136,9 @@ cplx maxwell_discrete(double k2, double c2, double w, double dt) {
   return maxwell(k2, c2, 2.0 / dt * std::tan(0.5 * w * dt));
 }
 
+/// The bench's time step at f (Hz): 400 steps per cycle.
+double dt_of(double f) { return 1.0 / (400.0 * f); }
+
 /// Incremental-form preload map p = (P0/m)[(1 + (1-x) m p_ref/P0)^(1/(1-x)) - 1] (p_ref > 0).
 double psi(double p_ref, double m, double x, double P0) {
   if (p_ref <= 0.0) return p_ref;
@@ -190,12 +193,15 @@ TEST_CASE("contract: friction_zener passes check_law (reference, friction only, 
                                                   {kSharp, "sharp friction (x2 = 0.1 mm)"},
                                                   {preload_incremental, "reference, x 0.21 incremental"},
                                                   {preload_total, "reference, x 0.21 per_support total"}};
-  trackdyn::sdk::ContractOptions opt;
-  opt.static_deflections = {0.0};
-  opt.amplitude = 1e-4;  // 0.1 um: the friction element's own O(a/x2) deviation, ~2.2 a/x2, is 0.05 %
   for (const auto& [p, what] : cases) {
     const std::string name = what;
     CAPTURE(name);
+    trackdyn::sdk::ContractOptions opt;
+    opt.static_deflections = {0.0};
+    opt.amplitude = 1e-4;  // 0.1 um: the friction element's own O(a/x2) deviation, ~2.2 a/x2, is 0.05 %
+    // harmonic_stiffness also at 50 and 200 um loops (they shake down in tens of cycles); not with
+    // the preload map, whose onset of stiffening at u0 = 0 it does not describe (README).
+    if (p.x == 0.0) opt.harmonic_amplitudes = {0.05, 0.2};
     const auto r = trackdyn::sdk::check_law(friction_zener().raw(), fz_values(p), opt);
     print_report(r, std::string("friction_zener ") + what);
     CHECK(r.ok());
@@ -557,4 +563,105 @@ TEST_CASE("laws: friction_zener refuses bad parameters and its example scenarios
   CHECK(protocol.amplitudes.size() >= 3);
   const auto study = trackdyn::scenario::load_study(dir + "passage.toml", registry());
   CHECK(study.runs.size() == 1);
+}
+
+TEST_CASE("laws: friction_zener harmonic_stiffness is Berg's steady loop (closed form vs quadrature)") {
+  // Expectation: for the friction element alone (k_e = k2 = 0, x = 0), harmonic_stiffness / l is
+  // the first harmonic of Berg's steady loop: k' equal to the Simpson quadrature of the loading
+  // branch above and k'' = W/(pi a^2) with W in the log form above, from a = 0.01 x2 to 1000 x2,
+  // to 1e-12 of F_fmax/x2 (measured 1.1e-14). At a -> 0 it is the lossless K* = F_fmax/x2 with
+  // k'' = (8/(3 pi)) k0 (a/x2) (1 - 4 a/x2 + O(a^2)) (from f = a/x2 - 2 (a/x2)^2 and
+  // h = (4/3) f^3; the log form cancels there, so the expansion is checked instead), and far above
+  // x2 Coulomb's 4 F_fmax/(pi a) (to O((x2/a) ln(a/x2))). The plugin switches from the series of
+  // h(f) to its closed form at f = 1/4 (a = 5 x2/12): no step across it beyond rounding (1e-13).
+  // The same about a static force (the element shakes down to the symmetric loop) and at every
+  // frequency.
+  const double Fm = kFriction.F_fmax, x2 = kFriction.x2, l = 0.6, k0 = Fm / x2;
+  const auto inst = friction_zener().create(fz_values(kFriction));
+  const auto K = [&](double a, double F0 = 0.0, double w = 10.0) {
+    return *inst->harmonic_stiffness(w, F0, a, l) / l;
+  };
+  double worst = 0.0;
+  for (const double ratio : {0.01, 0.05, 0.2, 0.5, 1.0, 2.0, 5.0, 20.0, 1000.0}) {
+    const SteadyLoop s = berg_steady_loop(Fm, x2, ratio * x2);
+    const cplx k = K(ratio * x2);
+    const double e_s = std::abs(k.real() - s.k_storage) / k0, e_l = std::abs(k.imag() - s.k_loss) / k0;
+    worst = std::max({worst, e_s, e_l});
+    CHECK_MESSAGE(e_s <= 1e-12, "a/x2 " << ratio << ": k' " << k.real() << " vs " << s.k_storage);
+    CHECK_MESSAGE(e_l <= 1e-12, "a/x2 " << ratio << ": k'' " << k.imag() << " vs " << s.k_loss);
+    CHECK(K(ratio * x2, 30e3, 1000.0) == k);
+  }
+  MESSAGE("harmonic_stiffness vs Berg's loop by quadrature: worst error " << worst << " of F_fmax/x2");
+  CHECK(K(0.0) == cplx(k0, 0.0));
+  for (const double ratio : {1e-9, 1e-6, 1e-4}) {
+    const cplx k = K(ratio * x2);
+    CHECK(k.real() == doctest::Approx(k0).epsilon(2.0 * ratio));
+    CHECK(k.imag() == doctest::Approx(8.0 / (3.0 * pi) * k0 * ratio * (1.0 - 4.0 * ratio)).epsilon(1e-6));
+  }
+  CHECK(K(1e5 * x2).imag() == doctest::Approx(4.0 * Fm / (pi * 1e5 * x2)).epsilon(1e-3));
+  // Across the switch in steps of 1e-15 a: each step moves K by ~1e-15 |K| (smoothly), a branch
+  // mismatch would show as a larger jump.
+  const double a_switch = 5.0 * x2 / 12.0;
+  double jump = 0.0;
+  for (int k = -8; k < 8; ++k)
+    jump = std::max(jump, std::abs(K(a_switch * (1.0 + (k + 1) * 1e-15)) - K(a_switch * (1.0 + k * 1e-15))) /
+                              std::abs(K(a_switch)));
+  MESSAGE("largest step across the series/closed-form switch: " << jump << " of |K|");
+  CHECK(jump <= 1e-13);
+}
+
+TEST_CASE("laws: friction_zener harmonic_stiffness against the lab bench, about zero and two preloads") {
+  // Expectation: the reference law (k_e, Maxwell, friction) on a 0.75 m sample, displacement
+  // control u_P + a sin(w t) after a force-controlled preload (0, 6 and 37 kN), run to a steady
+  // state (K* and U1 change by < 1e-9 between 4-cycle windows), a = 0.05, 0.5 and 2 x2, 1 and 10 Hz.
+  // With x = 0 harmonic_stiffness(w_d, P, a), w_d = (2/dt) tan(w dt/2) the frequency the
+  // trapezoidal Maxwell update responds to, is the steady K at the nominal preload: about a preload
+  // the friction element shakes down to the same symmetric loop as about zero (measured <= 8e-8;
+  // tolerance 1e-6, the steady-state criterion's reach at a = 0.05 x2, where the reversal forces
+  // converge by 1 - 0.008 per half cycle). Under force control (2 kN about the preloads,
+  // x = 0.21) harmonic_stiffness(w, P, |U1|) is the first harmonic to the distortion of u that a
+  // sinusoidal force gives (the describing function assumes a sinusoidal u): measured <= 6.6e-4 at
+  // |U1| ~ 0.17 x2, tolerance 1e-3. (Displacement control about a preload with x != 0 moves the mean force:
+  // see tests/laws/test_zener_extended.cpp and README.md.)
+  const double L = 0.75;
+  const auto inst = friction_zener().create(fz_values(kRef));
+  double worst = 0.0;
+  for (const double P : {0.0, 6e3, 37e3}) {
+    for (const double ratio : {0.05, 0.5, 2.0}) {
+      for (const double f : {1.0, 10.0}) {
+        const double a = ratio * kRef.x2, w = 2.0 * pi * f;
+        const auto r = lab::run_harmonic_test(*inst, {.preload = P,
+                                                      .amplitude = a,
+                                                      .control = lab::Control::displacement,
+                                                      .frequency = f,
+                                                      .settle_cycles = 4,
+                                                      .steady_tolerance = 1e-9,
+                                                      .max_cycles = 20000});
+        const cplx H = *inst->harmonic_stiffness(2.0 / (dt_of(f)) * std::tan(0.5 * w * dt_of(f)), P, a, L);
+        const double err = std::abs(cplx(r.k_storage, r.k_loss) - H) / std::abs(H);
+        worst = std::max(worst, err);
+        CHECK_MESSAGE(err <= 1e-6, "P " << P << " N, a/x2 " << ratio << ", " << f
+                                        << " Hz: " << r.harmonic_cycles << " cycles, |K - H|/|H| " << err);
+      }
+    }
+  }
+  MESSAGE("displacement control, x = 0: worst |K - harmonic_stiffness|/|H| " << worst);
+  Params pre = kRef;
+  pre.x = 0.21;
+  const auto preloaded = friction_zener().create(fz_values(pre));
+  worst = 0.0;
+  for (const double P : {6e3, 37e3}) {
+    for (const double f : {1.0, 10.0}) {
+      const auto r = lab::run_harmonic_test(
+          *preloaded,
+          {.preload = P, .amplitude = 2e3, .frequency = f, .settle_cycles = 4, .steady_tolerance = 1e-9});
+      const cplx H = *preloaded->harmonic_stiffness(2.0 * pi * f, P, r.displacement_amplitude, L);
+      const double err = std::abs(cplx(r.k_storage, r.k_loss) - H) / std::abs(H);
+      worst = std::max(worst, err);
+      CHECK_MESSAGE(err <= 1e-3, "force control, P " << P << " N, " << f << " Hz: |U1| "
+                                                     << r.displacement_amplitude << " m, |K - H|/|H| "
+                                                     << err);
+    }
+  }
+  MESSAGE("force control, x = 0.21: worst |K - harmonic_stiffness|/|H| " << worst);
 }

@@ -71,6 +71,12 @@
 //       ~ omega dt / 2 and needs more steps_per_period) and amplitude effects (O(a^2) for a smooth
 //       law; O(a) at a kink such as the onset of preload stiffening at u0 = 0).
 //       complex_stiffness returning TD_ERROR_UNSUPPORTED is a note (no K* for these values).
+//       harmonic_stiffness (ABI 1.1; only when the descriptor's struct_size includes it and it is
+//       non-null): (1) its vanishing-amplitude end must be K*: |K(w, F0, 1e-3 a) - K*_law| <=
+//       harmonic_tolerance |K*_law|; (2) every steady run above is also compared with it at the
+//       run's amplitude, |K*_meas - K(w, F0, a)| <= harmonic_tolerance |K(w, F0, a)|, and so are
+//       runs at the extra amplitudes ContractOptions::harmonic_amplitudes (in u_scale; none by
+//       default), which are compared with harmonic_stiffness only. TD_ERROR_UNSUPPORTED is a note.
 //     Cost with the defaults: ~1e4 calls for (b)-(d) and, for a law with a 0.07 s memory, ~1e5
 //     calls for (e); each call is a single-point batch. The note "law calls" gives the count.
 #pragma once
@@ -113,6 +119,9 @@ struct ContractOptions {
   std::vector<double> static_deflections{0.0, 1.0, 2.5};  ///< u0 in units of u_scale
   std::vector<double> harmonic_lengths{0.6, 1.5};         ///< m
   double amplitude = 1e-3;                                ///< harmonic amplitude in units of u_scale
+  /// Further amplitudes (in u_scale) run only for a law with harmonic_stiffness and compared with
+  /// it alone (an amplitude-dependent law's large loops); none by default.
+  std::vector<double> harmonic_amplitudes{};
   int steps_per_period = 200;
   int max_cycles = 400;              ///< per run; not steady by then is a failure
   double harmonic_tolerance = 5e-3;  ///< relative to |K*_law|
@@ -457,8 +466,10 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
     if (!same_bits(s1, s2) || !same_bits(s1, s3))
       fail.add("(a) life cycle", "init_state is not deterministic (repeated calls or instances differ)");
   }
-  report.notes.push_back(format("%s: %zu parameters, state_size %d, complex_stiffness %s", law_name, np, ss,
-                                law.complex_stiffness ? "yes" : "no"));
+  const bool harmonic_member = law.struct_size >= offsetof(td_law, harmonic_stiffness) + sizeof(void*);
+  report.notes.push_back(format(
+      "%s: %zu parameters, state_size %d, complex_stiffness %s, harmonic_stiffness %s", law_name, np, ss,
+      law.complex_stiffness ? "yes" : "no", harmonic_member && law.harmonic_stiffness ? "yes" : "no"));
 
   // ---------------------------------------------------------------- (b), (c), (d) history
   const std::vector<int> steps = segment_steps(opt.seed, opt.history_segments);
@@ -623,7 +634,12 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
     const double pi = std::numbers::pi;
     const double amp = opt.amplitude * opt.u_scale;
     const int N = std::max(opt.steps_per_period, 8);
-    double worst = 0.0;
+    double worst = 0.0, worst_h = 0.0, worst_h0 = 0.0;
+    // harmonic_stiffness is an ABI 1.1 member: read it only from a descriptor that has it.
+    const bool has_harmonic = harmonic_member && law.harmonic_stiffness != nullptr;
+    std::vector<double> amplitudes{opt.amplitude};  // in u_scale; the first is compared with K*
+    if (has_harmonic)
+      amplitudes.insert(amplitudes.end(), opt.harmonic_amplitudes.begin(), opt.harmonic_amplitudes.end());
     for (const double L : opt.harmonic_lengths) {
       for (const double u0r : opt.static_deflections) {
         const double u0 = u0r * opt.u_scale;
@@ -680,66 +696,124 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
             continue;
           }
           const std::complex<double> K_law(re, im);
-          Batch hb(1, s);
-          hb.length[0] = L;
-          hb.committed = st.committed;
-          const double dt = 1.0 / (f * N);
-          std::vector<std::complex<double>> K;
-          bool steady = false;
-          int calm = 0;
-          double remaining = std::numeric_limits<double>::infinity();
-          for (int cyc = 0; cyc < opt.max_cycles && good && !steady; ++cyc) {
-            double Fs = 0.0, Fc = 0.0;
-            for (int n = 1; n <= N && good; ++n) {
-              const double ph = 2.0 * pi * static_cast<double>(n % N) / N;
-              good = step(hb, u0 + amp * std::sin(ph), amp * w * std::cos(ph), dt);
-              Fs += hb.force[0] * std::sin(ph);
-              Fc += hb.force[0] * std::cos(ph);
+          // harmonic_stiffness(w, F0, a, l), or nullopt with a note / failure.
+          const auto harmonic_law = [&](double a, std::complex<double>& H) -> bool {
+            double hr = 0.0, hi = 0.0;
+            td_message hm{};
+            const int32_t hs = law.harmonic_stiffness(inst.handle, w, F0, a, L, &hr, &hi, &hm);
+            hm.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+            if (hs == TD_ERROR_UNSUPPORTED) {
+              report.notes.push_back(
+                  format("(e) harmonic_stiffness unsupported at f %g Hz, F0 %g N, a %g m, "
+                         "length %g m: %s",
+                         f, F0, a, L, hm.text));
+              return false;
             }
-            K.emplace_back(2.0 * Fs / (N * amp), 2.0 * Fc / (N * amp));
-            const std::size_t k = K.size();
-            if (k >= 3) {
-              const double d1 = std::abs(K[k - 1] - K[k - 2]), d0 = std::abs(K[k - 2] - K[k - 3]);
-              const double mag = std::abs(K[k - 1]);
-              if (d1 <= 1e-12 * mag) {
-                remaining = d1;
-              } else {
-                const double rho = d0 > 0.0 ? d1 / d0 : 1.0;
-                remaining = rho < 1.0 ? d1 * rho / (1.0 - rho) : std::numeric_limits<double>::infinity();
+            if (hs != TD_OK || !std::isfinite(hr) || !std::isfinite(hi)) {
+              fail.add("(e) harmonic",
+                       format("harmonic_stiffness(%g rad/s, %g N, %g m, %g m) returned %d (%s), "
+                              "%g%+gi",
+                              w, F0, a, L, hs, hm.text, hr, hi));
+              return false;
+            }
+            H = {hr, hi};
+            return true;
+          };
+          if (has_harmonic) {
+            // The vanishing-amplitude end of the describing function is the linearisation K*.
+            const double a0 = 1e-3 * amp;
+            std::complex<double> H0;
+            if (harmonic_law(a0, H0)) {
+              const double err = std::abs(H0 - K_law) / std::abs(K_law);
+              worst_h0 = std::max(worst_h0, err);
+              if (!(err <= opt.harmonic_tolerance))
+                fail.add(
+                    "(e) harmonic",
+                    format("harmonic_stiffness at a = %.3g m is %.6g%+.6gi N/m, complex_stiffness %.6g%+.6gi "
+                           "N/m: they must agree as a -> 0 (relative difference %.3g > %.3g) at f %g Hz, F0 "
+                           "%.6g N, length %g m",
+                           a0, H0.real(), H0.imag(), K_law.real(), K_law.imag(), err, opt.harmonic_tolerance,
+                           f, F0, L));
+            }
+          }
+          for (std::size_t ia = 0; ia < amplitudes.size() && good; ++ia) {
+            const double a = amplitudes[ia] * opt.u_scale;
+            const bool base = ia == 0;  // the run compared with complex_stiffness
+            Batch hb(1, s);
+            hb.length[0] = L;
+            hb.committed = st.committed;
+            const double dt = 1.0 / (f * N);
+            std::vector<std::complex<double>> K;
+            bool steady = false;
+            int calm = 0;
+            double remaining = std::numeric_limits<double>::infinity();
+            for (int cyc = 0; cyc < opt.max_cycles && good && !steady; ++cyc) {
+              double Fs = 0.0, Fc = 0.0;
+              for (int n = 1; n <= N && good; ++n) {
+                const double ph = 2.0 * pi * static_cast<double>(n % N) / N;
+                good = step(hb, u0 + a * std::sin(ph), a * w * std::cos(ph), dt);
+                Fs += hb.force[0] * std::sin(ph);
+                Fc += hb.force[0] * std::cos(ph);
               }
-              calm = remaining <= 0.01 * opt.harmonic_tolerance * mag ? calm + 1 : 0;
-              steady = calm >= 2;
+              K.emplace_back(2.0 * Fs / (N * a), 2.0 * Fc / (N * a));
+              const std::size_t k = K.size();
+              if (k >= 3) {
+                const double d1 = std::abs(K[k - 1] - K[k - 2]), d0 = std::abs(K[k - 2] - K[k - 3]);
+                const double mag = std::abs(K[k - 1]);
+                if (d1 <= 1e-12 * mag) {
+                  remaining = d1;
+                } else {
+                  const double rho = d0 > 0.0 ? d1 / d0 : 1.0;
+                  remaining = rho < 1.0 ? d1 * rho / (1.0 - rho) : std::numeric_limits<double>::infinity();
+                }
+                calm = remaining <= 0.01 * opt.harmonic_tolerance * mag ? calm + 1 : 0;
+                steady = calm >= 2;
+              }
             }
+            if (!good) break;
+            const std::string run =
+                format("f %g Hz, u0 %g m, a %g m, F0 %.6g N, length %g m", f, u0, a, F0, L);
+            if (!steady) {
+              fail.add("(e) harmonic",
+                       format("not steady after %d cycles (remaining transient ~ %.3g N/m) at ",
+                              opt.max_cycles, remaining) +
+                           run);
+              continue;
+            }
+            const std::complex<double> Km = K.back();
+            if (!(Km.imag() >= -opt.harmonic_tolerance * std::abs(Km)))
+              fail.add(
+                  "(e) harmonic",
+                  format("Im K*_meas = %.6g N/m < 0: the support generates energy at ", Km.imag()) + run);
+            // The steady run against the law's K* (base run) and its harmonic_stiffness.
+            const auto compare = [&](const char* label, std::complex<double> K_ref, double& worst_err) {
+              const double err = std::abs(Km - K_ref) / std::abs(K_ref);
+              worst_err = std::max(worst_err, err);
+              report.notes.push_back(format(
+                  "(e) %s: K*_meas %.6g%+.6gi N/m, %s %.6g%+.6gi N/m, error %.2e (%zu cycles)", run.c_str(),
+                  Km.real(), Km.imag(), label, K_ref.real(), K_ref.imag(), err, K.size()));
+              if (!(err <= opt.harmonic_tolerance))
+                fail.add("(e) harmonic", format("|K*_meas - %s| / |%s| = %.3g > %.3g: K*_meas %.6g%+.6gi, %s "
+                                                "%.6g%+.6gi N/m at ",
+                                                label, label, err, opt.harmonic_tolerance, Km.real(),
+                                                Km.imag(), label, K_ref.real(), K_ref.imag()) +
+                                             run);
+            };
+            if (base) compare("K*_law", K_law, worst);
+            std::complex<double> H;
+            if (has_harmonic && harmonic_law(a, H)) compare("harmonic_stiffness", H, worst_h);
           }
           if (!good) break;
-          const std::string run = format("f %g Hz, u0 %g m, F0 %.6g N, length %g m", f, u0, F0, L);
-          if (!steady) {
-            fail.add("(e) harmonic", format("not steady after %d cycles (remaining transient ~ %.3g N/m) at ",
-                                            opt.max_cycles, remaining) +
-                                         run);
-            continue;
-          }
-          const std::complex<double> Km = K.back();
-          const double err = std::abs(Km - K_law) / std::abs(K_law);
-          worst = std::max(worst, err);
-          report.notes.push_back(
-              format("(e) %s: K*_meas %.6g%+.6gi N/m, K*_law %.6g%+.6gi N/m, error %.2e "
-                     "(%zu cycles)",
-                     run.c_str(), Km.real(), Km.imag(), K_law.real(), K_law.imag(), err, K.size()));
-          if (!(err <= opt.harmonic_tolerance))
-            fail.add("(e) harmonic",
-                     format("|K*_meas - K*_law| / |K*_law| = %.3g > %.3g: K*_meas %.6g%+.6gi, "
-                            "K*_law %.6g%+.6gi N/m at ",
-                            err, opt.harmonic_tolerance, Km.real(), Km.imag(), K_law.real(), K_law.imag()) +
-                         run);
-          if (!(Km.imag() >= -opt.harmonic_tolerance * std::abs(Km)))
-            fail.add("(e) harmonic",
-                     format("Im K*_meas = %.6g N/m < 0: the support generates energy at ", Km.imag()) + run);
         }
       }
     }
     report.notes.push_back(format("(e) worst |K*_meas - K*_law| / |K*_law| = %.3g (tolerance %.3g)", worst,
                                   opt.harmonic_tolerance));
+    if (has_harmonic)
+      report.notes.push_back(
+          format("(e) harmonic_stiffness: worst |K_meas - K(a)| / |K(a)| = %.3g over %zu "
+                 "amplitude(s), worst |K(a -> 0) - K*| / |K*| = %.3g (tolerance %.3g)",
+                 worst_h, amplitudes.size(), worst_h0, opt.harmonic_tolerance));
   } else if (law.complex_stiffness == nullptr) {
     report.notes.push_back("(e) skipped: the law has no complex_stiffness");
   }

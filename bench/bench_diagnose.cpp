@@ -1,0 +1,173 @@
+// Success rate of `trackdyn diagnose` on synthetic campaigns with hidden effects.
+//
+//   build/bench/bench_diagnose [--draws N] [--noise 0.01,0.02,0.03] [--replicates R] [--jobs J]
+//                              [--master SEED] [--out FILE.csv]
+//
+// For every hidden-effect set (none, each single effect, each pair) and noise level, N truths are
+// drawn (seeds from a generator seeded with --master), measured on the virtual bench with the
+// default protocol (4 preloads x 6 frequencies x 3 amplitudes) and diagnosed against the Zener
+// baseline. A trial succeeds when the named causes are exactly the hidden ones (`none` for none).
+// Prints one line per (effects, noise) with the success rate, its 95 % Wilson interval, the median
+// gain and the median time per trial; --out writes every trial.
+#include "diagnose/hidden_effect.hpp"
+#include "plugin/registry.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+using namespace trackdyn;
+using diagnose::Effect;
+
+namespace {
+
+std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
+  return v;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+std::string label(const std::vector<Effect>& e) {
+  if (e.empty()) return "none";
+  std::string s;
+  for (Effect x : e) s += (s.empty() ? "" : "+") + diagnose::to_string(x);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int draws = 20, replicates = 1, jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  unsigned long long master = 2026;
+  std::vector<double> noises{0.01, 0.02, 0.03};
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "bench_diagnose: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--draws")
+      draws = std::stoi(next());
+    else if (a == "--noise")
+      noises = parse_list(next());
+    else if (a == "--replicates")
+      replicates = std::stoi(next());
+    else if (a == "--jobs")
+      jobs = std::stoi(next());
+    else if (a == "--master")
+      master = std::stoull(next());
+    else if (a == "--out")
+      out = next();
+    else {
+      std::fprintf(stderr, "bench_diagnose: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const plugin::Registry registry(plugin::Registry::default_folders());
+  const std::vector<std::vector<Effect>> sets{{},
+                                              {Effect::frequency},
+                                              {Effect::amplitude},
+                                              {Effect::preload},
+                                              {Effect::frequency, Effect::amplitude},
+                                              {Effect::amplitude, Effect::preload},
+                                              {Effect::frequency, Effect::preload}};
+  struct Job {
+    std::size_t set;
+    double noise;
+    unsigned long long seed;
+  };
+  std::vector<Job> work;
+  std::mt19937_64 g(master);
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    for (double n : noises)
+      for (int d = 0; d < draws; ++d) work.push_back({s, n, g() % 1000000});
+  std::vector<diagnose::TrialResult> results(work.size());
+  std::vector<std::string> errors(work.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex print;
+  std::fprintf(stderr,
+               "bench_diagnose: %zu trials (%zu effect sets x %zu noise levels x %d draws) on %d jobs\n",
+               work.size(), sets.size(), noises.size(), draws, jobs);
+  const auto worker = [&] {
+    for (std::size_t k; (k = next++) < work.size();) {
+      try {
+        results[k] =
+            diagnose::run_trial(sets[work[k].set], work[k].noise, replicates, work[k].seed, registry);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+        results[k].hidden = sets[work[k].set];
+        results[k].noise = work[k].noise;
+        results[k].seed = work[k].seed;
+      }
+      const std::size_t n = ++done;
+      std::lock_guard lock(print);
+      std::fprintf(stderr, "\rbench_diagnose: %zu/%zu trials", n, work.size());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  std::fprintf(stderr, "\n");
+
+  std::printf("| hidden effects | noise | success | 95 %% interval | median gain | median s/trial |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    for (double n : noises) {
+      int ok = 0, count = 0;
+      std::vector<double> gains, secs;
+      for (std::size_t k = 0; k < work.size(); ++k) {
+        if (work[k].set != s || work[k].noise != n) continue;
+        ++count;
+        ok += results[k].correct && errors[k].empty();
+        if (results[k].correct && !sets[s].empty()) gains.push_back(results[k].gain);
+        secs.push_back(results[k].seconds);
+      }
+      // Wilson score interval.
+      const double z = 1.96, p = static_cast<double>(ok) / count, c = count;
+      const double centre = (p + z * z / (2 * c)) / (1 + z * z / c);
+      const double half = z * std::sqrt(p * (1 - p) / c + z * z / (4 * c * c)) / (1 + z * z / c);
+      std::printf(
+          "| %s | %.0f %% | %d/%d (%.0f %%) | %.0f–%.0f %% | %s | %.2f |\n", label(sets[s]).c_str(), 100 * n,
+          ok, count, 100 * p, 100 * std::max(0.0, centre - half), 100 * std::min(1.0, centre + half),
+          gains.empty() ? "–"
+                        : (std::to_string(static_cast<int>(std::lround(100 * median(gains)))) + " %").c_str(),
+          median(secs));
+    }
+  if (!out.empty()) {
+    std::ofstream o(out);
+    o << "hidden,noise,seed,correct,cause,named,gain,min_gain,seconds,error,truth\n";
+    for (std::size_t k = 0; k < work.size(); ++k) {
+      const auto& r = results[k];
+      std::string named;
+      for (const auto& c : r.causes) named += (named.empty() ? "" : "+") + c;
+      std::string truth = r.truth, err = errors[k];
+      std::replace(truth.begin(), truth.end(), ',', ';');
+      std::replace(err.begin(), err.end(), ',', ';');
+      o << label(r.hidden) << ',' << r.noise << ',' << r.seed << ',' << (r.correct && errors[k].empty())
+        << ',' << (r.cause.empty() ? "error" : r.cause) << ',' << named << ',' << r.gain << ',' << r.min_gain
+        << ',' << r.seconds << ",\"" << err << "\",\"" << truth << "\"\n";
+    }
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+#include "diagnose/hidden_effect.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+namespace trackdyn::diagnose {
+
+TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, int replicates,
+                      unsigned long long seed, const plugin::Registry& registry,
+                      const DiagnoseOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TrialResult r;
+  r.hidden = hidden;
+  r.noise = relative_noise;
+  r.seed = seed;
+  const CampaignProtocol protocol;
+  CampaignNoise noise;
+  noise.relative = relative_noise;
+  noise.replicates = replicates;
+  noise.seed = seed + 1000003ULL;
+  const TruthLaw truth = draw_truth(hidden, seed, protocol);
+  r.truth = truth.description;
+  const Campaign campaign = make_campaign(truth, protocol, noise, registry);
+  const Diagnosis d = diagnose(campaign.table, registry, options);
+  r.cause = d.cause();
+  std::vector<std::string> expected;
+  for (Effect e : hidden) expected.push_back(to_string(e));
+  r.min_gain = d.named.empty() ? 0.0 : 1.0;
+  for (std::size_t i : d.named) {
+    r.causes.push_back(to_string(d.candidates[i].cause));
+    r.min_gain = std::min(r.min_gain, d.candidates[i].gain);
+  }
+  r.gain = d.named.empty() ? 0.0 : d.candidates[d.named.front()].gain;
+  std::vector<std::string> a = r.causes, b = expected;
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  r.correct = a == b;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace trackdyn::diagnose

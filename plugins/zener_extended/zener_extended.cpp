@@ -1,0 +1,199 @@
+// zener_extended: the seed paper's preload-dependent Zener law (zener_preload) with three optional
+// extensions, each off by default -- with the defaults this IS zener_preload, operation for
+// operation (the tests find no differing bit; they require 1e-14).
+//
+//   1. a second Maxwell branch (spring k3_0 in series with a dashpot c3_0; k3_0 = 0: off);
+//   2. Berg's smooth friction element (F_fmax, x2; F_fmax = 0: off), trackdyn/sdk/berg_friction.hpp
+//      (the same code as plugins/friction_zener);
+//   3. a preload-dependent relaxation time: the dashpots scale with (1 + P/P0)^(x + dx_c) while the
+//      springs scale with (1 + P/P0)^x, i.e. tau_i(P) = (c_i0/k_i0) (1 + P/P0)^dx_c (dx_c = 0: off).
+//
+// Reference (unit-length) law, p_ref in N/m:
+//   p_ref = k1_0 u + F_f(u) + f2 + f3
+//   f_i: df_i/dt = k_i0 du/dt - f_i / tau_i(P),  trapezoidal rule as in zener_preload:
+//     f_i,n+1 = [(1 - a_i) f_i,n + k_i0 (u_n+1 - u_n)] / (1 + a_i),   a_i = k_i0 dt / (2 c_i0 h),
+//     h = (1 + max(P_n, 0)/P0)^dx_c,  P_n = m p_n (the preload measure of the COMMITTED force).
+//   The relaxation time is taken at the start of the step (lagged): the update stays explicit in P
+//   and its tangent simple. Against the trapezoidal rule with tau at both ends it differs per step
+//   by O(dt * dx_c * (dP/dt) / (P0 + P)) relative in the relaxation term, so it is first order in dt
+//   where the preload changes and second order where it does not (a steady harmonic test about a
+//   preload: no first-order effect on K*). With dx_c = 0, h = 1 and this is zener_preload's update.
+// Preload map (shared SDK mechanism, trackdyn/sdk/preload.hpp, as zener_preload): p = Psi(p_ref)
+// (incremental, dp = g(P) dp_ref) or p = g(m p) p_ref (total), g(P) = (1 + max(P,0)/P0)^x.
+// Support force F = l p (N); dF/du = l (dp/dp_ref) (k1_0 + dF_f/du + k2_0/(1 + a_2) + k3_0/(1 + a_3)),
+// dF/dv = 0 (h depends on the committed state only).
+//
+// K*(w; P) = l G(P) [k1_0 + sum_i k_i0 i w tau_i(P) / (1 + i w tau_i(P)) + F_fmax/x2]   (e^{+iwt})
+//   (written as k_i0 i w c_i / (k_i0 + i w c_i), c_i = c_i0 h(P)), G = g(P) (incremental) or
+//   g(P)/(1 - x P/(P0+P)) (total), P = m F0/l from the static force F0: the small-amplitude limit.
+// First harmonic of the steady loop under u = u0 + a sin(w t): the same with Berg's describing
+// function K_Berg(a) in place of F_fmax/x2 (the friction element shakes down to its symmetric loop
+// about any offset; see berg_friction.hpp).
+//
+// State per point: {u_n (m), f2_n (N/m), p_n (N/m)} [+ f3_n (N/m) if k3_0 > 0]
+// [+ x_s (m), F_s (N/m), s, F_f,n (N/m) if F_fmax > 0] -- 3 to 8 doubles.
+#include <trackdyn/sdk/berg_friction.hpp>
+#include <trackdyn/sdk/law.hpp>
+#include <trackdyn/sdk/preload.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+namespace {
+
+using namespace trackdyn::sdk;
+
+constexpr std::array<td_param_spec, 8> own_schema{
+    required_real("k1_0", "N/m^2", "parallel spring per unit length at P = 0", 0.0, unbounded),
+    required_real("k2_0", "N/m^2", "Maxwell-branch spring per unit length at P = 0", 1e-3, unbounded),
+    required_real("c2_0", "N s/m^2", "Maxwell-branch dashpot per unit length at P = 0", 1e-9, unbounded),
+    real_param("k3_0", "N/m^2", "second Maxwell-branch spring per unit length at P = 0 (0: no second branch)",
+               0.0, 0.0, unbounded),
+    real_param("c3_0", "N s/m^2", "second Maxwell-branch dashpot per unit length at P = 0 (used if k3_0 > 0)",
+               1e6, 1e-9, unbounded),
+    real_param("F_fmax", "N/m", "maximum force of Berg's friction element per unit length (0: no friction)",
+               0.0, 0.0, unbounded),
+    real_param("x2", "m", "friction: displacement from a virgin state to F_fmax/2", 1e-4, 1e-12, unbounded),
+    real_param("dx_c", "-",
+               "dashpots scale with (1 + P/P0)^(x + dx_c), springs with (1 + P/P0)^x: tau_i(P) = "
+               "tau_i0 (1 + P/P0)^dx_c (0: preload-independent relaxation times)",
+               0.0, -1.0, 1.0)};
+
+struct ZenerExtended {
+  static constexpr const char* name = "zener_extended";
+  static constexpr const char* summary =
+      "zener_preload + optional second Maxwell branch, Berg friction element and preload-dependent "
+      "relaxation times (all off by default: then it is zener_preload)";
+  static constexpr const char* equations =
+      "p_ref = k1_0 u + F_f(u) + f2 + f3 (N/m, per unit length)\n"
+      "  f_i' = [(1-a_i) f_i + k_i0 (u - u_n)]/(1+a_i), a_i = k_i0 dt/(2 c_i0 h), i = 2, 3 (k3_0 = 0: no "
+      "f3)\n"
+      "  h = (1 + max(P_n,0)/P0)^dx_c, P_n = m p_n of the committed force (tau_i = c_i0 h/k_i0, lagged)\n"
+      "  F_f: Berg's friction element (F_fmax, x2; F_fmax = 0: off), from the last reversal (x_s, F_s):\n"
+      "    F_f = F_s + (u-x_s)/(x2(1 -+ F_s/F_fmax) +- (u-x_s)) (F_fmax -+ F_s), loading/unloading\n"
+      "preload: p = Psi(p_ref) (incremental, dp = g(P) dp_ref) or p = g(m p) p_ref (total),\n"
+      "  g(P) = (1 + max(P,0)/P0)^x, P = m p: m = 1, l or reference_length\n"
+      "  => springs scale with (1+P/P0)^x, dashpots with (1+P/P0)^(x+dx_c)\n"
+      "support force F = l p (N); u: deflection (m, + = compression), l: support length (m)\n"
+      "K*(w;P) = l G(P) [k1_0 + sum_i k_i0 i w c_i/(k_i0 + i w c_i) + F_fmax/x2], c_i = c_i0 h(P),\n"
+      "  G = g(P) (incremental), g(P)/(1 - x P/(P0+P)) (total); e^{+iwt}\n"
+      "first harmonic at amplitude a: the same with Berg's steady-loop K_Berg(a) for F_fmax/x2";
+  static constexpr auto schema = concat(own_schema, PreloadDependence::schema);
+
+  double k1, k2, c2, k3, c3, dx_c;
+  BergFriction friction;
+  PreloadDependence preload;
+  int i_f3;        ///< state index of f3_n, or -1
+  int i_friction;  ///< state index of the friction block, or -1
+  int size;        ///< doubles of state per point
+
+  explicit ZenerExtended(const Values& v)
+      : k1(v[0]),
+        k2(v[1]),
+        c2(v[2]),
+        k3(v[3]),
+        c3(v[4]),
+        dx_c(v[7]),
+        friction(v[5], v[6]),
+        preload(v, 8),
+        i_f3(v[3] > 0.0 ? 3 : -1),
+        i_friction(v[5] > 0.0 ? (v[3] > 0.0 ? 4 : 3) : -1),
+        size(3 + (v[3] > 0.0 ? 1 : 0) + (v[5] > 0.0 ? BergFriction::state_size : 0)) {
+    const auto refuse = [](const char* what, double value, const char* rule) {
+      char text[200];
+      std::snprintf(text, sizeof text, "zener_extended: %s = %g %s", what, value, rule);
+      throw InvalidParameter(text);
+    };
+    if (!(c2 > 0.0)) refuse("c2_0", c2, "N s/m^2 must be > 0");
+    if (!(k3 >= 0.0)) refuse("k3_0", k3, "N/m^2 must be >= 0 (0: no second branch)");
+    if (k3 > 0.0 && !(c3 > 0.0)) refuse("c3_0", c3, "N s/m^2 must be > 0 when k3_0 > 0");
+    if (!(v[5] >= 0.0)) refuse("F_fmax", v[5], "N/m must be >= 0 (0: no friction element)");
+    if (friction.active() && !(v[6] > 0.0)) refuse("x2", v[6], "m must be > 0 when F_fmax > 0");
+    if (!(dx_c >= -1.0 && dx_c <= 1.0)) refuse("dx_c", dx_c, "must be in [-1, 1]");
+  }
+
+  [[nodiscard]] int state_size() const { return size; }
+  void init_state(double /*length*/, double* state) const {
+    for (int i = 0; i < size; ++i) state[i] = 0.0;
+  }
+
+  /// h(P) = (1 + max(P,0)/P0)^dx_c: the relaxation times' preload factor (1 when dx_c = 0).
+  [[nodiscard]] double tau_factor(double P) const {
+    return dx_c == 0.0 ? 1.0 : std::pow(1.0 + std::max(P, 0.0) / preload.P0, dx_c);
+  }
+
+  [[nodiscard]] bool evaluate(Point& p) const {
+    const double* c = p.committed;
+    double* t = p.trial;
+    const double u_n = c[0];
+    const double du = p.u - u_n;
+    // zener_preload's operations, in its order, when every extension is off.
+    const double h = dx_c == 0.0 ? 1.0 : tau_factor(preload.measure_factor(p.length) * c[2]);
+    const double a = dx_c == 0.0 ? 0.5 * k2 * p.dt / c2 : 0.5 * k2 * p.dt / c2 / h;
+    const double inv = 1.0 / (1.0 + a);
+    const double f2 = ((1.0 - a) * inv) * c[1] + (k2 * inv) * du;
+    // p_ref and its slope as zener_preload (friction off: k1 u + f2, k1 + k2/(1+a)) and
+    // friction_zener (on: k1 u + F_f + f2, k1 + dF_f/du + k2/(1+a)) write them, one expression
+    // each, so that the compiler treats them alike (the same multiply-add contractions): the
+    // laws then agree to the bit (adding +0.0 changes no value).
+    BergFriction::Result fr{0.0, 0.0};
+    if (i_friction >= 0) fr = friction.update(c + i_friction, u_n, p.u, t + i_friction);
+    const double first = i_friction >= 0 ? fr.force : f2, second = i_friction >= 0 ? f2 : 0.0;
+    double p_ref = k1 * p.u + first + second;
+    double kt = k1 + fr.slope + k2 * inv;
+    if (i_f3 >= 0) {
+      const double a3 = 0.5 * k3 * p.dt / c3 / h;
+      const double inv3 = 1.0 / (1.0 + a3);
+      const double f3 = ((1.0 - a3) * inv3) * c[i_f3] + (k3 * inv3) * du;
+      t[i_f3] = f3;
+      p_ref += f3;
+      kt += k3 * inv3;
+    }
+    const auto mapped = preload.map(p_ref, p.length, c[2]);
+    t[0] = p.u;
+    t[1] = f2;
+    t[2] = mapped.p;
+    p.force = p.length * mapped.p;
+    p.dfdu = p.length * mapped.dp_dref * kt;
+    p.dfdv = 0.0;
+    return mapped.ok;
+  }
+
+  /// Reference K*_ref per unit length (N/m^2) about the preload measure P, with `friction_k` the
+  /// friction element's stiffness (F_fmax/x2 or its describing function).
+  [[nodiscard]] std::complex<double> reference(double omega, double P,
+                                               std::complex<double> friction_k) const {
+    const double h = tau_factor(P);
+    const std::complex<double> iwc(0.0, omega * c2 * h);
+    std::complex<double> ref = k1 + k2 * iwc / (k2 + iwc);
+    if (i_f3 >= 0) {
+      const std::complex<double> iwc3(0.0, omega * c3 * h);
+      ref += k3 * iwc3 / (k3 + iwc3);
+    }
+    if (friction.active()) ref += friction_k;
+    return ref;
+  }
+
+  [[nodiscard]] std::complex<double> complex_stiffness(double omega, double static_force,
+                                                       double length) const {
+    const double p_static = static_force / length;
+    const double P = preload.measure_factor(length) * p_static;
+    return length * preload.small_signal_factor(p_static, length) * reference(omega, P, friction.k0());
+  }
+
+  [[nodiscard]] std::complex<double> harmonic_stiffness(double omega, double static_force, double amplitude,
+                                                        double length) const {
+    if (!std::isfinite(amplitude)) throw InvalidParameter("zener_extended: amplitude must be finite");
+    const double p_static = static_force / length;
+    const double P = preload.measure_factor(length) * p_static;
+    return length * preload.small_signal_factor(p_static, length) *
+           reference(omega, P, friction.describing_function(amplitude));
+  }
+};
+
+}  // namespace
+
+TRACKDYN_PLUGIN("trackdyn.zener_extended", "1.0.0",
+                "Preload-dependent Zener law with optional second Maxwell branch, Berg friction element and "
+                "preload-dependent relaxation times (defaults: zener_preload)",
+                ZenerExtended)

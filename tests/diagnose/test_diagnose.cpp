@@ -1,0 +1,158 @@
+// The diagnosis (diagnose/diagnose.hpp): the residual statistics on planted data, and the
+// hidden-effect tests — a truth with a hidden effect drawn at random (seeded), measured on the
+// virtual bench with noise, must be diagnosed with the right cause, `none` when nothing is hidden,
+// both causes when two are hidden, and a held-out gain above the stated threshold.
+#include "diagnose/diagnose.hpp"
+#include "diagnose/hidden_effect.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace trackdyn;
+using diagnose::Effect;
+
+namespace {
+
+// A full factorial table (3 variables) with log residuals made by `effect` + N(0, sigma).
+struct Planted {
+  lab::MeasuredTable table;
+  std::vector<double> rk, rc;
+};
+
+template <class F>
+Planted planted(F effect, double sigma, int replicates, unsigned seed) {
+  Planted p;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, sigma);
+  p.table.sample_length = 0.75;
+  for (double P : {6e3, 20e3, 40e3, 55e3})
+    for (double A : {1e3, 2.5e3, 5e3})
+      for (double f : {1.0, 2.0, 5.0, 10.0, 20.0, 40.0})
+        for (int r = 0; r < replicates; ++r) {
+          lab::MeasuredPoint q;
+          q.frequency = f;
+          q.preload = P;
+          q.amplitude = A;
+          q.k_eq = 5e7;
+          q.c_eq = 1e5;
+          p.table.points.push_back(q);
+          p.rk.push_back(effect(f, P, A) + n(rng));
+          p.rc.push_back(n(rng));
+        }
+  return p;
+}
+
+double p_of(const std::vector<diagnose::ResidualTest>& tests, diagnose::Variable v, char q) {
+  for (const auto& t : tests)
+    if (t.variable == v && t.quantity == q) return t.p;
+  return -1.0;
+}
+
+const plugin::Registry& registry() {
+  static const plugin::Registry reg({TRACKDYN_BUILTIN_PLUGIN_DIR});
+  return reg;
+}
+
+}  // namespace
+
+TEST_CASE("diagnose: residual tests find a planted level effect of one variable and nothing else") {
+  using diagnose::Variable;
+  // k residual rises by 5 % from the smallest to the largest amplitude; noise 1 %.
+  const auto p = planted([](double, double, double A) { return 0.05 * (A - 1e3) / 4e3; }, 0.01, 1, 11);
+  const auto vars = diagnose::variables_of(p.table);
+  REQUIRE(vars.size() == 3);
+  const auto tests = diagnose::residual_tests(vars, p.rk, p.rc, p.table);
+  CHECK(p_of(tests, Variable::amplitude, 'k') < 1e-10);
+  CHECK(p_of(tests, Variable::frequency, 'k') > 1e-3);
+  CHECK(p_of(tests, Variable::preload, 'k') > 1e-3);
+  for (Variable v : {Variable::frequency, Variable::preload, Variable::amplitude})
+    CHECK(p_of(tests, v, 'c') > 1e-3);
+}
+
+TEST_CASE("diagnose: under pure noise the residual tests reject at about their nominal rate") {
+  // 200 tables of pure noise: the share of p < 0.05 must be near 5 % (binomial 3 sigma: 0.4-9.6 %).
+  int rejected = 0, total = 0;
+  for (unsigned s = 0; s < 200; ++s) {
+    const auto p = planted([](double, double, double) { return 0.0; }, 0.02, 1, 1000 + s);
+    const auto vars = diagnose::variables_of(p.table);
+    for (const auto& t : diagnose::residual_tests(vars, p.rk, p.rc, p.table)) {
+      rejected += t.p < 0.05;
+      ++total;
+    }
+  }
+  const double rate = static_cast<double>(rejected) / total;
+  MESSAGE("rejection rate at p < 0.05 under the null: " << rate);
+  // Each test is the Bonferroni min of two: at most nominal, not much below it.
+  CHECK(rate < 0.08);
+  CHECK(rate > 0.01);
+}
+
+TEST_CASE("diagnose: the noise comes from replicates when there are any, else from the residual model") {
+  const auto with = planted([](double f, double, double) { return 0.03 * std::log(f); }, 0.02, 3, 5);
+  const auto vars = diagnose::variables_of(with.table);
+  const auto e = diagnose::estimate_noise(vars, with.rk, with.rc, with.table);
+  CHECK(e.method == "replicates");
+  CHECK(e.replicate_groups == 72);
+  CHECK(e.dof == 144);
+  CHECK(e.sigma_k == doctest::Approx(0.02).epsilon(0.15));  // 144 dof: sampling spread ~6 %
+  const auto without = planted([](double f, double, double) { return 0.03 * std::log(f); }, 0.02, 1, 6);
+  const auto e1 =
+      diagnose::estimate_noise(diagnose::variables_of(without.table), without.rk, without.rc, without.table);
+  CHECK(e1.method != "replicates");
+  // The planted frequency trend is a main effect: it does not inflate the estimate.
+  CHECK(e1.sigma_k == doctest::Approx(0.02).epsilon(0.3));
+}
+
+// ---- hidden effects ------------------------------------------------------------------------------
+
+namespace {
+
+// The draws: seeds picked by a seeded generator, so the test set is random but reproducible.
+std::vector<unsigned long long> seeds(unsigned long long master, int count) {
+  std::mt19937_64 g(master);
+  std::vector<unsigned long long> out;
+  for (int i = 0; i < count; ++i) out.push_back(g() % 100000);
+  return out;
+}
+
+void check_trial(const std::vector<Effect>& hidden, double noise, unsigned long long seed) {
+  const auto r = diagnose::run_trial(hidden, noise, 1, seed, registry());
+  std::string named;
+  for (const auto& c : r.causes) named += c + " ";
+  INFO("truth: " << r.truth << "; noise " << noise << ", seed " << seed << "; named: " << named << "; gain "
+                 << r.gain);
+  CHECK(r.correct);
+  if (!hidden.empty()) CHECK(r.min_gain >= 0.2);  // the stated threshold (README)
+}
+
+}  // namespace
+
+TEST_CASE("diagnose: no hidden effect gives `none` (no false alarm) at 1 % and 3 % noise") {
+  for (double noise : {0.01, 0.03})
+    for (auto s : seeds(101, 2)) check_trial({}, noise, s);
+}
+
+TEST_CASE("diagnose: a hidden frequency dependence is named at 1 % and 3 % noise") {
+  for (double noise : {0.01, 0.03})
+    for (auto s : seeds(202, 2)) check_trial({Effect::frequency}, noise, s);
+}
+
+TEST_CASE("diagnose: a hidden amplitude dependence (friction) is named at 1 % and 3 % noise") {
+  for (double noise : {0.01, 0.03})
+    for (auto s : seeds(303, 2)) check_trial({Effect::amplitude}, noise, s);
+}
+
+TEST_CASE("diagnose: a hidden preload dependence (damping exponent) is named at 1 % and 3 % noise") {
+  for (double noise : {0.01, 0.03})
+    for (auto s : seeds(404, 2)) check_trial({Effect::preload}, noise, s);
+}
+
+TEST_CASE("diagnose: two hidden effects are both named (1 % noise)") {
+  check_trial({Effect::frequency, Effect::amplitude}, 0.01, seeds(505, 1)[0]);
+  check_trial({Effect::amplitude, Effect::preload}, 0.01, seeds(606, 1)[0]);
+  check_trial({Effect::frequency, Effect::preload}, 0.01, seeds(707, 1)[0]);
+}
