@@ -64,7 +64,9 @@ int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
             << "plugin: " << law.plugin().id << " " << law.plugin().version << " (ABI "
             << law.plugin().abi_major << "." << law.plugin().abi_minor << ", " << law.plugin().file.string()
             << ")\n"
-            << "complex stiffness K*(w; P): " << (law.has_complex_stiffness() ? "yes" : "no") << "\n\n"
+            << "complex stiffness K*(w; P): " << (law.has_complex_stiffness() ? "yes" : "no") << "\n"
+            << "amplitude-dependent harmonic stiffness K(w; P, a): "
+            << (law.has_harmonic_stiffness() ? "yes" : "no (K* at every amplitude)") << "\n\n"
             << "Equations:\n";
   std::stringstream eq(law.equations());
   std::string line;

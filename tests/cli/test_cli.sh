@@ -99,6 +99,7 @@ check "trackdyn plugins describe zener_preload shows the equations and every par
 run "$BIN" plugins describe zener_preload
 expect_rc 0
 expect_contains stdout "plugin: trackdyn.zener_preload 1.0.0 (ABI 1.1,"
+expect_out_line "amplitude-dependent harmonic stiffness K(w; P, a): no (K* at every amplitude)"
 expect_out_line "Equations:"
 expect_out_line "  k1 = k1_0 g(P), k2 = k2_0 g(P), c2 = c2_0 g(P),  g(P) = (1 + max(P,0)/P0)^x"
 expect_contains stdout "p_ref = k1_0 u + f2"
@@ -309,6 +310,11 @@ expect_rc 2
 expect_one_error_line
 expect_contains stderr "one_point.csv: 1 point(s) give 2 residuals, too few for the 2 free parameters"
 expect_no_results "$WORK/onefit"
+
+check "trackdyn plugins describe names an amplitude-dependent law's harmonic stiffness"
+run "$BIN" plugins describe friction_zener
+expect_rc 0
+expect_out_line "amplitude-dependent harmonic stiffness K(w; P, a): yes"
 
 # ------------------------------------------------------------------------------------------------
 check "every law example (scenarios/laws/*/lab.toml, passage.toml) runs"
