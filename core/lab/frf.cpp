@@ -39,7 +39,6 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kGolden = 0.38196601125010515;  // (3 - sqrt 5) / 2
 constexpr int kMaxRefinements = 200;
@@ -217,10 +216,13 @@ double automatic_settle_time(const plugin::LawInstance& law, double preload, con
   return std::min(n.settle_decay_times * 2.0 / (eta * w), 0.5 * n.max_time);
 }
 
+// Interior points above both neighbours by more than 1e-6 relative: a flat curve (a static
+// spring) is not a peak however its last digits round (they differ between compilers).
 std::vector<std::size_t> local_maxima(const std::vector<FrfPoint>& points) {
+  constexpr double kFlat = 1e-6;
   std::vector<std::size_t> out;
   for (std::size_t i = 1; i + 1 < points.size(); ++i) {
-    const double g = std::abs(points[i].H);
+    const double g = std::abs(points[i].H) / (1.0 + kFlat);
     if (g > std::abs(points[i - 1].H) && g > std::abs(points[i + 1].H)) out.push_back(i);
   }
   return out;

@@ -29,6 +29,7 @@
 #include <complex>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -247,9 +248,24 @@ SoeKernel fit_soe(double alpha, double w_lo, double w_hi, int modes, double per_
 }
 
 using v4 = double __attribute__((vector_size(32)));
-using v4u = double __attribute__((vector_size(32), aligned(8), may_alias));  // unaligned access
-[[gnu::always_inline]] inline v4 load4(const double* p) { return *reinterpret_cast<const v4u*>(p); }
-[[gnu::always_inline]] inline void store4(double* p, v4 x) { *reinterpret_cast<v4u*>(p) = x; }
+// Lanes I0..I3 of the 8-lane concatenation (a, b): GCC's __builtin_shuffle, clang's
+// __builtin_shufflevector (the same operation).
+template <int I0, int I1, int I2, int I3>
+inline v4 shuffle4(v4 a, v4 b) {
+#if defined(__clang__)
+  return __builtin_shufflevector(a, b, I0, I1, I2, I3);
+#else
+  using i4 = long long __attribute__((vector_size(32)));
+  return __builtin_shuffle(a, b, i4{I0, I1, I2, I3});
+#endif
+}
+// Unaligned loads and stores by memcpy (one vmovupd; no aliasing or alignment assumption).
+[[gnu::always_inline]] inline v4 load4(const double* p) {
+  v4 x;
+  std::memcpy(&x, p, sizeof x);
+  return x;
+}
+[[gnu::always_inline]] inline void store4(double* p, v4 x) { std::memcpy(p, &x, sizeof x); }
 
 /// Per-time-step coefficients of the soe update (computed once per batch). The state holds the
 /// mode forces s_j = c a_j z_j (N/m), so that s_j' = A_j s_j + (c a_j B_j) dx and
@@ -393,7 +409,6 @@ struct FractionalZener {
   template <int NV>
   [[gnu::always_inline]] inline void soe_point4(const SoeStep& s, const double* cm, double* tr, int64_t ss,
                                                 const double* u_in, double* p_out) const {
-    using i4 = long long __attribute__((vector_size(32)));
     v4 m[4][NV], acc[4];
 #pragma GCC unroll 4
     for (int q = 0; q < 4; ++q) {
@@ -408,11 +423,9 @@ struct FractionalZener {
       acc[q] = a[0];
     }
     // lane q of H = (acc_q[0] + acc_q[1]) + (acc_q[2] + acc_q[3]), as in soe_point
-    const v4 t0 =
-        __builtin_shuffle(acc[0], acc[1], i4{0, 4, 2, 6}) + __builtin_shuffle(acc[0], acc[1], i4{1, 5, 3, 7});
-    const v4 t1 =
-        __builtin_shuffle(acc[2], acc[3], i4{0, 4, 2, 6}) + __builtin_shuffle(acc[2], acc[3], i4{1, 5, 3, 7});
-    const v4 H = __builtin_shuffle(t0, t1, i4{0, 1, 4, 5}) + __builtin_shuffle(t0, t1, i4{2, 3, 6, 7});
+    const v4 t0 = shuffle4<0, 4, 2, 6>(acc[0], acc[1]) + shuffle4<1, 5, 3, 7>(acc[0], acc[1]);
+    const v4 t1 = shuffle4<0, 4, 2, 6>(acc[2], acc[3]) + shuffle4<1, 5, 3, 7>(acc[2], acc[3]);
+    const v4 H = shuffle4<0, 1, 4, 5>(t0, t1) + shuffle4<2, 3, 6, 7>(t0, t1);
     const v4 x_n = {cm[0], cm[ss], cm[2 * ss], cm[3 * ss]};
     const v4 u = load4(u_in);
     v4 p_ref, x;

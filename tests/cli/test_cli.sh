@@ -408,8 +408,15 @@ expect_no_results "$WORK/diag_bad3"
 check "the shipped example campaign is reproduced by its TOML, and its diagnosis names both hidden effects"
 run "$BIN" campaign "$SRC/scenarios/diagnose/ers_campaign.toml" --out "$WORK/ers_campaign" --quiet
 expect_rc 0
-cmp -s <(grep -v '^# truth drawn\|^#.*seed' "$WORK/ers_campaign/table.csv") \
-  <(grep -v '^# truth drawn\|^#.*seed' "$SRC/scenarios/diagnose/ers_campaign/table.csv") ||
+python3 - "$WORK/ers_campaign/table.csv" "$SRC/scenarios/diagnose/ers_campaign/table.csv" <<'PY' ||
+import sys
+# Same rows to 1e-9 relative (another compiler may round the last digits differently).
+a, b = ([l.split(",") for l in open(f) if not l.startswith("#")] for f in sys.argv[1:])
+assert len(a) == len(b) and a[0] == b[0], "header or row count"
+for ra, rb in zip(a[1:], b[1:]):
+    for x, y in zip(ra, rb):
+        assert abs(float(x) - float(y)) <= 1e-9 * abs(float(y)), (ra, rb)
+PY
   fail "scenarios/diagnose/ers_campaign/table.csv is not what ers_campaign.toml makes"
 ok "shipped table reproduced"
 run "$BIN" diagnose "$SRC/scenarios/diagnose/ers_campaign/table.csv" --out "$WORK/ers_diag" --quiet --no-figure

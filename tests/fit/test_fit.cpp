@@ -12,6 +12,8 @@
 
 #include <doctest/doctest.h>
 
+#include <tuple>
+
 #include <cmath>
 #include <random>
 #include <string>
@@ -94,7 +96,10 @@ TEST_CASE("fit: the seed lab table from the virtual bench gives back the four pa
   REQUIRE(table.points.size() == 20);
   const auto setup = seed_setup(fit::Objective::eq2, 0.6);  // start 40 % low on every parameter
   const auto r = fit::fit_law(setup, table);
-  for (const auto& [name, truth] : kTruth) {
+  for (const auto& item :
+       kTruth) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& name = std::get<0>(item);
+    const auto& truth = std::get<1>(item);
     INFO(name);
     CHECK(std::abs(value(r, *setup.law, name) / truth - 1.0) < 0.005);
   }
@@ -107,7 +112,10 @@ TEST_CASE("fit: exact data of the analytic model are recovered to 1e-6 from any 
     for (double start : {0.3, 2.5}) {
       const auto setup = seed_setup(objective, start);
       const auto r = fit::fit_law(setup, analytic_table(setup));
-      for (const auto& [name, truth] : kTruth) {
+      for (const auto& item :
+           kTruth) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+        const auto& name = std::get<0>(item);
+        const auto& truth = std::get<1>(item);
         INFO(name << " objective " << fit::to_string(objective) << " start x" << start);
         CHECK(value(r, *setup.law, name) == doctest::Approx(truth).epsilon(1e-6));
       }

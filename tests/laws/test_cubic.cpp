@@ -7,6 +7,8 @@
 // Units: u m (+ = compression), v m/s, F N, K* N/m (e^{+i w t}), k1 N/m^2, k3 N/m^4, c N s/m^2.
 #include <doctest/doctest.h>
 
+#include <tuple>
+
 #include <trackdyn/sdk/contract.hpp>
 
 #include "lab/harmonic_test.hpp"
@@ -93,7 +95,10 @@ TEST_CASE("contract: cubic passes check_law (hardening, with a Maxwell branch, s
   // The contract's history reaches 2.5 mm and -0.6 mm, its harmonic runs sit at u0 = 0, 1, 2.5 mm:
   // there the tangent ranges over 62..250 MN/m^2 (hardening) and 62..43 MN/m^2 (softening, within
   // u_max = 3 mm); the pure cubic (k1 = 0) has a zero tangent at u = 0.
-  for (const auto& [p, what] : all_cases()) {
+  for (const auto& item :
+       all_cases()) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& p = std::get<0>(item);
+    const auto& what = std::get<1>(item);
     CAPTURE(what);
     const auto r = trackdyn::sdk::check_law(cubic().raw(), cubic_values(p));
     print_report(r, "cubic " + what);
@@ -107,7 +112,10 @@ TEST_CASE("laws: cubic static curve through LawHost equals k1 u + k3 u^3, and K*
   // in compression and in tension (the polynomial is odd). Tolerance 1e-12 relative. The plugin's
   // K*(0) about that force must be l (k1 + 3 k3 u0^2): its static solve inverts the curve (1e-12).
   const std::vector<double> u0{-2e-3, -1e-4, 1e-6, 1e-5, 1e-4, 5e-4, 1e-3, 2e-3, 2.9e-3};
-  for (const auto& [p, what] : all_cases()) {
+  for (const auto& item :
+       all_cases()) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& p = std::get<0>(item);
+    const auto& what = std::get<1>(item);
     CAPTURE(what);
     auto inst = cubic().create(cubic_values(p));
     for (const double l : {0.3, 0.75}) {
@@ -252,7 +260,7 @@ TEST_CASE("laws: cubic refuses bad parameters with a clear message") {
                               "[law]\nlaw = \"cubic\"\n[law.parameters]\nk1 = -1.0\nk3 = 1e13\n"
                               "[sample]\nlength = 0.75\n[protocol]\ncontrol = \"force\"\npreloads = [6e3]\n"
                               "amplitudes = [1e3]\nfrequencies = [5.0]\n");
-  CHECK_THROWS_WITH(trackdyn::lab::load_lab_protocol(file, registry()), doctest::Contains("k1"));
+  CHECK_THROWS_WITH((void)trackdyn::lab::load_lab_protocol(file, registry()), doctest::Contains("k1"));
 }
 
 TEST_CASE("laws: the cubic example scenarios load") {

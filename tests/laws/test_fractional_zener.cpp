@@ -8,6 +8,8 @@
 // Units: u m (+ = compression), F N, K* N/m (e^{+i w t}), k N/m^2, c N s^alpha/m^2, t s.
 #include <doctest/doctest.h>
 
+#include <tuple>
+
 #include "law_drivers.hpp"
 
 #include <trackdyn/sdk/contract.hpp>
@@ -251,7 +253,10 @@ TEST_CASE("fractional_zener: contract suite, Kelvin and Zener, soe and grunwald,
     c.memory = 512;
     cases.push_back({zener ? "zener grunwald preload" : "kelvin grunwald preload", c, false});
   }
-  for (const auto& [what, cfg, harmonic] : cases) {
+  for (const auto& item : cases) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& what = item.what;
+    const auto& cfg = item.cfg;
+    const auto& harmonic = item.harmonic;
     CAPTURE(what);
     trackdyn::sdk::ContractOptions opt;
     opt.harmonic = harmonic;

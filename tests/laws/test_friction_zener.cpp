@@ -553,10 +553,10 @@ TEST_CASE("laws: friction_zener refuses bad parameters and its example scenarios
   const Law& law = friction_zener();
   auto v = fz_values(kRef);
   v[4] = 0.0;  // x2 below its bound
-  CHECK_THROWS(law.create(v));
+  CHECK_THROWS((void)law.create(v));
   v = fz_values(kRef);
   v[2] = 0.0;  // c2 below its bound
-  CHECK_THROWS(law.create(v));
+  CHECK_THROWS((void)law.create(v));
   const std::string dir = std::string(TRACKDYN_SOURCE_DIR) + "/scenarios/laws/friction_zener/";
   const auto protocol = lab::load_lab_protocol(dir + "lab.toml", registry());
   CHECK(protocol.law.name == "friction_zener");

@@ -7,6 +7,8 @@
 // No main() here: the shared doctest main of the test suite is used.
 #include <doctest/doctest.h>
 
+#include <tuple>
+
 #include "law_drivers.hpp"
 
 #include <trackdyn/sdk/contract.hpp>
@@ -185,7 +187,9 @@ TEST_CASE("contract: check_law flags each kind of broken promise") {
   const std::pair<Defect, std::string> cases[] = {{Defect::none, ""},       {Defect::tangent, "(c)"},
                                                   {Defect::impure, "(b)"},  {Defect::unwritten_trial, "(d)"},
                                                   {Defect::wrong_K, "(e)"}, {Defect::bad_default, "(f)"}};
-  for (const auto& [defect, prefix] : cases) {
+  for (const auto& item : cases) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& defect = std::get<0>(item);
+    const auto& prefix = std::get<1>(item);
     CAPTURE(prefix);
     g_defect = defect;
     const td_law law = mock_law();
@@ -540,7 +544,11 @@ TEST_CASE("laws: zener_preload total form solves p = g(m p) p_ref from a cold st
   // s < ~1e4. map() therefore falls back to Newton on q = log1p(P/P0), phi(q) = log(expm1(q)) -
   // x q - log(s), phi' >= 1 - x > 0, phi concave, which converges from any start. The root here is
   // found independently by bisection on h.
-  for (const auto& [x, s] : {std::pair{0.5, 6.0}, std::pair{0.9, 3.0}, std::pair{0.21, 50.0}}) {
+  for (const auto& item :
+       {std::pair{0.5, 6.0}, std::pair{0.9, 3.0},
+        std::pair{0.21, 50.0}}) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
+    const auto& x = std::get<0>(item);
+    const auto& s = std::get<1>(item);
     CAPTURE(x);
     CAPTURE(s);
     PreloadDependence pd;

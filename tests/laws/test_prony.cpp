@@ -336,11 +336,11 @@ TEST_CASE("laws: prony refuses bad parameters with a clear message") {
       "[sample]\nlength = 0.75\n[protocol]\ncontrol = \"force\"\npreloads = [6e3]\namplitudes = [1e3]\n"
       "frequencies = [5.0]\n";
   CHECK_THROWS_WITH(
-      trackdyn::lab::load_lab_protocol(
+      (void)trackdyn::lab::load_lab_protocol(
           dir.write("a.toml", head + "branches = 9\nk_1 = 1e6\ntau_1 = 0.1\n" + tail), registry()),
       doctest::Contains("branches"));
   CHECK_THROWS_WITH(
-      trackdyn::lab::load_lab_protocol(
+      (void)trackdyn::lab::load_lab_protocol(
           dir.write("b.toml", head + "branches = 1\nk_1 = 1e6\ntau_1 = 0.1\nk_2 = 1e6\n" + tail), registry()),
       doctest::Contains("slots above `branches` must be 0"));
 }
