@@ -18,6 +18,7 @@ packages=(
   nlohmann-json3-dev       # run.json, summary.json
   gnuplot-nox              # figures (PNG through the pngcairo terminal)
   clang-format git         # code style check in the test suite
+  clang libclang-rt-14-dev # ASan/UBSan test build and libFuzzer targets (scripts/sanitize.sh)
 )
 
 missing=()
