@@ -388,11 +388,8 @@ ModelFit fit_spec(const ModelSpec& spec, const lab::MeasuredTable& table, const 
         }
       fp.initial = std::clamp(fp.initial, fp.lower, fp.upper);
       fp.scale = std::abs(fp.initial) > 0.0 ? std::abs(fp.initial) : 0.0;
-      if (fp.scale == 0.0) {  // a parameter starting at 0 (an extension switched off): a typical size
+      if (fp.scale == 0.0)  // a parameter starting at 0 (e.g. dx_c): a typical size from its range
         fp.scale = std::isfinite(fp.upper) && fp.upper > 0 ? std::min(fp.upper, 1.0) : 1.0;
-        if (name == "F_fmax") fp.scale = 1e3;
-        if (name == "k3_0") fp.scale = 1e6;
-      }
       setup.free.push_back(fp);
     }
     setup.objective = fit::Objective::log;
@@ -613,7 +610,8 @@ std::vector<ModelSpec> candidates_for(const Context& cx, Cause cause, const std:
     s.causes = all;
     s.fixed = preload_fixed(b);
     s.fixed.push_back({"variant", "zener"});
-    s.fixed.push_back({"method", "grunwald"});  // exact (i w)^alpha, cheap to create; see time_domain_values
+    s.fixed.push_back({"method", "grunwald"});  // exact (i w)^alpha, cheap to create
+    s.scenario_overrides.push_back({"method", "soe"});
     s.free = {"k_0", "c_0", "alpha", "k_series_0"};
     if (std::find(b.free.begin(), b.free.end(), "x") != b.free.end()) s.free.push_back("x");
     const double ks = k1 + k2, k0 = k1 * ks / k2, tau = c2 / k2, c = tau * (k0 + ks);

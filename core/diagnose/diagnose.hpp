@@ -107,6 +107,10 @@ struct ModelSpec {
   std::vector<std::string> free;                                          ///< free parameters (schema names)
   std::vector<std::vector<std::pair<std::string, double>>> starts;        ///< free values per start
   std::vector<std::pair<std::string, std::pair<double, double>>> bounds;  ///< narrowed bounds
+  /// Values replaced when the fitted law is written for a time-domain run (a scenario): e.g. a
+  /// fractional law fitted with its exact Gruenwald K* (cheap to create) runs with its O(1)-memory
+  /// soe kernel, whose K* matches in its band.
+  std::vector<std::pair<std::string, std::string>> scenario_overrides;
 };
 
 struct ModelFit {

@@ -128,16 +128,20 @@ std::string evidence(const Diagnosis& d, const CandidateScore& cs, const ModelFi
   return o.str();
 }
 
-// The fits use fractional_zener's exact Gruenwald K* (cheap to create); the time-domain law a user
-// runs is its default O(1)-memory soe kernel, whose K* matches (i w)^alpha in its band.
+// The fitted model as it runs in the time domain: its spec's scenario_overrides applied.
 ModelFit for_time_domain(const plugin::Registry& reg, ModelFit m) {
-  if (m.spec.law != "fractional_zener") return m;
   const auto schema = reg.find(m.spec.law).schema();
-  for (std::size_t k = 0; k < schema.size(); ++k)
-    if (std::string(schema[k].name) == "method") {
-      const auto words = io::split(schema[k].choices, '|');
-      m.outcome.values[k] = static_cast<double>(std::find(words.begin(), words.end(), "soe") - words.begin());
-    }
+  for (const auto& [name, text] : m.spec.scenario_overrides)
+    for (std::size_t k = 0; k < schema.size(); ++k)
+      if (name == schema[k].name) {
+        if (schema[k].kind == TD_PARAM_CHOICE) {
+          const auto words = io::split(schema[k].choices, '|');
+          m.outcome.values[k] =
+              static_cast<double>(std::find(words.begin(), words.end(), text) - words.begin());
+        } else {
+          m.outcome.values[k] = std::stod(text);
+        }
+      }
   return m;
 }
 

@@ -206,11 +206,12 @@ struct Adapter {
       return TD_ERROR_INTERNAL;
     }
   }
-  static int32_t complex_stiffness(const void* instance, double omega, double static_force, double length,
-                                   double* re, double* im, td_message* message) noexcept {
+  // A complex result of the law's `call` (K* or the harmonic stiffness) through the C ABI:
+  // InvalidParameter -> TD_ERROR_UNSUPPORTED (no value for these inputs), anything else INTERNAL.
+  template <class Call>
+  static int32_t complex_result(Call call, double* re, double* im, td_message* message) noexcept {
     try {
-      const std::complex<double> k =
-          static_cast<const L*>(instance)->complex_stiffness(omega, static_force, length);
+      const std::complex<double> k = call();
       *re = k.real();
       *im = k.imag();
       return TD_OK;
@@ -222,21 +223,17 @@ struct Adapter {
       return TD_ERROR_INTERNAL;
     }
   }
+  static int32_t complex_stiffness(const void* instance, double omega, double static_force, double length,
+                                   double* re, double* im, td_message* message) noexcept {
+    const L& law = *static_cast<const L*>(instance);
+    return complex_result([&] { return law.complex_stiffness(omega, static_force, length); }, re, im,
+                          message);
+  }
   static int32_t harmonic_stiffness(const void* instance, double omega, double static_force, double amplitude,
                                     double length, double* re, double* im, td_message* message) noexcept {
-    try {
-      const std::complex<double> k =
-          static_cast<const L*>(instance)->harmonic_stiffness(omega, static_force, amplitude, length);
-      *re = k.real();
-      *im = k.imag();
-      return TD_OK;
-    } catch (const InvalidParameter& e) {
-      write_message(message, e.what());
-      return TD_ERROR_UNSUPPORTED;
-    } catch (const std::exception& e) {
-      write_message(message, e.what());
-      return TD_ERROR_INTERNAL;
-    }
+    const L& law = *static_cast<const L*>(instance);
+    return complex_result([&] { return law.harmonic_stiffness(omega, static_force, amplitude, length); }, re,
+                          im, message);
   }
 };
 
