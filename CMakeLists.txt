@@ -49,10 +49,25 @@ find_package(Ceres 2.1 REQUIRED)  # bounded least squares + covariance for `trac
 find_library(CHOLMOD_LIBRARY NAMES cholmod REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR NAMES cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 
+# Sanitizer build (scripts/sanitize.sh): TRACKDYN_SANITIZE_FLAGS instruments what the sanitizers
+# check — core (engines, readers, fits), the plugins (the laws and the SDK adapters compiled into
+# them), the command line and the fuzz targets. Test sources are compiled without it (their own
+# code is not what is checked) and every executable and module links the sanitizer runtime.
+set(TRACKDYN_SANITIZE_FLAGS "" CACHE STRING "Sanitizer compile flags for core, plugins, app and fuzz targets")
+if(TRACKDYN_SANITIZE_FLAGS)
+  separate_arguments(_td_sanitize UNIX_COMMAND "${TRACKDYN_SANITIZE_FLAGS}")
+  add_link_options(${_td_sanitize})
+endif()
+
 add_subdirectory(sdk)
+get_property(_td_options_before DIRECTORY PROPERTY COMPILE_OPTIONS)
+if(TRACKDYN_SANITIZE_FLAGS)
+  add_compile_options(${_td_sanitize})  # core, plugins, app (fuzz: fuzz/CMakeLists.txt)
+endif()
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(app)
+set_property(DIRECTORY PROPERTY COMPILE_OPTIONS "${_td_options_before}")  # not tests or bench
 
 if(TRACKDYN_BUILD_TESTS)
   enable_testing()

@@ -59,6 +59,17 @@ add_library(trackdyn_core STATIC
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)
+# The fuzzers' coverage instrumentation (scripts/sanitize.sh sets -fsanitize=fuzzer-no-link) goes
+# on the sources the fuzz targets read with only: the scenario, measured-data, io and plugin readers.
+# The rest of core runs the unit tests under the sanitizers without the coverage hooks' cost.
+set(TRACKDYN_READER_COVERAGE_FLAGS "" CACHE STRING
+    "Extra compile flags for the reader sources only (the fuzzers' coverage)")
+if(TRACKDYN_READER_COVERAGE_FLAGS)
+  separate_arguments(_td_cov UNIX_COMMAND "${TRACKDYN_READER_COVERAGE_FLAGS}")
+  file(GLOB _td_reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/plugin/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lab/measured_*.cpp)
+  set_source_files_properties(${_td_reader_sources} PROPERTIES COMPILE_OPTIONS "${_td_cov}")
+endif()
 target_include_directories(trackdyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(trackdyn_core PUBLIC
   trackdyn::sdk Eigen3::Eigen Boost::filesystem spdlog::spdlog tomlplusplus::tomlplusplus

@@ -1,25 +1,37 @@
 #!/usr/bin/env bash
-# The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang), then the
-# libFuzzer targets: every corpus input replayed, and a short fuzz run of each target.
+# The unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (clang), then the libFuzzer
+# targets: every corpus input replayed, and a short fuzz run of each target.
 #   bash scripts/sanitize.sh [FUZZ_RUNS]     (default 20000 executions per target)
-# Uses build-san/ (separate from build/). Long fuzz runs: see README "Robustness".
+# Uses build-san/ (separate from build/). Long fuzz runs: see README "Sanitizers and fuzzing".
+#
+# What is instrumented: core (engines, readers, fits), the plugins (the laws and the SDK adapters
+# compiled into them), the command line and the fuzz targets. The unit-test executable is built
+# (-O1, not instrumented: its own code is not what is checked) and links the sanitizer runtime.
+# Not built: the benchmarks and the validation group.
+# What runs: every doctest unit test (core, readers, laws, SDK adapters, engines, fits). Not run
+# here (they run in build/ by scripts/test.sh): the command-line process tests (label cli: exit
+# codes, messages, signals; the code they drive is the code the unit tests and fuzzers cover), the
+# out-of-tree SDK build (system compiler), clang-format, and the malloc-counting allocation test
+# (it replaces malloc, which ASan owns).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 runs="${1:-20000}"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# -O1 with line tables: the optimisation ASan's documentation recommends, and line numbers in every
+# report, at a fraction of -O2 -g's compile time. The fuzzers' coverage hooks go on the readers only.
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-san" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DTRACKDYN_BUILD_BENCH=OFF -DTRACKDYN_BUILD_FUZZ=ON \
-  "-DCMAKE_C_FLAGS=$san" "-DCMAKE_CXX_FLAGS=$san -fsanitize=fuzzer-no-link" \
-  "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" \
-  "-DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=address,undefined" \
-  "-DCMAKE_MODULE_LINKER_FLAGS=-fsanitize=address,undefined" > /dev/null
+  "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
+  -DTRACKDYN_BUILD_BENCH=OFF -DTRACKDYN_BUILD_VALIDATION=OFF -DTRACKDYN_BUILD_FUZZ=ON \
+  "-DTRACKDYN_READER_COVERAGE_FLAGS=-fsanitize=fuzzer-no-link" \
+  "-DTRACKDYN_SANITIZE_FLAGS=$san" > /dev/null
 ninja -C "$root/build-san" -j 2
-# LeakSanitizer stays on; plugins are unloaded at exit, so keep their symbols for reports.
-export ASAN_OPTIONS="detect_leaks=1:fast_unwind_on_malloc=0:abort_on_error=1"
+# LeakSanitizer stays on. Fast (frame-pointer) unwinding on malloc: every allocation records its
+# stack cheaply (the code keeps frame pointers); a leak in a plugin unloaded at exit is still
+# reported, with the plugin's frames as module offsets.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# Not here: the out-of-tree SDK test (system compiler, against build/), clang-format (done in build/)
-# and the allocation counter (it replaces malloc, which ASan owns).
-ctest --test-dir "$root/build-san" --output-on-failure -j 2 -LE validation -E "sdk_out_of_tree|clang_format|no_allocation_in_step_loop"
+ctest --test-dir "$root/build-san" --output-on-failure -j 2 -L unit -LE "cli|sdk|format|alloc"
 for target in scenario measured; do
   bin="$root/build-san/fuzz/fuzz_$target"
   corpus="$root/fuzz/corpus/$target"
@@ -28,4 +40,4 @@ for target in scenario measured; do
   "$bin" -runs="$runs" -max_len=8192 -seed=1 "$work" "$corpus" 2>&1 | tail -1  # short fuzz run
   rm -rf "$work"
 done
-echo "sanitize: test suite and fuzz targets clean"
+echo "sanitize: unit tests and fuzz targets clean"

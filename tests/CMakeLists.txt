@@ -19,8 +19,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plugins/CMakeLists.txt)
   add_subdirectory(plugins)
 endif()
 
+# The doctest main, compiled once for every test executable.
+add_library(trackdyn_doctest_main OBJECT main.cpp)
+target_link_libraries(trackdyn_doctest_main PRIVATE doctest::doctest)
+
 function(trackdyn_test_executable name)
-  add_executable(${name} main.cpp ${ARGN})
+  add_executable(${name} $<TARGET_OBJECTS:trackdyn_doctest_main> ${ARGN})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trackdyn::core doctest::doctest)
   target_compile_definitions(${name} PRIVATE
@@ -39,41 +43,52 @@ endfunction()
 trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
 doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
 
-if(TRACKDYN_VALIDATION_TESTS)
+# The validation group: long runs, on demand (ctest -L validation). CI runs only the cases named
+# "validation_ci: ..." (label validation_ci), within the budget stated in the README's test
+# section; every other case is named "validation: ...". A check refuses any other name, so no
+# case goes undiscovered.
+option(TRACKDYN_BUILD_VALIDATION "Build the validation group (long runs)" ON)
+if(TRACKDYN_VALIDATION_TESTS AND TRACKDYN_BUILD_VALIDATION)
   trackdyn_test_executable(trackdyn_validation ${TRACKDYN_VALIDATION_TESTS})
-  doctest_discover_tests(trackdyn_validation TEST_PREFIX "validation:" PROPERTIES LABELS "validation")
+  doctest_discover_tests(trackdyn_validation TEST_SPEC "validation: *" PROPERTIES LABELS "validation"
+                         TEST_LIST trackdyn_validation_on_demand)
+  doctest_discover_tests(trackdyn_validation TEST_SPEC "validation_ci: *" PROPERTIES LABELS "validation;validation_ci"
+                         TEST_LIST trackdyn_validation_in_ci)
+  add_test(NAME validation_names
+           COMMAND bash -c "! $<TARGET_FILE:trackdyn_validation> --list-test-cases --no-version | grep -v '^\\[doctest\\]' | grep -v '^=*$' | grep -Ev '^validation(_ci)?: '")
+  set_tests_properties(validation_names PROPERTIES LABELS "unit")
 endif()
 
 # Command-line behaviour (exit codes, messages, no partial results), as a user meets it.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:trackdyn>
            ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
-  set_tests_properties(cli PROPERTIES LABELS "unit")
+  set_tests_properties(cli PROPERTIES LABELS "unit;cli")
 endif()
 
 # `trackdyn sweep`: serial, pool, mpirun -n 2 and shards give the same cases; kill and resume;
 # failing cases reported; bad input refused.
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:trackdyn>
          ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_sweep PROPERTIES LABELS "unit" ENVIRONMENT "TRACKDYN_PLUGIN_PATH=")
+set_tests_properties(cli_sweep PROPERTIES LABELS "unit;cli" ENVIRONMENT "TRACKDYN_PLUGIN_PATH=")
 
 # The catalogue of bad inputs (tests/bad_inputs/catalogue.toml): every row's exit code, one-line
 # message and no results left behind; docs/bad-inputs.md must be what the catalogue generates.
 find_package(Python3 3.11 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bad_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/catalogue.py check
          $<TARGET_FILE:trackdyn> ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
-set_tests_properties(bad_inputs PROPERTIES LABELS "unit")
+set_tests_properties(bad_inputs PROPERTIES LABELS "unit;cli")
 
 # Nothing lost: SIGINT/SIGTERM during every writer command, a full disk, an unwritable output, a
 # plugin whose destructor throws, and a rerun from the scenario copy that run.json names.
 add_test(NAME faults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults/test_faults.py
          $<TARGET_FILE:trackdyn> ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
-set_tests_properties(faults PROPERTIES LABELS "unit")
+set_tests_properties(faults PROPERTIES LABELS "unit;cli")
 
 # The SDK out of tree: install, build the template (trackdyn plugins new) with find_package(trackdyn).
 add_test(NAME sdk_out_of_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/test_out_of_tree.sh
          ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(sdk_out_of_tree PROPERTIES LABELS "unit")
+set_tests_properties(sdk_out_of_tree PROPERTIES LABELS "unit;sdk")
 
 # Formatting is part of the code standard: every C/C++ source must match .clang-format.
 find_program(CLANG_FORMAT clang-format)
@@ -81,7 +96,7 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format
            COMMAND bash -c "cd '${PROJECT_SOURCE_DIR}' && git ls-files '*.cpp' '*.hpp' '*.h' | xargs '${CLANG_FORMAT}' --dry-run --Werror"
            )
-  set_tests_properties(clang_format PROPERTIES LABELS "unit")
+  set_tests_properties(clang_format PROPERTIES LABELS "unit;format")
 endif()
 
 # No allocation in the step loop (counts operator new in its own executable).
@@ -91,4 +106,4 @@ target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core doctest::doctes
 target_compile_definitions(trackdyn_alloc_test PRIVATE TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}")
 add_dependencies(trackdyn_alloc_test trackdyn_plugin_zener_preload)
 add_test(NAME no_allocation_in_step_loop COMMAND trackdyn_alloc_test)
-set_tests_properties(no_allocation_in_step_loop PROPERTIES LABELS "unit")
+set_tests_properties(no_allocation_in_step_loop PROPERTIES LABELS "unit;alloc")

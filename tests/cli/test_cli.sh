@@ -98,7 +98,7 @@ expect_contains stdout "has ABI major 2"
 check "trackdyn plugins describe zener_preload shows the equations and every parameter with unit and range"
 run "$BIN" plugins describe zener_preload
 expect_rc 0
-expect_contains stdout "plugin: trackdyn.zener_preload 1.0.1 (ABI 1.1,"
+expect_contains stdout "plugin: trackdyn.zener_preload 1.1.0 (ABI 1.2,"
 expect_out_line "amplitude-dependent harmonic stiffness K(w; P, a): no (K* at every amplitude)"
 expect_out_line "Equations:"
 expect_out_line "  k1 = k1_0 g(P), k2 = k2_0 g(P), c2 = c2_0 g(P),  g(P) = (1 + max(P,0)/P0)^x"
@@ -255,8 +255,12 @@ mkdir -p "$WORK/sig"
 sed 's/^time_step = 2e-5 .*/time_step = 5e-6/' "$SEED/linear.toml" >"$WORK/sig/long.toml"
 "$BIN" run "$WORK/sig/long.toml" --out "$WORK/sig/out" --quiet >"$WORK/stdout" 2>"$WORK/stderr" &
 BG_PID=$!
-sleep 1
-kill -0 "$BG_PID" 2>/dev/null || fail "the long run ended within 1 s; cannot test the interruption"
+for _ in $(seq 1 100); do  # until the run writes into its temporary folder (at most 10 s)
+  compgen -G "$WORK/sig/.out.tmp-*" >/dev/null && break
+  kill -0 "$BG_PID" 2>/dev/null || break
+  sleep 0.1
+done
+kill -0 "$BG_PID" 2>/dev/null || fail "the long run ended before it could be interrupted"
 compgen -G "$WORK/sig/.out.tmp-*" >/dev/null || fail "no temporary results folder while the run is going"
 ok "run in progress (writing into $(basename "$(ls -d "$WORK/sig/.out.tmp-"*)"))"
 kill -INT "$BG_PID"
