@@ -86,6 +86,22 @@ int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
     }
     std::cout << "\n      " << p.doc << "\n";
   }
+  const auto extensions = law.extensions();
+  if (!extensions.empty()) {
+    std::cout << "\nExtensions (what `trackdyn fit` and `trackdyn diagnose` may free):\n";
+    for (const auto& e : extensions) {
+      std::cout << "  " << e.id << "  [" << e.effect;
+      if (!e.varies.empty()) std::cout << ", when the " << e.varies << " varies";
+      std::cout << "]  frees:";
+      for (const auto& p : e.parameters) std::cout << " " << p;
+      if (!e.off.empty()) {
+        std::cout << "  off at:";
+        for (const auto& [n, v] : e.off) std::cout << " " << n << " = " << fmt_num(v);
+      }
+      std::cout << "\n      " << e.doc << "\n";
+    }
+  }
+  for (const auto& nested : law.nested_laws()) std::cout << "\nContains: " << nested << "\n";
   return 0;
 }
 

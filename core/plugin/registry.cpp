@@ -56,6 +56,15 @@ std::string num(double v) {
   return b;
 }
 
+// Non-empty, trimmed items of a `sep`-separated list.
+std::vector<std::string> split_list(const char* text, char sep) {
+  std::vector<std::string> out;
+  if (text == nullptr) return out;
+  for (const auto& item : io::split(text, sep))
+    if (!io::trim(item).empty()) out.push_back(io::trim(item));
+  return out;
+}
+
 std::vector<std::string> split_choices(const char* choices) {
   std::vector<std::string> out;
   if (choices == nullptr) return out;
@@ -96,6 +105,61 @@ void check_schema(const fs::path& file, const td_law& law) {
       fail("parameter '" + n + "' has unknown kind " + std::to_string(p.kind));
     }
   }
+  const auto known = [&](const std::string& name) { return names.count(name) > 0; };
+  if (law.extension_count < 0 || (law.extension_count > 0 && law.extensions == nullptr))
+    fail("extension_count " + std::to_string(law.extension_count) + " with no table");
+  if (law.nesting_count < 0 || (law.nesting_count > 0 && law.nestings == nullptr))
+    fail("nesting_count " + std::to_string(law.nesting_count) + " with no table");
+  for (int i = 0; i < law.extension_count; ++i) {
+    const td_extension& e = law.extensions[i];
+    if (e.effect == nullptr || e.id == nullptr || e.parameters == nullptr || e.off == nullptr ||
+        e.varies == nullptr || e.doc == nullptr)
+      fail("extension " + std::to_string(i) + " has a NULL string");
+    const std::string id = e.id, effect = e.effect, varies = e.varies;
+    static const std::set<std::string> effects{"frequency_dependence", "amplitude_dependence",
+                                               "preload_dependence", "temperature_dependence", "baseline"};
+    if (!effects.count(effect))
+      fail("extension '" + id + "' has effect '" + effect +
+           "' (allowed: frequency_dependence, amplitude_dependence, preload_dependence, "
+           "temperature_dependence, baseline)");
+    static const std::set<std::string> variables{"frequency", "preload", "amplitude", "temperature"};
+    if (effect == "baseline" ? !variables.count(varies) : !varies.empty())
+      fail("extension '" + id + "': varies = '" + varies +
+           "' (a baseline extension names frequency, preload, amplitude or temperature; others leave it "
+           "empty)");
+    const auto params = split_list(e.parameters, ',');
+    if (params.empty()) fail("extension '" + id + "' frees no parameter");
+    for (const auto& n : params) {
+      if (!known(n)) fail("extension '" + id + "' names parameter '" + n + "', which the schema lacks");
+      for (int k = 0; k < law.param_count; ++k)
+        if (n == law.params[k].name && law.params[k].kind != TD_PARAM_REAL)
+          fail("extension '" + id + "' frees choice parameter '" + n + "' (only real parameters are fitted)");
+    }
+    for (const auto& pair : split_list(e.off, ',')) {
+      const auto eq = pair.find('=');
+      const std::string n = pair.substr(0, eq);
+      if (eq == std::string::npos || !known(n))
+        fail("extension '" + id + "': off entry '" + pair + "' is not name=value with a schema name");
+      char* end = nullptr;
+      const std::string v = pair.substr(eq + 1);
+      std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0') fail("extension '" + id + "': off value '" + v + "' is not a number");
+    }
+  }
+  for (const auto& pair : split_list(law.fit_choices, ',')) {
+    const auto eq = pair.find('=');
+    const std::string n = pair.substr(0, eq);
+    bool ok = false;
+    for (int k = 0; k < law.param_count && eq != std::string::npos; ++k)
+      if (n == law.params[k].name && law.params[k].kind == TD_PARAM_CHOICE) {
+        const auto words = split_choices(law.params[k].choices);
+        ok = std::find(words.begin(), words.end(), pair.substr(eq + 1)) != words.end();
+      }
+    if (!ok) fail("fit_choices entry '" + pair + "' is not choice=word of the schema");
+  }
+  for (int i = 0; i < law.nesting_count; ++i)
+    if (law.nestings[i].law == nullptr || *law.nestings[i].law == '\0' || law.nestings[i].doc == nullptr)
+      fail("nesting " + std::to_string(i) + " has no law name or doc");
   if (law.create == nullptr || law.destroy == nullptr || law.state_size == nullptr ||
       law.init_state == nullptr || law.evaluate == nullptr)
     fail("a required function pointer is NULL");
@@ -143,10 +207,15 @@ std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(
   if (desc->struct_size != sizeof(td_plugin))
     throw mismatch("td_plugin struct size", std::to_string(desc->struct_size) + " bytes",
                    std::to_string(sizeof(td_plugin)) + " bytes");
-  // ABI 1.0 laws end before harmonic_stiffness (appended in 1.1); never read beyond a law's size.
+  // ABI 1.0 laws end before harmonic_stiffness (appended in 1.1), 1.1 laws before extension_count
+  // (appended in 1.2); never read beyond a law's size.
   constexpr std::size_t law_size_1_0 = offsetof(td_law, harmonic_stiffness);
-  const auto law_size_ok = [&](std::size_t size) { return size == sizeof(td_law) || size == law_size_1_0; };
-  const std::string law_sizes = std::to_string(sizeof(td_law)) + " bytes (ABI 1.1) or " +
+  constexpr std::size_t law_size_1_1 = offsetof(td_law, extension_count);
+  const auto law_size_ok = [&](std::size_t size) {
+    return size == sizeof(td_law) || size == law_size_1_1 || size == law_size_1_0;
+  };
+  const std::string law_sizes = std::to_string(sizeof(td_law)) + " bytes (ABI 1.2), " +
+                                std::to_string(law_size_1_1) + " bytes (ABI 1.1) or " +
                                 std::to_string(law_size_1_0) + " bytes (ABI 1.0)";
   if (!law_size_ok(desc->law_struct_size))
     throw mismatch("td_law struct size", std::to_string(desc->law_struct_size) + " bytes", law_sizes);
@@ -162,7 +231,7 @@ std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(
                      std::to_string(desc->law_struct_size) + " bytes (the plugin's law_struct_size)");
     if (law.name == nullptr || *law.name == '\0')
       throw PluginError("plugin " + f + ": law " + std::to_string(i) + " has no name");
-    check_schema(file, law);
+    check_schema(file, *host_copy(law));  // members beyond the plugin's size read as absent
   }
   PluginInfo info;
   info.file = fs::absolute(file);
@@ -227,6 +296,78 @@ Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders))
       }
     }
   }
+}
+
+std::vector<Extension> Law::extensions() const {
+  std::vector<Extension> out;
+  for (int i = 0; i < law_->extension_count; ++i) {
+    const td_extension& e = law_->extensions[i];
+    Extension x;
+    x.effect = e.effect;
+    x.id = e.id;
+    x.doc = e.doc;
+    x.varies = e.varies;
+    x.parameters = split_list(e.parameters, ',');
+    for (const auto& pair : split_list(e.off, ',')) {
+      const auto eq = pair.find('=');
+      x.off.emplace_back(pair.substr(0, eq), std::strtod(pair.c_str() + eq + 1, nullptr));
+    }
+    out.push_back(std::move(x));
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> Law::fit_choices() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& pair : split_list(law_->fit_choices, ',')) {
+    const auto eq = pair.find('=');
+    out.emplace_back(pair.substr(0, eq), pair.substr(eq + 1));
+  }
+  return out;
+}
+
+std::vector<std::string> Law::nested_laws() const {
+  std::vector<std::string> out;
+  for (int i = 0; i < law_->nesting_count; ++i) out.emplace_back(law_->nestings[i].law);
+  return out;
+}
+
+void Law::from_nested(const Law& nested, std::span<const double> nested_values,
+                      std::span<double> values) const {
+  const auto names = nested_laws();
+  const auto it = std::find(names.begin(), names.end(), nested.name());
+  if (it == names.end())
+    throw PluginError("law '" + name() + "' (plugin " + plugin().id + ") does not contain law '" +
+                      nested.name() + "'");
+  const auto mine = schema(), theirs = nested.schema();
+  if (values.size() != mine.size() || nested_values.size() != theirs.size())
+    throw PluginError("from_nested: value counts do not match the schemas of '" + name() + "' and '" +
+                      nested.name() + "'");
+  if (law_->from_nested != nullptr) {
+    td_message message{};
+    const int32_t status = law_->from_nested(static_cast<int32_t>(it - names.begin()), nested_values.data(),
+                                             values.data(), &message);
+    if (status != TD_OK)
+      throw PluginError("law '" + name() + "' (plugin " + plugin().id + ") cannot reproduce '" +
+                        nested.name() + "': " + message.text);
+    return;
+  }
+  for (std::size_t i = 0; i < mine.size(); ++i)
+    for (std::size_t j = 0; j < theirs.size(); ++j) {
+      if (std::string(mine[i].name) != theirs[j].name) continue;
+      if (mine[i].kind != TD_PARAM_CHOICE || theirs[j].kind != TD_PARAM_CHOICE) {
+        values[i] = nested_values[j];
+        continue;
+      }
+      // A choice by its word: the two schemas may list their words in another order.
+      const auto words = split_choices(theirs[j].choices), here = split_choices(mine[i].choices);
+      const auto k = static_cast<std::size_t>(nested_values[j]);
+      const auto w = k < words.size() ? std::find(here.begin(), here.end(), words[k]) : here.end();
+      if (w == here.end())
+        throw PluginError("law '" + name() + "' has no choice '" + (k < words.size() ? words[k] : "?") +
+                          "' for parameter '" + mine[i].name + "' of '" + nested.name() + "'");
+      values[i] = static_cast<double>(w - here.begin());
+    }
 }
 
 const Law& Registry::find(const std::string& name) const {

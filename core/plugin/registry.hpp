@@ -45,6 +45,15 @@ struct PluginInfo {
 
 class LawInstance;
 
+/// One extension a law declares (ABI 1.2, abi.h td_extension), parsed.
+struct Extension {
+  std::string effect;  ///< "frequency_dependence", ..., or "baseline"
+  std::string id, doc;
+  std::string varies;                               ///< baseline extensions: the condition that must vary
+  std::vector<std::string> parameters;              ///< schema names it frees
+  std::vector<std::pair<std::string, double>> off;  ///< values that switch it off
+};
+
 /// A law offered by a loaded plugin (cheap to copy).
 class Law {
  public:
@@ -66,6 +75,18 @@ class Law {
   }
   /// True when the law states how its first-harmonic stiffness depends on the amplitude.
   [[nodiscard]] bool has_harmonic_stiffness() const { return harmonic_stiffness_fn() != nullptr; }
+  /// The extensions the law declares (ABI 1.2; empty for older plugins).
+  [[nodiscard]] std::vector<Extension> extensions() const;
+  /// Choice values (name, word) the law allows a fit through K* to use (ABI 1.2 fit_choices).
+  [[nodiscard]] std::vector<std::pair<std::string, std::string>> fit_choices() const;
+  /// Names of the laws this law contains (ABI 1.2; empty for older plugins).
+  [[nodiscard]] std::vector<std::string> nested_laws() const;
+  /// Values of this law (schema order) reproducing `nested` (a law in nested_laws()) with its
+  /// values `nested_values`. `values` holds this law's values on entry (its extension parameters
+  /// as the caller chose them); the law's from_nested completes them, or, without one, every
+  /// parameter the two schemas share by name is copied. Throws PluginError when `nested` is not
+  /// contained or the law reports a failure.
+  void from_nested(const Law& nested, std::span<const double> nested_values, std::span<double> values) const;
   [[nodiscard]] const PluginInfo& plugin() const { return *info_; }
   [[nodiscard]] const td_law& raw() const { return *law_; }
   /// Create an instance from values in schema order; throws PluginError naming plugin and law.

@@ -281,6 +281,33 @@ struct FractionalZener {
       "K*(w;P) = l G(P) K*_ref(w) with the soe kernel for method = soe, G = g(P) (incremental),\n"
       "  g(P)/(1 - x P/(P0+P)) (total)";
   static constexpr auto schema = concat(own_schema, PreloadDependence::schema);
+  // For fits (abi.h): the exponent of g(P) when the preload varies; the fractional order broadens
+  // a Zener's relaxation (frequency dependence); it contains zener_preload as alpha -> 1; a fit
+  // through K* may use the exact Grunwald kernel (the same (i w)^alpha, no kernel fit per create).
+  static constexpr std::array<td_extension, 2> extensions{
+      {{"baseline", "preload_exponent", "x", "x=0", "preload",
+        "the exponent of g(P) = (1 + P/P0)^x is fitted whenever the preload varies"},
+       {"frequency_dependence", "fractional_order", "alpha,k_series_0", "", "",
+        "a fractional order alpha < 1: a relaxation broader than one Zener corner (Cole-Cole)"}}};
+  static constexpr std::array<td_nesting, 1> nestings{{{"zener_preload",
+                                                        "variant = zener as alpha -> 1: k_series_0 = k1 + "
+                                                        "k2, k_0 = k1 (k1 + k2)/k2, relaxation time c2/k2"}}};
+  static constexpr const char* fit_choices = "method=grunwald";
+  /// zener_preload (k1_0, k2_0, c2_0, P0, x, preload_measure, reference_length, form) as variant
+  /// zener at the order alpha in `values`: k_s = k1 + k2, k_0 = k1 k_s / k2, and c_0 keeping the
+  /// Zener's corner 1/tau, tau = c2/k2: c_0 = tau^alpha (k_0 + k_s) (exactly the Zener at alpha = 1).
+  static void from_nested(int, const double* zener, double* values) {
+    const double k1 = zener[0], k2 = zener[1], c2 = zener[2];
+    if (!(k2 > 0.0) || !(c2 > 0.0))
+      throw InvalidParameter("from_nested: zener_preload needs k2_0 > 0 and c2_0 > 0");
+    const double ks = k1 + k2, k0 = k1 * ks / k2, tau = c2 / k2, a = values[2];
+    values[0] = k0;
+    values[1] = std::pow(tau, a) * (k0 + ks);
+    values[3] = 1.0;  // variant = zener
+    values[4] = ks;
+    for (std::size_t i = 0; i < PreloadDependence::schema.size(); ++i)
+      values[own_schema.size() + i] = zener[3 + i];
+  }
 
   double k, c, alpha, ks;
   bool zener, soe;
@@ -607,7 +634,7 @@ struct FractionalZener {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.fractional_zener", "1.0.1",
+TRACKDYN_PLUGIN("trackdyn.fractional_zener", "1.1.0",
                 "Fractional Kelvin / fractional Zener law (k + c D^alpha, optional series spring) with the "
                 "preload dependence of zener_preload; sum-of-exponentials or Grunwald-Letnikov integration",
                 FractionalZener)

@@ -80,6 +80,19 @@ struct ZenerExtended {
       "  G = g(P) (incremental), g(P)/(1 - x P/(P0+P)) (total); e^{+iwt}\n"
       "first harmonic at amplitude a: the same with Berg's steady-loop K_Berg(a) for F_fmax/x2";
   static constexpr auto schema = concat(own_schema, PreloadDependence::schema);
+  // The nested extensions `trackdyn diagnose` frees (abi.h td_extension); every one off is
+  // zener_preload, operation for operation.
+  static constexpr std::array<td_extension, 4> extensions{
+      {{"baseline", "preload_exponent", "x", "x=0", "preload",
+        "the exponent of g(P) = (1 + P/P0)^x is fitted whenever the preload varies"},
+       {"frequency_dependence", "maxwell2", "k3_0,c3_0", "k3_0=0", "",
+        "a second Maxwell branch: a second relaxation time"},
+       {"amplitude_dependence", "berg_friction", "F_fmax,x2", "F_fmax=0", "",
+        "Berg's smooth friction: stiffness falling with amplitude, a rate-independent loop"},
+       {"preload_dependence", "damping_exponent", "dx_c", "dx_c=0", "",
+        "dashpots scale with (1 + P/P0)^(x + dx_c): damping moving against stiffness with the preload"}}};
+  static constexpr std::array<td_nesting, 1> nestings{
+      {{"zener_preload", "k3_0 = 0, F_fmax = 0, dx_c = 0: zener_preload's update, operation for operation"}}};
 
   double k1, k2, c2, k3, c3, dx_c;
   BergFriction friction;
@@ -337,7 +350,7 @@ struct ZenerExtended {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.zener_extended", "1.0.1",
+TRACKDYN_PLUGIN("trackdyn.zener_extended", "1.1.0",
                 "Preload-dependent Zener law with optional second Maxwell branch, Berg friction element and "
                 "preload-dependent relaxation times (defaults: zener_preload)",
                 ZenerExtended)

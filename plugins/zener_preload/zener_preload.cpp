@@ -42,6 +42,13 @@ struct ZenerPreload {
       "K*(w;P) = l G(P) [k1_0 + k2_0 i w c2_0/(k2_0 + i w c2_0)], G = g(P) (incremental),\n"
       "  G = g(P)/(1 - x P/(P0+P)) (total); e^{+iwt}";
   static constexpr auto schema = concat(own_schema, PreloadDependence::schema);
+  // What a fit frees (abi.h td_extension): the exponent of g(P) whenever the preload varies, and
+  // P0 when the residuals say g(P) has the wrong shape.
+  static constexpr std::array<td_extension, 2> extensions{
+      {{"baseline", "preload_exponent", "x", "x=0", "preload",
+        "the exponent of g(P) = (1 + P/P0)^x is fitted whenever the preload varies"},
+       {"preload_dependence", "preload_shape", "P0", "", "",
+        "P0 free: the curvature of the power law g(P) (a stiffening that starts earlier or later)"}}};
 
   double k1, k2, c2;
   PreloadDependence preload;
@@ -106,5 +113,5 @@ struct ZenerPreload {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.zener_preload", "1.0.1",
+TRACKDYN_PLUGIN("trackdyn.zener_preload", "1.1.0",
                 "Preload-dependent Zener law (Zener with k1, k2, c2 scaled by (1+P/P0)^x)", ZenerPreload)

@@ -572,7 +572,7 @@ TEST_CASE("laws: zener_extended schema, state size, refused parameters, example 
   CHECK(law.schema()[7].lower == -1.0);
   CHECK(law.schema()[7].upper == 1.0);
   CHECK(law.has_harmonic_stiffness());
-  CHECK(law.plugin().version == "1.0.1");
+  CHECK(law.plugin().version == "1.1.0");
   CHECK(law.create(zx_values(kSeed))->state_size() == 3);
   CHECK(law.create(zx_values(with_branch(kSeed)))->state_size() == 4);
   CHECK(law.create(zx_values(with_friction(kSeed)))->state_size() == 7);

@@ -291,7 +291,7 @@ TEST_CASE("loader: the built-in folder offers kelvin_voigt and zener_preload wit
 
   const Law& zp = reg.find("zener_preload");
   CHECK(zp.plugin().id == "trackdyn.zener_preload");
-  CHECK(zp.plugin().version == "1.0.1");
+  CHECK(zp.plugin().version == "1.1.0");
   CHECK(zp.plugin().file.filename() == "trackdyn_zener_preload.so");
   CHECK(zp.plugin().file_hash != kv.plugin().file_hash);
   std::vector<std::string> names;

@@ -43,10 +43,10 @@ static int32_t td_test_evaluate(const void* instance, td_batch* batch, td_messag
 }
 
 /* A td_law with the given name and schema and valid function pointers. */
-#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                \
-  {                                                                                                     \
-    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy, \
-        td_test_state_size, td_test_init_state, td_test_evaluate, NULL, NULL                            \
+#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                   \
+  {                                                                                                        \
+    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy,    \
+        td_test_state_size, td_test_init_state, td_test_evaluate, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL \
   }
 
 #endif

@@ -654,7 +654,7 @@ TEST_CASE("scenario: the resolved JSON includes every default") {
   CHECK(f["parameters"]["P0"].get<double>() == 64e3);
   CHECK(f["parameters"]["preload_measure"].get<std::string>() == "per_unit_length");
   CHECK(f["plugin"]["id"].get<std::string>() == "trackdyn.zener_preload");
-  CHECK(f["plugin"]["version"].get<std::string>() == "1.0.1");
+  CHECK(f["plugin"]["version"].get<std::string>() == "1.1.0");
   CHECK(f["plugin"]["file_hash"].get<std::string>().size() == 16);
 }
 

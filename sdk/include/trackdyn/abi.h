@@ -1,11 +1,12 @@
-/* trackdyn foundation-law plugin ABI, version 1.1.
+/* trackdyn foundation-law plugin ABI, version 1.2.
  *
  * This plain-C header is the whole binary contract between trackdyn and a plugin. A plugin is a
  * shared library exporting one function, TRACKDYN_ENTRY_SYMBOL, that returns a pointer to a static
  * td_plugin descriptor. trackdyn checks abi_major (must equal), abi_minor (plugin's must be <= the
  * host's), struct_size and law_struct_size before it touches anything else. Minor versions only
  * append optional members to td_law: a 1.0 plugin's law_struct_size ends before harmonic_stiffness,
- * and the host never reads a member beyond the plugin's struct_size.
+ * a 1.1 plugin's before extension_count, and the host never reads a member beyond the plugin's
+ * struct_size.
  *
  * Conventions every law follows:
  *   - u   : deflection of the support, m, positive = compression (the rail moves down).
@@ -32,7 +33,7 @@ extern "C" {
 #endif
 
 #define TRACKDYN_ABI_MAJOR 1
-#define TRACKDYN_ABI_MINOR 1
+#define TRACKDYN_ABI_MINOR 2
 /* The entry point carries the ABI major in its name, so a host never calls an incompatible one. */
 #define TRACKDYN_ENTRY_SYMBOL "trackdyn_plugin_abi1"
 #define TRACKDYN_ENTRY_PREFIX "trackdyn_plugin_abi"
@@ -89,6 +90,35 @@ typedef struct td_batch {
   int64_t failed_index;    /* out: first failing point when the status is not TD_OK, else -1 */
 } td_batch;
 
+/* ABI 1.2, optional: one extension of a law — a group of its parameters that adds one effect and
+ * that given values switch off, so that the law with the extension off is the law without it (a
+ * nested model). `trackdyn fit` and `trackdyn diagnose` read these instead of knowing law names:
+ * the diagnosis frees an extension's parameters when the residuals point at its effect, starting
+ * from the current fit with the extension off. All strings are static and NUL-terminated.
+ *   effect     "frequency_dependence", "amplitude_dependence", "preload_dependence",
+ *              "temperature_dependence", or "baseline": parameters a fit of the plain law frees
+ *              too, when the condition named in `varies` varies in the data
+ *   id         short name of the extension, e.g. "maxwell2", "berg_friction"
+ *   parameters comma-separated names (schema names) it frees, e.g. "k3_0,c3_0"
+ *   off        comma-separated name=value pairs that switch it off, e.g. "k3_0=0"; "" when any
+ *              value is nested (freeing a parameter that was fixed, e.g. P0)
+ *   varies     for effect "baseline": "frequency", "preload", "amplitude" or "temperature"; else ""
+ *   doc        one line: what it models */
+typedef struct td_extension {
+  const char* effect;
+  const char* id;
+  const char* parameters;
+  const char* off;
+  const char* varies;
+  const char* doc;
+} td_extension;
+
+/* ABI 1.2, optional: another law this law contains (it equals that law for some of its values). */
+typedef struct td_nesting {
+  const char* law; /* the nested law's name, e.g. "zener_preload" */
+  const char* doc; /* one line: how it is contained, e.g. "alpha = 1, k_series = k1 + k2" */
+} td_nesting;
+
 /* One foundation law. Function pointers marked optional may be NULL. */
 typedef struct td_law {
   uint32_t struct_size; /* sizeof(td_law) of the plugin's build */
@@ -121,6 +151,23 @@ typedef struct td_law {
    * uses complex_stiffness for laws without it. */
   int32_t (*harmonic_stiffness)(const void* instance, double omega, double static_force, double amplitude,
                                 double length, double* real_part, double* imag_part, td_message* message);
+  /* ABI 1.2, optional (counts 0 and NULL pointers when absent): the law's extensions and the laws
+   * it contains. */
+  int32_t extension_count;
+  int32_t nesting_count;
+  const td_extension* extensions;
+  const td_nesting* nestings;
+  /* Optional (ABI 1.2): complete `values` (this law's schema order) so that the law reproduces
+   * nested law `nesting` (index into nestings) with that law's values `nested_values` (its schema
+   * order). On entry `values` holds this law's defaults with the extension parameters the caller
+   * chose; the function sets the others, exactly reproducing the nested law when every extension
+   * is off and as closely as it can otherwise (e.g. keeping a corner frequency). NULL: the host
+   * copies values by parameter name. */
+  int32_t (*from_nested)(int32_t nesting, const double* nested_values, double* values, td_message* message);
+  /* Optional (ABI 1.2): "name=word,..." choice values a host may set when it uses the law only
+   * through complex_stiffness / harmonic_stiffness (fitting to lab tables), because they give the
+   * same K* and are cheaper to create (e.g. an exact kernel instead of a fitted one); NULL or "". */
+  const char* fit_choices;
 } td_law;
 
 /* The plugin descriptor returned by the entry point. */

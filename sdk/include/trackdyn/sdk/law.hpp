@@ -14,6 +14,16 @@
 //   std::complex<double> complex_stiffness(double omega, double static_force, double length) const;
 //   std::complex<double> harmonic_stiffness(double omega, double static_force, double amplitude,
 //                                           double length) const;  // amplitude-dependent laws
+//   static constexpr std::array<td_extension, N> extensions;  // ABI 1.2: parameter groups that
+//                                           // add one effect each and switch off (abi.h), read
+//                                           // by `trackdyn fit` and `trackdyn diagnose`
+//   static constexpr std::array<td_nesting, N> nestings;      // ABI 1.2: laws this one contains
+//   static void from_nested(int nesting, const double* nested_values, double* values);
+//                                           // optional: this law's values reproducing nested law
+//                                           // `nesting` (abi.h td_law::from_nested); may throw
+//                                           // InvalidParameter. Without it the host copies by name.
+//   static constexpr const char* fit_choices;   // ABI 1.2: "name=word,..." choices with the same K*
+//                                           // that are cheaper to create, for fits through K*
 //
 // evaluate() is called from a loop the SDK generates (one C call per batch, no virtual call and
 // no allocation per point). It must read only p.committed and write only p.trial and the outputs:
@@ -113,6 +123,28 @@ concept HasComplexStiffness = requires(const L& law) {
 template <class L>
 concept HasHarmonicStiffness = requires(const L& law) {
   { law.harmonic_stiffness(1.0, 0.0, 1e-4, 1.0) } -> std::convertible_to<std::complex<double>>;
+};
+
+template <class L>
+concept HasExtensions = requires {
+  { L::extensions.size() } -> std::convertible_to<std::size_t>;
+  { L::extensions.data() } -> std::convertible_to<const td_extension*>;
+};
+
+template <class L>
+concept HasNestings = requires {
+  { L::nestings.size() } -> std::convertible_to<std::size_t>;
+  { L::nestings.data() } -> std::convertible_to<const td_nesting*>;
+};
+
+template <class L>
+concept HasFitChoices = requires {
+  { L::fit_choices } -> std::convertible_to<const char*>;
+};
+
+template <class L>
+concept HasFromNested = requires(const double* in, double* out) {
+  L::from_nested(0, in, out);
 };
 
 /// Optional batch hook for speed: `int64_t evaluate_batch(const td_batch&) const` updates every
@@ -263,6 +295,22 @@ struct Adapter {
     return complex_result([&] { return law.harmonic_stiffness(omega, static_force, amplitude, length); }, re,
                           im, message);
   }
+  static int32_t from_nested(int32_t nesting, const double* nested_values, double* values,
+                             td_message* message) noexcept {
+    try {
+      L::from_nested(static_cast<int>(nesting), nested_values, values);
+      return TD_OK;
+    } catch (const InvalidParameter& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INVALID_PARAMETER;
+    } catch (const std::exception& e) {
+      write_message(message, e.what());
+      return TD_ERROR_INTERNAL;
+    } catch (...) {
+      write_message(message, "unknown exception in from_nested");
+      return TD_ERROR_INTERNAL;
+    }
+  }
 };
 
 }  // namespace detail
@@ -292,6 +340,16 @@ constexpr td_law describe_law() {
   } else {
     law.harmonic_stiffness = nullptr;
   }
+  if constexpr (detail::HasExtensions<L>) {
+    law.extension_count = static_cast<int32_t>(L::extensions.size());
+    law.extensions = L::extensions.data();
+  }
+  if constexpr (detail::HasNestings<L>) {
+    law.nesting_count = static_cast<int32_t>(L::nestings.size());
+    law.nestings = L::nestings.data();
+  }
+  if constexpr (detail::HasFromNested<L>) law.from_nested = &detail::Adapter<L>::from_nested;
+  if constexpr (detail::HasFitChoices<L>) law.fit_choices = L::fit_choices;
   return law;
 }
 
