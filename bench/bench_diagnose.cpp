@@ -1,12 +1,16 @@
 // Success rate of `trackdyn diagnose` on synthetic campaigns with hidden effects.
 //
 //   build/bench/bench_diagnose [--draws N] [--noise 0.01,0.02,0.03] [--replicates R] [--jobs J]
-//                              [--master SEED] [--out FILE.csv]
+//                              [--master SEED] [--designs factorial,...] [--out FILE.csv]
 //
-// For every hidden-effect set (none, each single effect, each pair) and noise level, N truths are
-// drawn (seeds from a generator seeded with --master), measured on the virtual bench with the
-// default protocol (4 preloads x 6 frequencies x 3 amplitudes) and diagnosed against the Zener
-// baseline. A trial succeeds when the named causes are exactly the hidden ones (`none` for none).
+// For every case — a design of the tests (diagnose/campaign.hpp design_protocol) and a hidden-effect
+// set — and noise level, N truths are drawn (seeds from a generator seeded with --master),
+// measured on the virtual bench and diagnosed against the Zener baseline. The cases: on the
+// factorial grid (4 preloads x 6 frequencies x 3 amplitudes) none, each single effect and each
+// pair; on each one-factor design (amplitude sweep, master curve, preload series) none and its
+// variable's effect; on the isotherm grid none and temperature; with measured (jittered)
+// conditions none and each single effect. A trial succeeds when the named causes are exactly the
+// hidden ones (`none` for none).
 // Prints one line per (effects, noise) with the success rate, its 95 % Wilson interval, the median
 // gain and the median time per trial; --out writes every trial.
 #include "diagnose/hidden_effect.hpp"
@@ -44,6 +48,14 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+std::vector<std::string> parse_words(const std::string& s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) v.push_back(item);
+  return v;
+}
+
 std::string label(const std::vector<Effect>& e) {
   if (e.empty()) return "none";
   std::string s;
@@ -58,6 +70,7 @@ int main(int argc, char** argv) {
   unsigned long long master = 2026;
   std::vector<double> noises{0.01, 0.02, 0.03};
   std::string out;
+  std::vector<std::string> designs = diagnose::design_names();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto next = [&]() -> std::string {
@@ -79,19 +92,43 @@ int main(int argc, char** argv) {
       master = std::stoull(next());
     else if (a == "--out")
       out = next();
+    else if (a == "--designs")
+      designs = parse_words(next());
     else {
       std::fprintf(stderr, "bench_diagnose: unknown option %s\n", a.c_str());
       return 2;
     }
   }
   const plugin::Registry registry(plugin::Registry::default_folders());
-  const std::vector<std::vector<Effect>> sets{{},
-                                              {Effect::frequency},
-                                              {Effect::amplitude},
-                                              {Effect::preload},
-                                              {Effect::frequency, Effect::amplitude},
-                                              {Effect::amplitude, Effect::preload},
-                                              {Effect::frequency, Effect::preload}};
+  struct Case {
+    std::string design;
+    std::vector<Effect> effects;
+  };
+  std::vector<Case> cases;
+  const auto wanted = [&](const std::string& d) {
+    return std::find(designs.begin(), designs.end(), d) != designs.end();
+  };
+  if (wanted("factorial"))
+    for (const auto& e : std::vector<std::vector<Effect>>{{},
+                                                          {Effect::frequency},
+                                                          {Effect::amplitude},
+                                                          {Effect::preload},
+                                                          {Effect::frequency, Effect::amplitude},
+                                                          {Effect::amplitude, Effect::preload},
+                                                          {Effect::frequency, Effect::preload}})
+      cases.push_back({"factorial", e});
+  if (wanted("amplitude_sweep"))
+    cases.insert(cases.end(), {{"amplitude_sweep", {}}, {"amplitude_sweep", {Effect::amplitude}}});
+  if (wanted("master_curve"))
+    cases.insert(cases.end(), {{"master_curve", {}}, {"master_curve", {Effect::frequency}}});
+  if (wanted("preload_series"))
+    cases.insert(cases.end(), {{"preload_series", {}}, {"preload_series", {Effect::preload}}});
+  if (wanted("isotherms"))
+    cases.insert(cases.end(), {{"isotherms", {}}, {"isotherms", {Effect::temperature}}});
+  if (wanted("measured"))
+    for (const auto& e :
+         std::vector<std::vector<Effect>>{{}, {Effect::frequency}, {Effect::amplitude}, {Effect::preload}})
+      cases.push_back({"measured", e});
   struct Job {
     std::size_t set;
     double noise;
@@ -99,24 +136,25 @@ int main(int argc, char** argv) {
   };
   std::vector<Job> work;
   std::mt19937_64 g(master);
-  for (std::size_t s = 0; s < sets.size(); ++s)
+  for (std::size_t s = 0; s < cases.size(); ++s)
     for (double n : noises)
       for (int d = 0; d < draws; ++d) work.push_back({s, n, g() % 1000000});
   std::vector<diagnose::TrialResult> results(work.size());
   std::vector<std::string> errors(work.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
-  std::fprintf(stderr,
-               "bench_diagnose: %zu trials (%zu effect sets x %zu noise levels x %d draws) on %d jobs\n",
-               work.size(), sets.size(), noises.size(), draws, jobs);
+  std::fprintf(stderr, "bench_diagnose: %zu trials (%zu cases x %zu noise levels x %d draws) on %d jobs\n",
+               work.size(), cases.size(), noises.size(), draws, jobs);
   const auto worker = [&] {
     for (std::size_t k; (k = next++) < work.size();) {
       try {
+        const Case& c = cases[work[k].set];
         results[k] =
-            diagnose::run_trial(sets[work[k].set], work[k].noise, replicates, work[k].seed, registry);
+            diagnose::run_trial(c.effects, work[k].noise, replicates, work[k].seed, registry, {}, c.design);
       } catch (const std::exception& e) {
         errors[k] = e.what();
-        results[k].hidden = sets[work[k].set];
+        results[k].hidden = cases[work[k].set].effects;
+        results[k].design = cases[work[k].set].design;
         results[k].noise = work[k].noise;
         results[k].seed = work[k].seed;
       }
@@ -130,9 +168,10 @@ int main(int argc, char** argv) {
   for (auto& t : pool) t.join();
   std::fprintf(stderr, "\n");
 
-  std::printf("| hidden effects | noise | success | 95 %% interval | median gain | median s/trial |\n");
-  std::printf("|---|---|---|---|---|---|\n");
-  for (std::size_t s = 0; s < sets.size(); ++s)
+  std::printf(
+      "| design | hidden effects | noise | success | 95 %% interval | median gain | median s/trial |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (std::size_t s = 0; s < cases.size(); ++s)
     for (double n : noises) {
       int ok = 0, count = 0;
       std::vector<double> gains, secs;
@@ -140,23 +179,24 @@ int main(int argc, char** argv) {
         if (work[k].set != s || work[k].noise != n) continue;
         ++count;
         ok += results[k].correct && errors[k].empty();
-        if (results[k].correct && !sets[s].empty()) gains.push_back(results[k].gain);
+        if (results[k].correct && !cases[s].effects.empty()) gains.push_back(results[k].gain);
         secs.push_back(results[k].seconds);
       }
       // Wilson score interval.
       const double z = 1.96, p = static_cast<double>(ok) / count, c = count;
       const double centre = (p + z * z / (2 * c)) / (1 + z * z / c);
       const double half = z * std::sqrt(p * (1 - p) / c + z * z / (4 * c * c)) / (1 + z * z / c);
-      std::printf(
-          "| %s | %.0f %% | %d/%d (%.0f %%) | %.0f–%.0f %% | %s | %.2f |\n", label(sets[s]).c_str(), 100 * n,
-          ok, count, 100 * p, 100 * std::max(0.0, centre - half), 100 * std::min(1.0, centre + half),
-          gains.empty() ? "–"
-                        : (std::to_string(static_cast<int>(std::lround(100 * median(gains)))) + " %").c_str(),
-          median(secs));
+      std::printf("| %s | %s | %.0f %% | %d/%d (%.0f %%) | %.0f–%.0f %% | %s | %.2f |\n",
+                  cases[s].design.c_str(), label(cases[s].effects).c_str(), 100 * n, ok, count, 100 * p,
+                  100 * std::max(0.0, centre - half), 100 * std::min(1.0, centre + half),
+                  gains.empty()
+                      ? "–"
+                      : (std::to_string(static_cast<int>(std::lround(100 * median(gains)))) + " %").c_str(),
+                  median(secs));
     }
   if (!out.empty()) {
     std::ofstream o(out);
-    o << "hidden,noise,seed,correct,cause,named,gain,min_gain,seconds,error,truth\n";
+    o << "design,hidden,noise,seed,correct,cause,named,gain,min_gain,seconds,error,truth\n";
     for (std::size_t k = 0; k < work.size(); ++k) {
       const auto& r = results[k];
       std::string named;
@@ -164,9 +204,10 @@ int main(int argc, char** argv) {
       std::string truth = r.truth, err = errors[k];
       std::replace(truth.begin(), truth.end(), ',', ';');
       std::replace(err.begin(), err.end(), ',', ';');
-      o << label(r.hidden) << ',' << r.noise << ',' << r.seed << ',' << (r.correct && errors[k].empty())
-        << ',' << (r.cause.empty() ? "error" : r.cause) << ',' << named << ',' << r.gain << ',' << r.min_gain
-        << ',' << r.seconds << ",\"" << err << "\",\"" << truth << "\"\n";
+      o << r.design << ',' << label(r.hidden) << ',' << r.noise << ',' << r.seed << ','
+        << (r.correct && errors[k].empty()) << ',' << (r.cause.empty() ? "error" : r.cause) << ',' << named
+        << ',' << r.gain << ',' << r.min_gain << ',' << r.seconds << ",\"" << err << "\",\"" << truth
+        << "\"\n";
     }
   }
   return 0;

@@ -45,7 +45,11 @@ add_library(trackdyn_core STATIC
   lab/measured_histories.cpp
   fit/law_fit.cpp
   fit/fit_command.cpp
+  temperature/shift.cpp
+  temperature/shift_keys.cpp
   diagnose/diagnose.cpp
+  diagnose/temperature_analysis.cpp
+  diagnose/diagnose_figures.cpp
   diagnose/diagnose_command.cpp
   diagnose/hidden_effect.cpp
   diagnose/campaign.cpp

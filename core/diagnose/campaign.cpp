@@ -138,7 +138,8 @@ Friction size_friction(Zener& z, double share, double x2, const CampaignProtocol
   const double g = std::pow(1.0 + P / P0, z.x);
   const double A = *std::min_element(p.amplitudes.begin(), p.amplitudes.end());
   const std::complex<double> K = z.K(w);
-  const double a = A / (p.sample_length * g * std::abs(K));  // displacement amplitude, m
+  const double a = p.control == lab::Control::force ? A / (p.sample_length * g * std::abs(K))
+                                                    : A;  // displacement amplitude, m
   const double k_friction = share * K.real();
   z.k1 -= k_friction;
   return {k_friction * x2 / berg_storage_ratio(a / x2), x2, share};
@@ -166,7 +167,15 @@ void validate(const CampaignProtocol& p, const CampaignNoise& n) {
           "preloads, frequencies and amplitudes must each hold at least one value");
   for (double P : p.preloads) require(P >= 0.0 && std::isfinite(P), "a preload must be >= 0 N");
   for (double f : p.frequencies) require(f > 0.0 && std::isfinite(f), "a frequency must be > 0 Hz");
-  for (double a : p.amplitudes) require(a > 0.0 && std::isfinite(a), "an amplitude must be > 0 N");
+  for (double a : p.amplitudes)
+    require(a > 0.0 && std::isfinite(a),
+            p.control == lab::Control::force ? "an amplitude must be > 0 N" : "an amplitude must be > 0 m");
+  for (double T : p.temperatures)
+    require(T > -100.0 && T < 200.0, "a temperature must lie in -100 .. 200 deg C");
+  require(p.jitter.frequency >= 0.0 && p.jitter.frequency <= 0.1 && p.jitter.preload >= 0.0 &&
+              p.jitter.preload <= 0.1 && p.jitter.amplitude >= 0.0 && p.jitter.amplitude <= 0.1 &&
+              p.jitter.temperature >= 0.0 && p.jitter.temperature <= 2.0,
+          "jitter must lie in [0, 0.1] (relative) and [0, 2] K (temperature)");
   require(n.relative >= 0.0 && n.relative <= 0.5, "noise.relative must be in [0, 0.5]");
   require(n.absolute_k >= 0.0 && n.absolute_c >= 0.0 && std::isfinite(n.absolute_k) &&
               std::isfinite(n.absolute_c),
@@ -203,18 +212,65 @@ std::string to_string(Effect effect) {
       return "amplitude_dependence";
     case Effect::preload:
       return "preload_dependence";
+    case Effect::temperature:
+      return "temperature_dependence";
   }
   return "unknown";
 }
 
 std::vector<std::string> effect_names() {
-  return {to_string(Effect::frequency), to_string(Effect::amplitude), to_string(Effect::preload)};
+  return {to_string(Effect::frequency), to_string(Effect::amplitude), to_string(Effect::preload),
+          to_string(Effect::temperature)};
 }
 
 std::optional<Effect> parse_effect(std::string_view name) {
-  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload})
+  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload, Effect::temperature})
     if (to_string(e) == name) return e;
   return std::nullopt;
+}
+
+namespace {
+std::vector<double> log_spaced(double lo, double hi, int n) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1)));
+  return v;
+}
+}  // namespace
+
+std::vector<std::string> design_names() {
+  return {"factorial", "amplitude_sweep", "master_curve", "preload_series", "isotherms", "measured"};
+}
+
+CampaignProtocol design_protocol(const std::string& design) {
+  CampaignProtocol p;
+  if (design == "factorial") return p;
+  if (design == "amplitude_sweep") {
+    p.frequencies = {5.0};
+    p.preloads = {20e3};
+    p.amplitudes = log_spaced(0.5e3, 10e3, 12);
+  } else if (design == "master_curve") {
+    p.frequencies = log_spaced(0.5, 50.0, 15);
+    p.preloads = {20e3};
+    p.amplitudes = {2.5e3};
+  } else if (design == "preload_series") {
+    p.frequencies = {5.0};
+    p.amplitudes = {2.5e3};
+    p.preloads = log_spaced(5e3, 60e3, 10);
+  } else if (design == "isotherms") {
+    p.frequencies = log_spaced(0.5, 40.0, 8);
+    p.preloads = {20e3};
+    p.amplitudes = {2.5e3};
+    p.temperatures = {-10.0, 0.0, 10.0, 20.0, 30.0, 40.0, 50.0};
+  } else if (design == "measured") {
+    p.jitter.frequency = 0.005;
+    p.jitter.preload = 0.02;
+    p.jitter.amplitude = 0.04;
+  } else {
+    std::string all;
+    for (const auto& d : design_names()) all += (all.empty() ? "" : ", ") + d;
+    throw InputError("campaign: unknown design '" + design + "' (one of: " + all + ")");
+  }
+  return p;
 }
 
 lab::HarmonicTest campaign_numerics() {
@@ -234,8 +290,11 @@ lab::HarmonicTest campaign_numerics() {
 TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long seed,
                     const CampaignProtocol& protocol) {
   std::vector<Effect> hidden;
-  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload})
+  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload, Effect::temperature})
     if (has(hidden_in, e)) hidden.push_back(e);
+  if (has(hidden, Effect::temperature) && protocol.temperatures.size() < 2)
+    throw InputError(
+        "campaign: a hidden temperature dependence needs a protocol with two temperatures or more");
   Rng base(seed ^ kBaseStream), fx(seed ^ kEffectStream);
   constexpr double spread = 1.4;  // log-uniform factor x/÷ 1.4 on the seed's values
   Zener z{62e6 * base.log_uniform(1.0 / spread, spread), 9.6e6 * base.log_uniform(1.0 / spread, spread),
@@ -248,6 +307,11 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
   const double k3_ratio = fx.log_uniform(0.3, 1.0), tau_decades = fx.uniform(1.0, 2.0);
   const double x2 = fx.log_uniform(20e-6, 150e-6), share = fx.uniform(0.10, 0.40);
   const double dx_c = fx.sign() * fx.uniform(0.20, 0.45);
+  // Temperature (drawn in its own stream so the draws above stay): WLF about the protocol's middle
+  // temperature with C1 in [6, 12] and C2 in [80, 150] K, kept above the divergence: over -10..50 C
+  // a_T spans 4-9 decades, the range rubber pads and ERS compounds show near room temperature.
+  Rng tx(seed ^ 0x74656d70ull);
+  const double c1 = tx.uniform(6.0, 12.0), c2 = tx.uniform(80.0, 150.0);
 
   TruthLaw t;
   t.hidden = hidden;
@@ -260,13 +324,16 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
   std::ostringstream d;
   d << "ERS-like Zener (draw seed " << seed << ": k1_0 " << num(z.k1 / 1e6) << " MN/m^2, k2_0 "
     << num(z.k2 / 1e6) << " MN/m^2, c2_0 " << num(z.c2 / 1e6) << " MN s/m^2, x " << num(z.x) << ")";
-  const bool extended = hidden.size() > 1 || has(hidden, Effect::preload) ||
-                        (hidden.size() == 1 && hidden[0] != Effect::preload && alternative);
-  if (hidden.empty()) {
+  // The law carries the effects but temperature (the host's shift).
+  std::vector<Effect> in_law = hidden;
+  std::erase(in_law, Effect::temperature);
+  const bool extended = in_law.size() > 1 || has(in_law, Effect::preload) ||
+                        (in_law.size() == 1 && in_law[0] != Effect::preload && alternative);
+  if (in_law.empty()) {
     t.law = "zener_preload";
     t.parameters = {{"k1_0", z.k1}, {"k2_0", z.k2}, {"c2_0", z.c2}};
-    d << ", no hidden effect";
-  } else if (!extended && hidden[0] == Effect::frequency) {
+    d << (hidden.empty() ? ", no hidden effect" : ", no effect in the law");
+  } else if (!extended && in_law[0] == Effect::frequency) {
     // Cole-Cole broadening of the drawn Zener: the same relaxed (k1) and unrelaxed (k1 + k2)
     // stiffness and relaxation time; K = ks (k0 + c0 s) / (ks + k0 + c0 s), s = (iw)^alpha.
     const double E0 = z.k1, Einf = z.k1 + z.k2;
@@ -276,7 +343,7 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
         {"k_0", k0}, {"c_0", c0}, {"alpha", alpha}, {"variant", std::string("zener")}, {"k_series_0", ks}};
     d << "; frequency dependence: fractional (Cole-Cole) Zener, alpha " << num(alpha)
       << ", same relaxed/unrelaxed stiffness and relaxation time";
-  } else if (!extended && hidden[0] == Effect::amplitude) {
+  } else if (!extended && in_law[0] == Effect::amplitude) {
     const Friction fr = size_friction(z, share, x2, protocol, P0);
     t.law = "friction_zener";
     t.parameters = {{"k_e", z.k1}, {"k2", z.k2}, {"c2", z.c2}, {"F_fmax", fr.F_fmax}, {"x2", fr.x2}};
@@ -310,6 +377,15 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
     d << what;
   }
   t.parameters.insert(t.parameters.end(), preload.begin(), preload.end());
+  if (has(hidden, Effect::temperature)) {
+    std::vector<double> temps = protocol.temperatures;
+    std::sort(temps.begin(), temps.end());
+    t.shift.horizontal = temperature::Horizontal::wlf;
+    t.shift.reference = temps[temps.size() / 2];
+    t.shift.c1 = c1;
+    t.shift.c2 = std::max(c2, t.shift.reference - temps.front() + 20.0);
+    d << "; temperature dependence: " << t.shift.describe();
+  }
   t.description = d.str();
   return t;
 }
@@ -360,21 +436,32 @@ Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol, 
   const double L = protocol.sample_length;
 
   // The bench, in the order `trackdyn lab` runs a protocol.
-  const std::size_t total =
-      protocol.preloads.size() * protocol.amplitudes.size() * protocol.frequencies.size();
-  for (double P : protocol.preloads)
-    for (double A : protocol.amplitudes)
-      for (double f : protocol.frequencies) {
-        lab::HarmonicTest t = protocol.numerics;
-        t.sample_length = L;
-        t.control = lab::Control::force;
-        t.preload = P;
-        t.amplitude = A;
-        t.frequency = f;
-        c.clean.push_back(lab::run_harmonic_test(*choice.instance, t));
-        c.tests.push_back(t);
-        if (progress) progress(c.tests.size(), total, t);
-      }
+  const std::vector<double> temperatures =
+      protocol.temperatures.empty() ? std::vector<double>{20.0} : protocol.temperatures;
+  const std::size_t total = temperatures.size() * protocol.preloads.size() * protocol.amplitudes.size() *
+                            protocol.frequencies.size();
+  Rng jitter_rng(noise.seed ^ 0x6a697474ull);
+  const auto jittered = [&](double nominal, double sd, bool relative) {
+    if (sd == 0.0) return nominal;
+    const double z = std::clamp(jitter_rng.normal(), -3.0, 3.0);
+    return relative ? nominal * (1.0 + sd * z) : nominal + sd * z;
+  };
+  for (double T : temperatures)
+    for (double P : protocol.preloads)
+      for (double A : protocol.amplitudes)
+        for (double f : protocol.frequencies) {
+          lab::HarmonicTest t = protocol.numerics;
+          t.sample_length = L;
+          t.control = protocol.control;
+          t.preload = jittered(P, protocol.jitter.preload, true);
+          t.amplitude = jittered(A, protocol.jitter.amplitude, true);
+          t.frequency = jittered(f, protocol.jitter.frequency, true);
+          t.temperature = jittered(T, protocol.jitter.temperature, false);
+          t.shift = truth.shift;
+          c.clean.push_back(lab::run_harmonic_test(*choice.instance, t));
+          c.tests.push_back(t);
+          if (progress) progress(c.tests.size(), total, t);
+        }
   const auto wall1 = std::chrono::steady_clock::now();
 
   // The measurement: k/c noise per row, then (signal > 0) the noisy record's reduction.
@@ -423,7 +510,8 @@ Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol, 
       p.frequency = c.tests[i].frequency;
       p.preload = c.tests[i].preload;
       p.amplitude = c.tests[i].amplitude;
-      p.force_amplitude = true;
+      p.force_amplitude = protocol.control == lab::Control::force;
+      if (!protocol.temperatures.empty()) p.temperature = c.tests[i].temperature;
       p.k_eq = c.rows.back().k_eq;
       p.c_eq = c.rows.back().c_eq;
       p.row = c.rows.size();
@@ -449,19 +537,26 @@ Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol, 
                 {"draw_seed", truth.draw_seed ? nlohmann::json(*truth.draw_seed) : nlohmann::json("given")}};
   for (Effect e : c.truth.hidden) j["truth"]["hidden"].push_back(to_string(e));
   j["plugins"] = nlohmann::json::array({plugin::provenance(choice.instance->law())});
-  j["protocol"] = {{"control", "force"},
-                   {"sample_length_m", L},
-                   {"preloads_N", protocol.preloads},
-                   {"amplitudes_N", protocol.amplitudes},
-                   {"frequencies_Hz", protocol.frequencies},
-                   {"order", "preload x amplitude x frequency"},
-                   {"cycles", nm.cycles},
-                   {"settle_cycles", nm.settle_cycles},
-                   {"steps_per_cycle", nm.steps_per_cycle},
-                   {"preload_ramp_s", nm.preload_ramp},
-                   {"preload_hold_s", nm.preload_hold},
-                   {"steady_tolerance", nm.steady_tolerance},
-                   {"max_cycles", nm.max_cycles}};
+  j["protocol"] = {
+      {"control", protocol.control == lab::Control::force ? "force" : "displacement"},
+      {"temperatures_C", protocol.temperatures},
+      {"jitter",
+       {{"frequency", protocol.jitter.frequency},
+        {"preload", protocol.jitter.preload},
+        {"amplitude", protocol.jitter.amplitude},
+        {"temperature_K", protocol.jitter.temperature}}},
+      {"sample_length_m", L},
+      {"preloads_N", protocol.preloads},
+      {protocol.control == lab::Control::force ? "amplitudes_N" : "amplitudes_m", protocol.amplitudes},
+      {"frequencies_Hz", protocol.frequencies},
+      {"order", "preload x amplitude x frequency"},
+      {"cycles", nm.cycles},
+      {"settle_cycles", nm.settle_cycles},
+      {"steps_per_cycle", nm.steps_per_cycle},
+      {"preload_ramp_s", nm.preload_ramp},
+      {"preload_hold_s", nm.preload_hold},
+      {"steady_tolerance", nm.steady_tolerance},
+      {"max_cycles", nm.max_cycles}};
   j["noise"] = {{"relative", noise.relative},
                 {"absolute_k_N_per_m2", noise.absolute_k},
                 {"absolute_c_Ns_per_m2", noise.absolute_c},
@@ -534,14 +629,20 @@ void write_campaign(const Campaign& c, const fs::path& out_dir, bool histories,
       << "# truth: " << law << ", hidden effects: " << effects_text(c.truth) << "; "
       << one_line(c.truth.description) << "\n# truth parameters: " << params << "\n# " << seeds
       << "; noise: " << noise_text
-      << "\n# rows: preload x amplitude x frequency (force control); each condition " << c.noise.replicates
-      << " time(s) in consecutive rows (replicates 1.." << c.noise.replicates << ")\n"
+      << "\n# rows: " << (c.protocol.temperatures.empty() ? "" : "temperature x ")
+      << "preload x amplitude x frequency ("
+      << (c.protocol.control == lab::Control::force ? "force" : "displacement")
+      << " control); each condition " << c.noise.replicates << " time(s) in consecutive rows (replicates 1.."
+      << c.noise.replicates << ")\n"
       << "# sample_length_m = " << full(L) << "\n"
-      << "frequency_Hz,preload_N,amplitude_N,k_eq_N_per_m2,c_eq_Ns_per_m2\n";
+      << "frequency_Hz,preload_N,"
+      << (c.protocol.control == lab::Control::force ? "amplitude_N" : "amplitude_m")
+      << (c.protocol.temperatures.empty() ? "" : ",temperature_C") << ",k_eq_N_per_m2,c_eq_Ns_per_m2\n";
     for (const auto& row : c.rows) {
       const auto& t = c.tests[row.test];
-      o << full(t.frequency) << ',' << full(t.preload) << ',' << full(t.amplitude) << ',' << full(row.k_eq)
-        << ',' << full(row.c_eq) << '\n';
+      o << full(t.frequency) << ',' << full(t.preload) << ',' << full(t.amplitude);
+      if (!c.protocol.temperatures.empty()) o << ',' << full(t.temperature);
+      o << ',' << full(row.k_eq) << ',' << full(row.c_eq) << '\n';
     }
     io::write_text_file(dir.path() / "table.csv", o.str());
   }
@@ -582,7 +683,10 @@ void write_campaign(const Campaign& c, const fs::path& out_dir, bool histories,
                                   std::to_string(c.clean[row.test].harmonic_cycles) +
                                   " harmonic cycles run); noise: " + noise_text});
       idx << "\n[[test]]\nfile = \"" << name << "\"\nfrequency = " << full(t.frequency)
-          << "\npreload = " << full(t.preload) << "\namplitude = " << full(t.amplitude) << "\n";
+          << "\npreload = " << full(t.preload)
+          << (c.protocol.control == lab::Control::force ? "\namplitude = " : "\namplitude_m = ")
+          << full(t.amplitude) << "\n";
+      if (!c.protocol.temperatures.empty()) idx << "temperature = " << full(t.temperature) << "\n";
     }
     io::write_text_file(hd / "index.toml", idx.str());
     run["outputs"]["histories/index.toml"] = "a histories index (trackdyn extract), one CSV per row";

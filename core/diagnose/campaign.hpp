@@ -59,6 +59,7 @@
 #include "lab/measured_table.hpp"
 #include "plugin/registry.hpp"
 #include "scenario/scenario.hpp"
+#include "temperature/shift.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -74,7 +75,7 @@
 
 namespace trackdyn::diagnose {
 
-enum class Effect { frequency, amplitude, preload };
+enum class Effect { frequency, amplitude, preload, temperature };
 
 /// "frequency_dependence", "amplitude_dependence", "preload_dependence".
 [[nodiscard]] std::string to_string(Effect effect);
@@ -93,13 +94,35 @@ enum class Effect { frequency, amplitude, preload };
 /// the preload leaks into the short windows). 72 tests: 0.3-1.0 s of CPU on the project machine.
 [[nodiscard]] lab::HarmonicTest campaign_numerics();
 
+/// Measured conditions: the condition a test really ran at scatters about its nominal value (the
+/// table records the measured one, the bench runs it): relative standard deviations for
+/// frequency, preload and amplitude, K for temperature. All zero: nominal conditions.
+struct ConditionJitter {
+  double frequency = 0.0, preload = 0.0, amplitude = 0.0;  ///< relative
+  double temperature = 0.0;                                ///< K
+};
+
 struct CampaignProtocol {
   double sample_length = 0.75;                           ///< m
   std::vector<double> preloads{6e3, 20e3, 40e3, 55e3};   ///< N, static force on the sample
   std::vector<double> frequencies{1, 2, 5, 10, 20, 40};  ///< Hz
-  std::vector<double> amplitudes{1e3, 2.5e3, 5e3};       ///< N, force amplitude
+  std::vector<double> amplitudes{1e3, 2.5e3, 5e3};       ///< N (force control) or m (displacement)
+  lab::Control control = lab::Control::force;            ///< what the amplitudes are
+  std::vector<double> temperatures;                      ///< deg C; empty: no temperature column (20 C)
+  ConditionJitter jitter;                                ///< measured, not nominal, conditions
   lab::HarmonicTest numerics = campaign_numerics();      ///< cycles, steps, steady tolerance, ...
 };
+
+/// Named designs of the tests labs run (bench_diagnose and the tests):
+///   factorial      the default grid above (preload x amplitude x frequency, force control);
+///   amplitude_sweep  one frequency (5 Hz) and preload (20 kN), 12 force amplitudes 0.5-10 kN;
+///   master_curve   one amplitude (2.5 kN) and preload (20 kN), 15 frequencies 0.5-50 Hz;
+///   preload_series one frequency (5 Hz) and amplitude (2.5 kN), 10 preloads 5-60 kN;
+///   isotherms      7 temperatures -10..50 C x 8 frequencies 0.5-40 Hz at 20 kN, 2.5 kN;
+///   measured       the factorial grid with measured conditions (jitter: frequency 0.5 %,
+///                  preload 2 %, amplitude 4 %).
+[[nodiscard]] CampaignProtocol design_protocol(const std::string& design);
+[[nodiscard]] std::vector<std::string> design_names();
 
 struct CampaignNoise {
   double relative = 0.01;   ///< relative standard deviation of k_eq and c_eq
@@ -115,6 +138,7 @@ using ParameterValue = std::variant<double, std::string>;  ///< a real, or a cho
 struct TruthLaw {
   std::string law;
   std::vector<std::pair<std::string, ParameterValue>> parameters;  ///< as a scenario's [law.parameters]
+  temperature::Shift shift{};  ///< the host's time-temperature shift (temperature effect), else inactive
   std::vector<Effect> hidden;  ///< the effects the truth holds beyond an ERS-like Zener
   std::string description;
   std::optional<unsigned long long> draw_seed;  ///< draw_truth's seed; empty for a given truth

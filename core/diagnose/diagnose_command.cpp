@@ -1,6 +1,7 @@
 #include "diagnose/diagnose_command.hpp"
 
 #include "diagnose/diagnose.hpp"
+#include "diagnose/diagnose_figures.hpp"
 #include "fit/law_fit.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
@@ -71,12 +72,64 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
   o.min_gain = d.real("min_gain", "1", "held-out error reduction needed to name a cause", 0.10, 0.0, 0.99);
   o.min_delta_bic = d.real("min_delta_bic", "1", "BIC reduction needed to name a cause", 10.0, 0.0, 1e6);
   o.max_causes = static_cast<int>(d.integer("max_causes", "causes named at most", 2, 1, 3));
+  o.min_effect = d.real("min_effect", "1", "effect (noise units) needed to name a cause without an extension",
+                        2.0, 0.0, 1e6);
   o.starts = static_cast<int>(d.integer("starts", "random starts per full-data fit", 4, 0, 100));
   o.seed = static_cast<unsigned long long>(d.integer("seed", "seed of the random starts", 1, 0, 1LL << 62));
-  d.finish({"alpha", "min_gain", "min_delta_bic", "max_causes", "starts", "seed"});
-  resolved["diagnose"] = d.resolved;
-  if (auto bt = root.table("baseline", false, "the baseline law's fixed parameters")) {
-    bt->expect({"parameters"});
+  if (d.has("noise"))
+    o.noise.stated_k = o.noise.stated_c = d.real(
+        "noise", "1", "the instrument's precision, relative (both quantities)", std::nullopt, 1e-6, 1.0);
+  if (d.has("noise_k"))
+    o.noise.stated_k =
+        d.real("noise_k", "1", "the instrument's precision of k_eq, relative", std::nullopt, 1e-6, 1.0);
+  if (d.has("noise_c"))
+    o.noise.stated_c =
+        d.real("noise_c", "1", "the instrument's precision of c_eq, relative", std::nullopt, 1e-6, 1.0);
+  o.noise.force_stated =
+      d.flag("use_stated_noise", "use the stated precision even where the data give one", false);
+  if (o.noise.force_stated && !o.noise.stated_k)
+    throw scenario::InputError(file +
+                               ": [diagnose] use_stated_noise = true needs noise (or noise_k) to be given");
+  if (auto gt = d.table("grouping", false, "tolerances that group measured conditions into levels")) {
+    o.grouping.frequency =
+        gt->real("frequency", "1", "relative tolerance of a frequency level", 0.02, 0.0, 0.5);
+    o.grouping.preload = gt->real("preload", "1", "relative tolerance of a preload level", 0.05, 0.0, 0.5);
+    o.grouping.amplitude =
+        gt->real("amplitude", "1", "relative tolerance of an amplitude level", 0.10, 0.0, 0.5);
+    o.grouping.temperature = gt->real("temperature", "K", "tolerance of a temperature level", 1.0, 0.0, 50.0);
+    gt->finish({"frequency", "preload", "amplitude", "temperature"});
+    resolved["diagnose"]["grouping"] = gt->resolved;
+  }
+  d.finish({"alpha", "min_gain", "min_delta_bic", "min_effect", "max_causes", "starts", "seed", "noise",
+            "noise_k", "noise_c", "use_stated_noise", "grouping"});
+  if (!resolved["diagnose"].is_object()) resolved["diagnose"] = nlohmann::json::object();
+  for (auto& [k, v] : d.resolved.items()) resolved["diagnose"][k] = v;
+  if (auto bt = root.table("baseline", false, "the baseline law's fixed and free parameters")) {
+    bt->expect({"parameters", "free"});
+    if (bt->has("free")) {
+      const plugin::Law& law = registry.find(rq.law);
+      std::vector<std::string> names;
+      for (const auto& spec : law.schema())
+        if (spec.kind == TD_PARAM_REAL) names.emplace_back(spec.name);
+      const toml::array* list = bt->node("free") ? bt->node("free")->as_array() : nullptr;
+      if (!list || list->empty())
+        throw scenario::InputError(bt->where("free") + "key '" + bt->path("free") +
+                                   "': a non-empty list of parameter names of '" + rq.law +
+                                   "' (real parameters)");
+      for (const auto& item : *list) {
+        const auto* w = item.as_string();
+        const std::string name = w ? w->get() : "";
+        if (std::find(names.begin(), names.end(), name) == names.end()) {
+          const std::string guess = scenario::closest(name, names);
+          throw scenario::InputError(bt->where("free") + "key '" + bt->path("free") + "': '" + name +
+                                     "' is not a real parameter of '" + rq.law + "'" +
+                                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+        }
+        o.baseline_free.push_back(name);
+      }
+      bt->consume("free");
+      resolved["baseline"]["free"] = o.baseline_free;
+    }
     if (auto pt = bt->table("parameters", false, "fixed parameter values")) {
       const plugin::Law& law = registry.find(rq.law);
       std::vector<std::string> names;
@@ -95,7 +148,7 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
       pt->finish(names);
       resolved["baseline"]["parameters"] = pt->resolved;
     }
-    bt->finish({"parameters"});
+    bt->finish({"parameters", "free"});
   }
   root.finish({"description", "diagnose", "baseline"});
   return o;
@@ -109,22 +162,40 @@ const ResidualTest* find_test(const ModelFit& m, Variable v, char q) {
 
 std::string quantity_name(char q) { return q == 'k' ? "k_eq" : q == 'c' ? "c_eq" : "c_eq/k_eq"; }
 
-// The evidence for a cause in words: the residual tests of its variable in the current model.
-std::string evidence(const Diagnosis& d, const CandidateScore& cs, const ModelFit& current) {
+// The model whose residuals named cause `k` was read from: the baseline, or the extension adopted
+// in the round before.
+const ModelFit& model_before(const Diagnosis& d, std::size_t k) {
+  for (std::size_t j = k; j-- > 0;)
+    if (d.named[j].candidate) return d.candidates[*d.named[j].candidate].fit;
+  return d.baseline;
+}
+
+// The evidence for a named cause in words: the residual tests of its variable, then the extension.
+std::string evidence(const Diagnosis& d, std::size_t k) {
+  const NamedCause& nc = d.named[k];
+  const ModelFit& current = model_before(d, k);
   std::ostringstream o;
-  const Variable v = variable_of(cs.cause);
-  o << "the " << (cs.round == 1 ? "baseline's" : "extended model's") << " residuals depend on "
+  const Variable v = variable_of(nc.cause);
+  o << "the " << (&current == &d.baseline ? "baseline's" : "extended model's") << " residuals depend on "
     << to_string(v) << " with the other variables held fixed:";
   for (char q : {'k', 'c', 'l'})
-    if (const auto* t = find_test(current, v, q))
-      o << " " << quantity_name(q) << " F = " << sci(t->F) << ", p = " << sci(t->p) << ", level effects RMS "
-        << pct(t->effect_rms) << ";";
-  o << " (noise k_eq " << pct(d.noise.sigma_k) << ", c_eq " << pct(d.noise.sigma_c) << ");";
-  o << " " << cs.fit.spec.law << " (+" << cs.fit.n_free - d.baseline.n_free
-    << " parameters vs the baseline) lowers "
-    << "the held-out error on leave-one-" << to_string(v) << "-out folds from " << sci(cs.before.error)
-    << " to " << sci(cs.after.error) << " noise units (gain " << pct(cs.gain) << "), dBIC "
-    << sci(cs.delta_bic);
+    if (const auto* t = find_test(current, v, q); t && t->testable)
+      o << " " << quantity_name(q) << " F = " << sci(t->F) << ", p = " << sci(t->p) << ", effect RMS "
+        << pct(t->effect_rms) << (t->marginal ? " (tested alone: confounded with another variable)" : "")
+        << ";";
+  o << " (noise k_eq " << pct(d.noise.sigma_k) << ", c_eq " << pct(d.noise.sigma_c) << ", " << d.noise.method
+    << "; effect " << sci(nc.evidence.effect) << " noise units); " << nc.residual_shape;
+  if (nc.candidate) {
+    const auto& cs = d.candidates[*nc.candidate];
+    o << "; " << cs.fit.spec.id << " (+" << cs.fit.spec.added << " parameters vs the baseline) lowers "
+      << "the held-out error on " << to_string(v) << " folds from " << sci(cs.before.error) << " to "
+      << sci(cs.after.error) << " noise units (gain " << pct(cs.gain) << "), dBIC " << sci(cs.delta_bic);
+  } else {
+    o << "; no library extension generalises across its levels ("
+      << (nc.best_candidate.empty() ? std::string("none offered for this baseline")
+                                    : "best " + nc.best_candidate + ", held-out gain " + pct(nc.best_gain))
+      << "): what would capture it: " << nc.suggestion;
+  }
   return o.str();
 }
 
@@ -300,8 +371,9 @@ void write_curves(const fs::path& dir, const Diagnosis& d, const lab::MeasuredTa
         if (std::isfinite(P)) p.preload = P;
         if (std::isfinite(A)) p.amplitude = A;
         p.force_amplitude = force;
-        const auto mb = fit::analytic_point(*b, p, L);
-        const auto me = e ? fit::analytic_point(*e, p, L) : fit::PointModel{std::nan(""), std::nan("")};
+        const auto mb = fit::analytic_point(*b, p, L, d.baseline.outcome.shift);
+        const auto me = e ? fit::analytic_point(*e, p, L, d.extended->outcome.shift)
+                          : fit::PointModel{std::nan(""), std::nan("")};
         csv.row({P, A, p.frequency, mb.k_eq, mb.c_eq, me.k_eq, me.c_eq});
       }
   csv.close();
@@ -327,8 +399,8 @@ std::string residual_map_script(const Diagnosis& d) {
     for (const auto& v : d.variables) {
       const auto& [c, label] = col.at(v.variable);
       const std::string x = v.variable == Variable::preload ? "($3/1e3)" : "" + std::to_string(c);
-      g << (v.variable == Variable::frequency ? "set logscale x\n" : "unset logscale x\n") << "set xlabel '"
-        << label << "'\nset ylabel '" << (row == 0 ? "k_{eq}" : "c_{eq}") << " log residual / noise'\n"
+      g << log_axis(v) << "set xlabel '" << label << "'\nset ylabel '" << (row == 0 ? "k_{eq}" : "c_{eq}")
+        << " log residual / noise'\n"
         << "plot 'residuals.csv' skip 3 using " << x << ":" << (row == 0 ? 16 : 17)
         << " with points pt 7 ps 0.6 lc rgb '#c0392b' title 'baseline'";
       if (d.extended)
@@ -458,6 +530,8 @@ std::vector<LoopShape> write_loops(const fs::path& dir, const Diagnosis& d, cons
         ht.amplitude = s.amplitude;
         ht.control = force ? lab::Control::force : lab::Control::displacement;
         ht.frequency = s.frequency;
+        ht.shift = models[m]->outcome.shift;
+        ht.temperature = et.test.temperature.value_or(20.0);
         ht.steady_tolerance = 1e-6;
         ht.preload_hold = std::max(2.0, 10.0 / s.frequency);
         hit = runs.emplace(key, lab::run_harmonic_test(*inst, ht)).first;
@@ -627,13 +701,14 @@ Passage run_passage(const fs::path& dir, const fs::path& scenario_file, const Di
 
 std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const DiagnoseRequest& rq,
                    const plugin::Registry& reg, const std::vector<LoopShape>& loops,
-                   const std::optional<Passage>& passage, bool figures) {
+                   const std::optional<Passage>& passage, bool figures,
+                   const std::vector<std::string>& data_figures) {
   std::ostringstream o;
   o << "# Diagnosis of `" << d.baseline.spec.law << "` on " << rq.data.filename().string() << "\n\n";
   o << "**Cause: `" << d.cause() << "`**";
   if (d.named.size() > 1) {
     o << " (named causes, strongest first:";
-    for (std::size_t i : d.named) o << " `" << to_string(d.candidates[i].cause) << "`";
+    for (const auto& nc : d.named) o << " `" << to_string(nc.cause) << "`";
     o << ")";
   }
   o << ".\n\n## Data\n\n" << t.points.size() << " tests from `" << rq.data.string() << "`";
@@ -645,19 +720,13 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     o << ")\n";
   }
   o << "\nNoise (relative, one standard deviation): k_eq " << pct(d.noise.sigma_k) << ", c_eq "
-    << pct(d.noise.sigma_c) << ", estimated from "
-    << (d.noise.method == "replicates"
-            ? std::to_string(d.noise.replicate_groups) + " groups of replicates (pure error, " +
-                  std::to_string(d.noise.dof) + " degrees of freedom)"
-            : "the residuals of an additive model of the baseline's log residuals in the "
-              "test variables (no replicates; " +
-                  std::to_string(d.noise.dof) +
-                  " degrees of freedom; interaction-type misfit counts as noise, so this errs "
-                  "towards no alarm)")
+    << pct(d.noise.sigma_c) << ", estimated from " << d.noise.detail
     << ". Every residual below is ln(measured/model) divided by this noise; the fits use the same weighting "
        "(log objective, damping weight "
     << num(d.damping_weight) << ").\n\n";
   for (const auto& n : d.notes) o << "- Note: " << n << "\n";
+  if (figures)
+    for (const auto& f : data_figures) o << "\n![" << f.substr(0, f.size() - 4) << "](" << f << ")\n";
   o << "\n## What the baseline gets wrong\n\n`" << d.baseline.spec.law << "` fitted (free:";
   for (const auto& f : d.baseline.spec.free) o << " " << f;
   o << "): RMS relative error k_eq " << pct(d.baseline.outcome.rms_rel_k) << ", c_eq "
@@ -670,7 +739,10 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
   for (const auto& tt : d.baseline.tests) {
     o << "| " << to_string(tt.variable) << " | " << quantity_name(tt.quantity) << " | " << sci(tt.F) << " | "
       << sci(tt.p) << " | " << pct(tt.effect_rms) << " | "
-      << (tt.p < d.test_level ? "**systematic**" : "within noise") << " |";
+      << (!tt.testable          ? "untestable"
+          : tt.p < d.test_level ? "**systematic**"
+                                : "within noise")
+      << (tt.marginal ? " (alone: confounded)" : "") << " |";
     if (d.extended)
       if (const auto* e = find_test(*d.extended, tt.variable, tt.quantity)) o << " " << sci(e->p) << " |";
     o << "\n";
@@ -685,29 +757,35 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
        "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : d.candidates)
     o << "| " << c.round << " | " << to_string(c.cause) << " | `" << c.fit.spec.id << "` | "
-      << c.fit.n_free - d.baseline.n_free << " | " << sci(c.before.error) << " | " << sci(c.after.error)
-      << " | " << pct(c.gain) << " | " << sci(c.delta_bic) << " | " << (c.named ? "**named**" : c.verdict)
-      << " |\n";
+      << c.fit.spec.added << " | " << sci(c.before.error) << " | " << sci(c.after.error) << " | "
+      << pct(c.gain) << " | " << sci(c.delta_bic) << " | " << (c.named ? "**named**" : c.verdict) << " |\n";
   if (d.extended) {
     const auto& e = *d.extended;
     o << "\n## The extension\n\n`" << e.spec.law << "`, fitted (RMS relative error k_eq "
       << pct(e.outcome.rms_rel_k) << ", c_eq " << pct(e.outcome.rms_rel_c)
       << "). Paste-ready in `extended_law.toml`:\n\n```toml\n"
       << law_snippet(reg, e, "") << "```\n\n## The gain\n\n";
-    for (std::size_t i : d.named) {
-      const auto& c = d.candidates[i];
+    for (std::size_t k = 0; k < d.named.size(); ++k) {
+      if (!d.named[k].candidate) continue;
+      const auto& c = d.candidates[*d.named[k].candidate];
       o << "- `" << to_string(c.cause) << "`: held-out error " << sci(c.before.error) << " -> "
         << sci(c.after.error) << " noise units (gain " << pct(c.gain) << "); relative RMS k_eq "
         << pct(c.before.rel_k) << " -> " << pct(c.after.rel_k) << ", c_eq " << pct(c.before.rel_c) << " -> "
-        << pct(c.after.rel_c)
-        << ". Evidence: " << evidence(d, c, c.round == 1 ? d.baseline : d.candidates[d.named[0]].fit)
-        << ".\n";
+        << pct(c.after.rel_c) << ". Evidence: " << evidence(d, k) << ".\n";
     }
     if (figures) o << "\n![curves](curves.png)\n";
-  } else {
-    o << "\n## Verdict\n\nNo extension of the library improves the held-out error beyond the noise with a "
-         "systematic residual to remove: the baseline stands for these data.\n";
   }
+  bool unexplained = false;
+  for (const auto& nc : d.named) unexplained |= !nc.candidate;
+  if (unexplained) {
+    o << "\n## Causes the library has no law for\n\n";
+    for (std::size_t k = 0; k < d.named.size(); ++k)
+      if (!d.named[k].candidate)
+        o << "- `" << to_string(d.named[k].cause) << "`: " << evidence(d, k) << ".\n";
+  }
+  if (d.named.empty())
+    o << "\n## Verdict\n\nNo variable moves the residual beyond the noise: the baseline stands for these "
+         "data.\n";
   if (!loops.empty()) {
     o << "\n## Loops (time histories)\n\nHigher-harmonic share of the response signal (noise excluded), "
          "measured "
@@ -793,6 +871,8 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
     io::render_gnuplot(out, "residual_map", residual_map_script(d), false, true);
     io::render_gnuplot(out, "curves", curves_script(d, table), false, true);
   }
+  const std::vector<std::string> data_figures =
+      write_data_figures(out, d, table, registry, rq.figure, rq.quiet || !rq.figure);
   std::vector<LoopShape> loops;
   if (histories) {
     if (!rq.quiet)
@@ -823,16 +903,36 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   nlohmann::json j;
   j["cause"] = d.cause();
   j["causes"] = nlohmann::json::array();
-  for (std::size_t i : d.named) {
-    const auto& c = d.candidates[i];
+  for (std::size_t k = 0; k < d.named.size(); ++k) {
+    const NamedCause& nc = d.named[k];
+    if (!nc.candidate) {
+      j["causes"].push_back({{"effect", to_string(nc.cause)},
+                             {"evidence", evidence(d, k)},
+                             {"extension", nullptr},
+                             {"library_lacks_extension", true},
+                             {"effect_noise_units", nc.evidence.effect},
+                             {"p", nc.evidence.p},
+                             {"best_candidate", nc.best_candidate},
+                             {"best_gain", nc.best_gain},
+                             {"residual_shape", nc.residual_shape},
+                             {"suggestion", nc.suggestion},
+                             {"round", nc.evidence.round}});
+      continue;
+    }
+    const auto& c = d.candidates[*nc.candidate];
     const plugin::Law& law = registry.find(c.fit.spec.law);
     j["causes"].push_back(
         {{"effect", to_string(c.cause)},
-         {"evidence", evidence(d, c, c.round == 1 ? d.baseline : d.candidates[d.named[0]].fit)},
+         {"evidence", evidence(d, k)},
+         {"library_lacks_extension", false},
+         {"effect_noise_units", nc.evidence.effect},
+         {"p", nc.evidence.p},
+         {"residual_shape", nc.residual_shape},
+         {"temperature_shift", c.fit.outcome.shift.active() ? c.fit.outcome.shift.describe() : ""},
          {"extension",
           {{"law", c.fit.spec.law}, {"parameters", parameters_json(law, for_time_domain(registry, c.fit))}}},
          {"model", c.fit.spec.id},
-         {"added_parameters", c.fit.n_free - d.baseline.n_free},
+         {"added_parameters", c.fit.spec.added},
          {"heldout_error_before", c.before.error},
          {"heldout_error_after", c.after.error},
          {"heldout_relative_error_before", {{"k_eq", c.before.rel_k}, {"c_eq", c.before.rel_c}}},
@@ -841,14 +941,15 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
          {"delta_bic", c.delta_bic},
          {"round", c.round}});
   }
-  j["gain"] = d.named.empty() ? 0.0 : d.candidates[d.named.front()].gain;
+  j["gain"] =
+      d.named.empty() || !d.named.front().candidate ? 0.0 : d.candidates[*d.named.front().candidate].gain;
   j["candidates"] = nlohmann::json::array();
   for (const auto& c : d.candidates)
     j["candidates"].push_back({{"cause", to_string(c.cause)},
                                {"round", c.round},
                                {"model", c.fit.spec.id},
                                {"law", c.fit.spec.law},
-                               {"added_parameters", c.fit.n_free - d.baseline.n_free},
+                               {"added_parameters", c.fit.spec.added},
                                {"variable_systematic", c.variable_systematic},
                                {"heldout_before", heldout_json(c.before)},
                                {"heldout_after", heldout_json(c.after)},
@@ -881,7 +982,8 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
     j["passage"] = p;
   }
   io::write_json(out / "diagnosis.json", j);
-  io::write_text_file(out / "report.md", report(d, table, rq, registry, loops, passage, figures));
+  io::write_text_file(out / "report.md",
+                      report(d, table, rq, registry, loops, passage, figures, data_figures));
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json run;
@@ -900,7 +1002,7 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
 
   DiagnoseSummary s;
   s.cause = d.cause();
-  for (std::size_t i : d.named) s.causes.push_back(to_string(d.candidates[i].cause));
+  for (const auto& nc : d.named) s.causes.push_back(to_string(nc.cause));
   s.gain = j["gain"].get<double>();
   if (!rq.quiet) {
     std::printf("diagnose: cause %s", s.cause.c_str());
@@ -909,8 +1011,11 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
       for (const auto& c : s.causes) std::printf(" %s", c.c_str());
       std::printf(")");
     }
-    if (!d.named.empty()) {
-      const auto& c = d.candidates[d.named.front()];
+    if (!d.named.empty() && !d.named.front().candidate)
+      std::printf("; no library extension captures it (best gain %.1f %%)",
+                  100.0 * d.named.front().best_gain);
+    if (!d.named.empty() && d.named.front().candidate) {
+      const auto& c = d.candidates[*d.named.front().candidate];
       std::printf("; extension %s; held-out error %.3g -> %.3g noise units (gain %.1f %%)",
                   c.fit.spec.law.c_str(), c.before.error, c.after.error, 100.0 * c.gain);
     }

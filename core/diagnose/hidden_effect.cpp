@@ -7,13 +7,14 @@ namespace trackdyn::diagnose {
 
 TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, int replicates,
                       unsigned long long seed, const plugin::Registry& registry,
-                      const DiagnoseOptions& options) {
+                      const DiagnoseOptions& options, const std::string& design) {
   const auto t0 = std::chrono::steady_clock::now();
   TrialResult r;
   r.hidden = hidden;
   r.noise = relative_noise;
   r.seed = seed;
-  const CampaignProtocol protocol;
+  r.design = design;
+  const CampaignProtocol protocol = design_protocol(design);
   CampaignNoise noise;
   noise.relative = relative_noise;
   noise.replicates = replicates;
@@ -26,11 +27,12 @@ TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, 
   std::vector<std::string> expected;
   for (Effect e : hidden) expected.push_back(to_string(e));
   r.min_gain = d.named.empty() ? 0.0 : 1.0;
-  for (std::size_t i : d.named) {
-    r.causes.push_back(to_string(d.candidates[i].cause));
-    r.min_gain = std::min(r.min_gain, d.candidates[i].gain);
+  for (const auto& nc : d.named) {
+    r.causes.push_back(to_string(nc.cause));
+    r.min_gain = std::min(r.min_gain, nc.candidate ? d.candidates[*nc.candidate].gain : 0.0);
   }
-  r.gain = d.named.empty() ? 0.0 : d.candidates[d.named.front()].gain;
+  r.gain =
+      d.named.empty() || !d.named.front().candidate ? 0.0 : d.candidates[*d.named.front().candidate].gain;
   std::vector<std::string> a = r.causes, b = expected;
   std::sort(a.begin(), a.end());
   std::sort(b.begin(), b.end());

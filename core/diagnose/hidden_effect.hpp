@@ -15,18 +15,21 @@ struct TrialResult {
   std::vector<Effect> hidden;
   double noise = 0.0;
   unsigned long long seed = 0;
-  std::string cause;                ///< primary named cause or "none"
-  std::vector<std::string> causes;  ///< every named cause, strongest first
-  bool correct = false;             ///< the named set equals the hidden set (none: nothing named)
-  double gain = 0.0;                ///< primary cause's held-out gain (0 for none)
-  double min_gain = 0.0;            ///< smallest gain among the named causes
-  double seconds = 0.0;             ///< campaign + diagnosis
-  std::string truth;                ///< the truth's description
+  std::string cause;                 ///< primary named cause or "none"
+  std::vector<std::string> causes;   ///< every named cause, strongest first
+  bool correct = false;              ///< the named set equals the hidden set (none: nothing named)
+  double gain = 0.0;                 ///< primary cause's held-out gain (0 for none)
+  double min_gain = 0.0;             ///< smallest gain among the named causes
+  double seconds = 0.0;              ///< campaign + diagnosis
+  std::string truth;                 ///< the truth's description
+  std::string design = "factorial";  ///< the protocol (design_protocol)
 };
 
-/// Seeds: the truth from `seed`, the noise from seed + 1000003. Replicates as given.
+/// Seeds: the truth from `seed`, the noise from seed + 1000003. Replicates as given; the tests
+/// of `design` (diagnose/campaign.hpp design_protocol).
 [[nodiscard]] TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, int replicates,
                                     unsigned long long seed, const plugin::Registry& registry,
-                                    const DiagnoseOptions& options = {});
+                                    const DiagnoseOptions& options = {},
+                                    const std::string& design = "factorial");
 
 }  // namespace trackdyn::diagnose

@@ -34,9 +34,20 @@ struct Problem {
     std::vector<double> v = setup.values;
     for (std::size_t i = 0; i < setup.free.size(); ++i) {
       const auto& fp = setup.free[i];
-      v[fp.index] = std::clamp(theta[i][0] * scale(i), fp.lower, fp.upper);
+      if (!fp.shift) v[fp.index] = std::clamp(theta[i][0] * scale(i), fp.lower, fp.upper);
     }
     return v;
+  }
+  // The temperature shift from theta (its free parameters follow FreeParameter::shift).
+  temperature::Shift shift_of(double const* const* theta) const {
+    temperature::Shift t = setup.shift;
+    for (std::size_t i = 0; i < setup.free.size(); ++i) {
+      const auto& fp = setup.free[i];
+      if (fp.shift)
+        t.set(static_cast<temperature::ShiftParameter>(fp.index),
+              std::clamp(theta[i][0] * scale(i), fp.lower, fp.upper));
+    }
+    return t;
   }
   double scale(std::size_t i) const { return scales[i]; }
   // The last plugin error met during the search (the law refused values or failed): a search in
@@ -48,7 +59,8 @@ struct Problem {
     last_failure = what;
   }
   // Residuals for full values; false when the law rejects them or the bench fails.
-  bool residuals(std::span<const double> values, double* r, std::vector<PointResidual>* out) const {
+  bool residuals(std::span<const double> values, const temperature::Shift& shift, double* r,
+                 std::vector<PointResidual>* out) const {
     std::shared_ptr<plugin::LawInstance> instance;
     try {
       if (setup.model == ModelKind::analytic) instance = setup.law->create(values);
@@ -60,7 +72,8 @@ struct Problem {
       const auto& p = table.points[k];
       PointModel m;
       try {
-        m = instance ? analytic_point(*instance, p) : model_point(setup, values, p, length);
+        m = instance ? fit::analytic_point(*instance, p, length, shift)
+                     : model_point(setup, values, p, length);
       } catch (const plugin::PluginError& e) {
         note_failure(e.what());
         return false;
@@ -86,16 +99,13 @@ struct Problem {
     }
     return true;
   }
-  PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& p) const {
-    return fit::analytic_point(law, p, length);
-  }
 };
 
 struct CostFunctor {
   const Problem* problem;
   bool operator()(double const* const* theta, double* r) const {
     const auto v = problem->values_of(theta);
-    return problem->residuals(v, r, nullptr);
+    return problem->residuals(v, problem->shift_of(theta), r, nullptr);
   }
 };
 
@@ -223,6 +233,30 @@ PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoi
   const auto K = first_harmonic_stiffness(law, point, sample_length);
   return {K.real() / sample_length, K.imag() / (w * sample_length)};
 }
+
+std::complex<double> first_harmonic_stiffness(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                                              double sample_length, const temperature::Shift& shift) {
+  if (!shift.active()) return first_harmonic_stiffness(law, point, sample_length);
+  if (!point.temperature)
+    throw std::invalid_argument("a temperature shift needs every point's temperature (row " +
+                                std::to_string(point.row) + " has none)");
+  // K*(w; T) = b_T K*_ref(a_T w; P / b_T): the law at the reduced frequency, its force scaled by
+  // b_T (so the law's own preload measure is the force divided by b_T), the displacement
+  // amplitude unchanged (a force amplitude is divided by b_T like the preload).
+  const double aT = shift.a(*point.temperature), bT = shift.b(*point.temperature);
+  lab::MeasuredPoint reduced = point;
+  reduced.frequency = point.frequency * aT;
+  if (point.preload) reduced.preload = *point.preload / bT;
+  if (point.amplitude && point.force_amplitude) reduced.amplitude = *point.amplitude / bT;
+  return bT * first_harmonic_stiffness(law, reduced, sample_length);
+}
+
+PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                          double sample_length, const temperature::Shift& shift) {
+  const double w = 2.0 * M_PI * point.frequency;
+  const auto K = first_harmonic_stiffness(law, point, sample_length, shift);
+  return {K.real() / sample_length, K.imag() / (w * sample_length)};
+}
 const char* to_string(ModelKind m) { return m == ModelKind::analytic ? "analytic" : "bench"; }
 
 PointModel model_point(const FitSetup& setup, std::span<const double> values, const lab::MeasuredPoint& point,
@@ -290,9 +324,10 @@ FitOutcome fit_law(const FitSetup& setup, const lab::MeasuredTable& table) {
   std::vector<const double*> ptrs;
   for (auto& th : best.theta) ptrs.push_back(&th);
   out.values = prob.values_of(ptrs.data());
+  out.shift = prob.shift_of(ptrs.data());
   std::vector<double> r(nr);
   out.residuals.resize(table.points.size());
-  if (!prob.residuals(out.values, r.data(), &out.residuals))
+  if (!prob.residuals(out.values, out.shift, r.data(), &out.residuals))
     throw std::runtime_error("fit: the model failed at the optimum");
   out.ssr = 0.0;
   for (double x : r) out.ssr += x * x;
@@ -302,16 +337,21 @@ FitOutcome fit_law(const FitSetup& setup, const lab::MeasuredTable& table) {
 
   // Covariance in variables scaled by the optimum (columns dr/dln p: the singularity test is then
   // independent of units), a fresh problem at the optimum, bound-active blocks constant.
+  const auto free_value = [&](std::size_t i) {
+    const auto& fp = setup.free[i];
+    return fp.shift ? out.shift.get(static_cast<temperature::ShiftParameter>(fp.index))
+                    : out.values[fp.index];
+  };
   std::vector<double> cov_scales = scales;
   for (std::size_t i = 0; i < nf; ++i)
-    if (const double v = std::abs(out.values[setup.free[i].index]); v > 0.0) cov_scales[i] = v;
+    if (const double v = std::abs(free_value(i)); v > 0.0) cov_scales[i] = v;
   const Problem cprob{setup, table, prob.length, cov_scales, {}, {}};
   std::vector<double> theta(nf);
-  for (std::size_t i = 0; i < nf; ++i) theta[i] = out.values[setup.free[i].index] / cov_scales[i];
+  for (std::size_t i = 0; i < nf; ++i) theta[i] = free_value(i) / cov_scales[i];
   std::vector<bool> at_bound(nf, false);
   for (std::size_t i = 0; i < nf; ++i) {
     const auto& fp = setup.free[i];
-    const double v = out.values[fp.index];
+    const double v = free_value(i);
     const double tol = 1e-9 * std::max(std::abs(v), scales[i]);
     at_bound[i] =
         (std::isfinite(fp.lower) && v - fp.lower <= tol) || (std::isfinite(fp.upper) && fp.upper - v <= tol);
@@ -361,15 +401,20 @@ FitOutcome fit_law(const FitSetup& setup, const lab::MeasuredTable& table) {
           ? boost::math::quantile(boost::math::complement(boost::math::students_t(out.dof), alpha / 2.0))
           : kNaN;
   const auto schema = setup.law->schema();
-  for (std::size_t k = 0; k < schema.size(); ++k) {
+  const auto shift_parameters = out.shift.parameters();
+  for (std::size_t k = 0; k < schema.size() + shift_parameters.size(); ++k) {
+    const bool is_shift = k >= schema.size();
+    const std::size_t index = is_shift ? static_cast<std::size_t>(shift_parameters[k - schema.size()])
+                                       : k;  // schema or ShiftParameter
     ParameterEstimate e;
-    e.name = schema[k].name;
-    e.unit = schema[k].unit;
-    e.value = out.values[k];
+    e.name = is_shift ? out.shift.name(shift_parameters[k - schema.size()]) : std::string(schema[k].name);
+    e.unit = is_shift ? temperature::Shift::unit(shift_parameters[k - schema.size()], out.shift.horizontal)
+                      : std::string(schema[k].unit);
+    e.value = is_shift ? out.shift.get(shift_parameters[k - schema.size()]) : out.values[k];
     e.std_error = e.ci_lower = e.ci_upper = kNaN;
     e.initial = e.lower = e.upper = kNaN;
     for (std::size_t i = 0; i < nf; ++i) {
-      if (setup.free[i].index != k) continue;
+      if (setup.free[i].index != index || setup.free[i].shift != is_shift) continue;
       e.free = true;
       e.at_bound = at_bound[i];
       e.initial = setup.free[i].initial;

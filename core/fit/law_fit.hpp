@@ -32,6 +32,7 @@
 #include "lab/harmonic_test.hpp"
 #include "lab/measured_table.hpp"
 #include "plugin/registry.hpp"
+#include "temperature/shift.hpp"
 
 #include <complex>
 #include <optional>
@@ -44,7 +45,8 @@ enum class Objective { eq2, relative, log };
 enum class ModelKind { analytic, bench };
 
 struct FreeParameter {
-  std::size_t index = 0;  ///< position in the law's schema
+  std::size_t index = 0;  ///< position in the law's schema (shift: a temperature::ShiftParameter)
+  bool shift = false;     ///< a parameter of FitSetup::shift, not of the law
   double initial = 0.0;
   double lower = 0.0, upper = 0.0;  ///< bounds used (schema ∩ user)
   double scale = 0.0;               ///< typical magnitude (0: |initial|, or 1 when that is 0)
@@ -58,6 +60,10 @@ struct FitSetup {
   double damping_weight = 10.0;
   ModelKind model = ModelKind::analytic;
   lab::HarmonicTest bench;  ///< numerics of the bench model (preload/amplitude/frequency per point)
+  /// Time–temperature shift of the analytic model (temperature/shift.hpp): each point's K* is
+  /// b_T K*_law(a_T w; P / b_T) at its temperature; free shift parameters are FreeParameters with
+  /// shift = true. Inactive by default.
+  temperature::Shift shift{};
   int starts = 6;
   unsigned long long seed = 1;
   double confidence = 0.95;
@@ -93,8 +99,9 @@ struct StartOutcome {
 
 struct FitOutcome {
   std::vector<double> values;  ///< every schema value at the optimum
-  std::vector<ParameterEstimate> parameters;
-  std::vector<PointResidual> residuals;  ///< one per table point
+  temperature::Shift shift{};  ///< the shift at the optimum (FitSetup::shift with its free values)
+  std::vector<ParameterEstimate> parameters;  ///< the schema's, then the shift's (named wlf_C1, ...)
+  std::vector<PointResidual> residuals;       ///< one per table point
   std::vector<StartOutcome> starts;
   double ssr = 0.0;  ///< sum of squared residuals (objective units)
   int n_residuals = 0, n_free = 0, dof = 0;
@@ -121,6 +128,15 @@ struct FitOutcome {
 /// k_eq, c_eq per unit length from first_harmonic_stiffness.
 [[nodiscard]] PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
                                         double sample_length);
+/// The same at the point's temperature under a time–temperature shift: b_T K(a_T w; P/b_T, a)
+/// (a force amplitude divided by b_T as well); throws std::invalid_argument when the point has
+/// no temperature and the shift is active.
+[[nodiscard]] std::complex<double> first_harmonic_stiffness(const plugin::LawInstance& law,
+                                                            const lab::MeasuredPoint& point,
+                                                            double sample_length,
+                                                            const temperature::Shift& shift);
+[[nodiscard]] PointModel analytic_point(const plugin::LawInstance& law, const lab::MeasuredPoint& point,
+                                        double sample_length, const temperature::Shift& shift);
 
 /// Fit; throws std::invalid_argument for an impossible setup (no free parameter, fewer residuals
 /// than free parameters, a bench model without amplitudes) and std::runtime_error when no start

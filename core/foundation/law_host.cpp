@@ -69,11 +69,40 @@ td_batch make_batch(std::size_t count, int state_size, const double* committed, 
 }
 }  // namespace
 
+void LawHost::set_temperature_shift(double a_t, double b_t) {
+  if (!(a_t > 0.0) || !(b_t > 0.0) || !std::isfinite(a_t) || !std::isfinite(b_t))
+    throw std::invalid_argument("temperature shift: a_T and b_T must be positive and finite");
+  a_t_ = a_t;
+  b_t_ = b_t;
+  shifted_ = a_t != 1.0 || b_t != 1.0;
+  shifted_v_.assign(shifted_ ? lengths_.size() : 0, 0.0);
+}
+
+int32_t LawHost::call_law(td_batch& b, td_message& m) {
+  if (!shifted_) return law_->evaluate(b, m);
+  // The law at reduced time t / a_T: time step dt / a_T, velocity a_T v; its force times b_T.
+  const double* v = b.v;
+  const auto n = static_cast<std::size_t>(b.count);
+  for (std::size_t i = 0; i < n; ++i) shifted_v_[i] = a_t_ * v[i];
+  b.v = shifted_v_.data();
+  b.dt /= a_t_;
+  const int32_t status = law_->evaluate(b, m);
+  b.v = v;
+  b.dt *= a_t_;
+  const double bv = b_t_ * a_t_;
+  for (std::size_t i = 0; i < n; ++i) {
+    b.force[i] *= b_t_;
+    b.dfdu[i] *= b_t_;
+    b.dfdv[i] *= bv;
+  }
+  return status;
+}
+
 int32_t LawHost::evaluate(double dt) {
   td_batch b = make_batch(lengths_.size(), state_size_, committed_.data(), trial_.data(), u_.data(),
                           v_.data(), lengths_.data(), dt, force_.data(), dfdu_.data(), dfdv_.data());
   td_message m{};
-  const int32_t status = law_->evaluate(b, m);
+  const int32_t status = call_law(b, m);
   if (status != TD_OK) [[unlikely]] {
     failed_index_ = b.failed_index;
     m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
@@ -118,7 +147,7 @@ int32_t LawHost::lift_off(double dt) {
   for (int it = 0; it < 100 && !all_done; ++it) {
     for (std::size_t j = 0; j < m; ++j) sub_v_[j] = (sub_u_[j] - su_committed_[idx_[j]]) / dt;
     b.failed_index = -1;
-    if (const int32_t st = law_->evaluate(b, msg); st != TD_OK) {
+    if (const int32_t st = call_law(b, msg); st != TD_OK) {
       failed_index_ =
           b.failed_index >= 0 ? static_cast<long long>(idx_[static_cast<std::size_t>(b.failed_index)]) : -1;
       msg.text[TD_MESSAGE_CAPACITY - 1] = '\0';

@@ -45,6 +45,14 @@ class LawHost {
   [[nodiscard]] long long failed_index() const { return failed_index_; }
   [[nodiscard]] const std::string& message() const { return message_; }
 
+  /// Time–temperature shift (temperature/shift.hpp) at the support's temperature: the law runs at
+  /// reduced time t / a_T (it sees the step dt / a_T and the velocity a_T v) and its force and
+  /// tangents are scaled by b_T (dF/dv by b_T a_T). a_T = b_T = 1: none. Call before the time loop
+  /// (allocates the scaled-velocity buffer).
+  void set_temperature_shift(double a_t, double b_t);
+  [[nodiscard]] double shift_a() const { return a_t_; }
+  [[nodiscard]] double shift_b() const { return b_t_; }
+
   /// Supports carry no tension (see the header comment). Call before the time loop.
   void set_unilateral(bool on);
   [[nodiscard]] bool unilateral() const { return unilateral_; }
@@ -71,6 +79,10 @@ class LawHost {
   std::string message_;
 
   int32_t lift_off(double dt);
+  int32_t call_law(td_batch& b, td_message& m);  // the law, under the temperature shift
+  double a_t_ = 1.0, b_t_ = 1.0;
+  bool shifted_ = false;
+  std::vector<double> shifted_v_;
   bool unilateral_ = false;
   std::vector<double> su_committed_, su_trial_;  // support deformation u_s (unilateral)
   std::vector<unsigned char> lifted_;

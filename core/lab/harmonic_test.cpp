@@ -25,6 +25,8 @@ HarmonicResult run_harmonic_test(const plugin::LawInstance& law, const HarmonicT
         "out of range");
   const std::shared_ptr<const plugin::LawInstance> shared(&law, [](const plugin::LawInstance*) {});
   foundation::LawHost host(shared, {test.sample_length});
+  if (test.shift.active())
+    host.set_temperature_shift(test.shift.a(test.temperature), test.shift.b(test.temperature));
   const double w = 2.0 * M_PI * test.frequency;
   const double dt = 1.0 / (test.frequency * test.steps_per_cycle);
   const double a0 = 1.0 / (kBeta * dt * dt), a1 = kGamma / (kBeta * dt), a2 = 1.0 / (kBeta * dt);

@@ -22,6 +22,7 @@
 #pragma once
 
 #include "plugin/registry.hpp"
+#include "temperature/shift.hpp"
 
 #include <complex>
 #include <memory>
@@ -46,6 +47,10 @@ struct HarmonicTest {
   double preload_hold = 2.0;      ///< s, hold before the harmonic starts (relaxation)
   double steady_tolerance = 0.0;  ///< relative change between windows; 0: fixed settle_cycles
   int max_cycles = 4000;          ///< harmonic cycles allowed to reach steady state
+  /// Temperature of the sample (deg C) and the host's time–temperature shift (temperature/shift.hpp):
+  /// the law runs at reduced time t / a_T with its force scaled by b_T. Inactive by default.
+  double temperature = 20.0;
+  temperature::Shift shift{};
 };
 
 struct HarmonicResult {

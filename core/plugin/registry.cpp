@@ -123,10 +123,10 @@ void check_schema(const fs::path& file, const td_law& law) {
            "' (allowed: frequency_dependence, amplitude_dependence, preload_dependence, "
            "temperature_dependence, baseline)");
     static const std::set<std::string> variables{"frequency", "preload", "amplitude", "temperature"};
-    if (effect == "baseline" ? !variables.count(varies) : !varies.empty())
+    if (effect == "baseline" ? !(varies.empty() || variables.count(varies)) : !varies.empty())
       fail("extension '" + id + "': varies = '" + varies +
-           "' (a baseline extension names frequency, preload, amplitude or temperature; others leave it "
-           "empty)");
+           "' (a baseline extension names frequency, preload, amplitude, temperature or nothing (always "
+           "free); others leave it empty)");
     const auto params = split_list(e.parameters, ',');
     if (params.empty()) fail("extension '" + id + "' frees no parameter");
     for (const auto& n : params) {

@@ -69,6 +69,11 @@ struct Cubic {
                  "softening laws (k3 < 0) only: largest |u| allowed; the tangent must stay positive up "
                  "to it",
                  0.01, 1e-9, unbounded)};
+  // What a fit frees besides k1 and k3 (abi.h td_extension): the dashpot, always; the Maxwell
+  // branch when the residuals move with frequency.
+  static constexpr std::array<td_extension, 2> extensions{
+      {{"baseline", "damping", "c", "c=0", "", "the parallel dashpot is fitted with the springs"},
+       {"frequency_dependence", "maxwell", "k2,c2", "k2=0", "", "a Maxwell branch: one relaxation time"}}};
 
   double k1, k3, c, k2, c2, u_max;
 
@@ -178,5 +183,5 @@ struct Cubic {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.cubic", "1.1.0",
+TRACKDYN_PLUGIN("trackdyn.cubic", "1.2.0",
                 "Cubic elastic support k1 u + k3 u^3 with a dashpot and an optional Maxwell branch", Cubic)

@@ -18,6 +18,9 @@ struct KelvinVoigt {
   static constexpr std::array<td_param_spec, 2> schema{
       required_real("k", "N/m^2", "stiffness per unit length", 0.0, unbounded),
       real_param("c", "N s/m^2", "viscous damping per unit length", 0.0, 0.0, unbounded)};
+  // What a fit frees besides the required k (abi.h td_extension): the dashpot, always.
+  static constexpr std::array<td_extension, 1> extensions{
+      {{"baseline", "damping", "c", "c=0", "", "the dashpot is fitted with the spring"}}};
 
   double k, c;
   explicit KelvinVoigt(const Values& v) : k(v[0]), c(v[1]) {}
@@ -37,5 +40,5 @@ struct KelvinVoigt {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.kelvin_voigt", "1.0.0", "Linear Kelvin-Voigt support (spring + dashpot)",
+TRACKDYN_PLUGIN("trackdyn.kelvin_voigt", "1.1.0", "Linear Kelvin-Voigt support (spring + dashpot)",
                 KelvinVoigt)

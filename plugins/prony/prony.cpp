@@ -98,6 +98,12 @@ struct Prony {
       "  G = g(P)/(1 - x P/(P0+P)) (total); e^{+iwt}";
   static constexpr auto schema =
       concat(concat(concat(head_schema, branch_schema()), integrator_schema), PreloadDependence::schema);
+  // What a fit frees besides k_inf (abi.h td_extension): the first branch always, the exponent of
+  // g(P) when the preload varies.
+  static constexpr std::array<td_extension, 2> extensions{
+      {{"baseline", "branch1", "k_1,tau_1", "k_1=0", "", "the first Maxwell branch is fitted with k_inf"},
+       {"baseline", "preload_exponent", "x", "x=0", "preload",
+        "the exponent of g(P) = (1 + P/P0)^x is fitted whenever the preload varies"}}};
 
   double k_inf;
   int n;
@@ -229,6 +235,6 @@ struct Prony {
 
 }  // namespace
 
-TRACKDYN_PLUGIN("trackdyn.prony", "1.0.1",
+TRACKDYN_PLUGIN("trackdyn.prony", "1.1.0",
                 "Generalised Maxwell (Prony series) law, 1..8 branches, optional preload-dependent moduli",
                 Prony)

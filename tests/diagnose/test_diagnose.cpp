@@ -4,6 +4,7 @@
 // both causes when two are hidden, and a held-out gain above the stated threshold.
 #include "diagnose/diagnose.hpp"
 #include "diagnose/hidden_effect.hpp"
+#include "support/diagnose_trials.hpp"
 
 #include <doctest/doctest.h>
 
@@ -52,11 +53,6 @@ double p_of(const std::vector<diagnose::ResidualTest>& tests, diagnose::Variable
   return -1.0;
 }
 
-const plugin::Registry& registry() {
-  static const plugin::Registry reg({TRACKDYN_BUILTIN_PLUGIN_DIR});
-  return reg;
-}
-
 }  // namespace
 
 TEST_CASE("diagnose: residual tests find a planted level effect of one variable and nothing else") {
@@ -65,7 +61,9 @@ TEST_CASE("diagnose: residual tests find a planted level effect of one variable 
   const auto p = planted([](double, double, double A) { return 0.05 * (A - 1e3) / 4e3; }, 0.01, 1, 11);
   const auto vars = diagnose::variables_of(p.table);
   REQUIRE(vars.size() == 3);
-  const auto tests = diagnose::residual_tests(vars, p.rk, p.rc, p.table);
+  const auto noise = diagnose::estimate_noise(vars, p.rk, p.rc, p.table);
+  CHECK(noise.method == "smoothness");
+  const auto tests = diagnose::residual_tests(vars, p.rk, p.rc, p.table, noise);
   CHECK(p_of(tests, Variable::amplitude, 'k') < 1e-10);
   CHECK(p_of(tests, Variable::frequency, 'k') > 1e-3);
   CHECK(p_of(tests, Variable::preload, 'k') > 1e-3);
@@ -79,7 +77,8 @@ TEST_CASE("diagnose: under pure noise the residual tests reject at about their n
   for (unsigned s = 0; s < 200; ++s) {
     const auto p = planted([](double, double, double) { return 0.0; }, 0.02, 1, 1000 + s);
     const auto vars = diagnose::variables_of(p.table);
-    for (const auto& t : diagnose::residual_tests(vars, p.rk, p.rc, p.table)) {
+    const auto noise = diagnose::estimate_noise(vars, p.rk, p.rc, p.table);
+    for (const auto& t : diagnose::residual_tests(vars, p.rk, p.rc, p.table, noise)) {
       rejected += t.p < 0.05;
       ++total;
     }
@@ -91,7 +90,8 @@ TEST_CASE("diagnose: under pure noise the residual tests reject at about their n
   CHECK(rate > 0.01);
 }
 
-TEST_CASE("diagnose: the noise comes from replicates when there are any, else from the residual model") {
+TEST_CASE(
+    "diagnose: the noise comes from replicates when there are any, else from smoothness along the sweeps") {
   const auto with = planted([](double f, double, double) { return 0.03 * std::log(f); }, 0.02, 3, 5);
   const auto vars = diagnose::variables_of(with.table);
   const auto e = diagnose::estimate_noise(vars, with.rk, with.rc, with.table);
@@ -102,57 +102,26 @@ TEST_CASE("diagnose: the noise comes from replicates when there are any, else fr
   const auto without = planted([](double f, double, double) { return 0.03 * std::log(f); }, 0.02, 1, 6);
   const auto e1 =
       diagnose::estimate_noise(diagnose::variables_of(without.table), without.rk, without.rc, without.table);
-  CHECK(e1.method != "replicates");
-  // The planted frequency trend is a main effect: it does not inflate the estimate.
+  CHECK(e1.method == "smoothness");
+  // The planted frequency trend is smooth (linear in ln f): it does not inflate the estimate.
   CHECK(e1.sigma_k == doctest::Approx(0.02).epsilon(0.3));
+  CHECK(e1.sigma_c == doctest::Approx(0.02).epsilon(0.3));
 }
 
-// ---- hidden effects ------------------------------------------------------------------------------
+// ---- hidden effects (one draw each; the rates over many draws: tests/validation and bench_diagnose) --
 
-namespace {
-
-// The draws: seeds picked by a seeded generator, so the test set is random but reproducible.
-std::vector<unsigned long long> seeds(unsigned long long master, int count) {
-  std::mt19937_64 g(master);
-  std::vector<unsigned long long> out;
-  for (int i = 0; i < count; ++i) out.push_back(g() % 100000);
-  return out;
+TEST_CASE("diagnose: no hidden effect gives `none` (no false alarm), factorial grid, 2 % noise") {
+  testing::check_trial({}, 0.02, testing::trial_seeds(101, 1)[0]);
 }
 
-void check_trial(const std::vector<Effect>& hidden, double noise, unsigned long long seed) {
-  const auto r = diagnose::run_trial(hidden, noise, 1, seed, registry());
-  std::string named;
-  for (const auto& c : r.causes) named += c + " ";
-  INFO("truth: " << r.truth << "; noise " << noise << ", seed " << seed << "; named: " << named << "; gain "
-                 << r.gain);
-  CHECK(r.correct);
-  if (!hidden.empty()) CHECK(r.min_gain >= 0.2);  // the stated threshold (README)
+TEST_CASE("diagnose: a hidden frequency dependence is named, factorial grid, 2 % noise") {
+  testing::check_trial({Effect::frequency}, 0.02, testing::trial_seeds(202, 1)[0]);
 }
 
-}  // namespace
-
-TEST_CASE("diagnose: no hidden effect gives `none` (no false alarm) at 1 % and 3 % noise") {
-  for (double noise : {0.01, 0.03})
-    for (auto s : seeds(101, 2)) check_trial({}, noise, s);
+TEST_CASE("diagnose: a hidden amplitude dependence (friction) is named, factorial grid, 2 % noise") {
+  testing::check_trial({Effect::amplitude}, 0.02, testing::trial_seeds(303, 1)[0]);
 }
 
-TEST_CASE("diagnose: a hidden frequency dependence is named at 1 % and 3 % noise") {
-  for (double noise : {0.01, 0.03})
-    for (auto s : seeds(202, 2)) check_trial({Effect::frequency}, noise, s);
-}
-
-TEST_CASE("diagnose: a hidden amplitude dependence (friction) is named at 1 % and 3 % noise") {
-  for (double noise : {0.01, 0.03})
-    for (auto s : seeds(303, 2)) check_trial({Effect::amplitude}, noise, s);
-}
-
-TEST_CASE("diagnose: a hidden preload dependence (damping exponent) is named at 1 % and 3 % noise") {
-  for (double noise : {0.01, 0.03})
-    for (auto s : seeds(404, 2)) check_trial({Effect::preload}, noise, s);
-}
-
-TEST_CASE("diagnose: two hidden effects are both named (1 % noise)") {
-  check_trial({Effect::frequency, Effect::amplitude}, 0.01, seeds(505, 1)[0]);
-  check_trial({Effect::amplitude, Effect::preload}, 0.01, seeds(606, 1)[0]);
-  check_trial({Effect::frequency, Effect::preload}, 0.01, seeds(707, 1)[0]);
+TEST_CASE("diagnose: a hidden preload dependence (damping exponent) is named, factorial grid, 2 % noise") {
+  testing::check_trial({Effect::preload}, 0.02, testing::trial_seeds(404, 1)[0]);
 }

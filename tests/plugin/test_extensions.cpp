@@ -59,8 +59,10 @@ TEST_CASE("extensions: every library law's declarations name its own parameters"
       CHECK_FALSE(e.parameters.empty());
       for (const auto& p : e.parameters)
         CHECK_MESSAGE(std::find(names.begin(), names.end(), p) != names.end(), law.name() << ": " << p);
-      for (const auto& [p, value] : e.off)
+      for (const auto& off : e.off) {
+        const std::string& p = off.first;
         CHECK_MESSAGE(std::find(names.begin(), names.end(), p) != names.end(), law.name() << ": " << p);
+      }
     }
     for (const auto& nested : law.nested_laws()) CHECK_NOTHROW((void)registry().find(nested));
   }

@@ -277,7 +277,7 @@ TEST_CASE("loader: the built-in folder offers kelvin_voigt and zener_preload wit
 
   const Law& kv = reg.find("kelvin_voigt");
   CHECK(kv.plugin().id == "trackdyn.kelvin_voigt");
-  CHECK(kv.plugin().version == "1.0.0");
+  CHECK(kv.plugin().version == "1.1.0");
   CHECK(kv.plugin().abi_major == TRACKDYN_ABI_MAJOR);
   CHECK(kv.plugin().abi_minor == TRACKDYN_ABI_MINOR);
   CHECK(kv.plugin().file.filename() == "trackdyn_kelvin_voigt.so");

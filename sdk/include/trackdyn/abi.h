@@ -102,7 +102,8 @@ typedef struct td_batch {
  *   parameters comma-separated names (schema names) it frees, e.g. "k3_0,c3_0"
  *   off        comma-separated name=value pairs that switch it off, e.g. "k3_0=0"; "" when any
  *              value is nested (freeing a parameter that was fixed, e.g. P0)
- *   varies     for effect "baseline": "frequency", "preload", "amplitude" or "temperature"; else ""
+ *   varies     for effect "baseline": the condition ("frequency", "preload", "amplitude",
+ *              "temperature") whose variation makes a fit free these, or "" for always; else ""
  *   doc        one line: what it models */
 typedef struct td_extension {
   const char* effect;

@@ -1,0 +1,138 @@
+// The diagnosis on the designs real laboratories run (diagnose/campaign.hpp design_protocol): one-
+// factor sweeps without replicates, an isotherm grid, measured (not nominal) conditions, a cause the
+// library has no law for, and a noise estimate that the baseline's misfit cannot inflate. One seeded
+// draw each at 2 % noise; the rates over 20 draws at 1-3 % are bench/bench_diagnose's.
+#include "diagnose/campaign.hpp"
+#include "diagnose/diagnose.hpp"
+#include "support/diagnose_trials.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace trackdyn;
+using diagnose::Effect;
+
+TEST_CASE("diagnose designs: an amplitude sweep at one frequency names the amplitude dependence") {
+  testing::check_trial({Effect::amplitude}, 0.02, testing::trial_seeds(11, 1)[0], "amplitude_sweep");
+}
+
+TEST_CASE("diagnose designs: a master curve at one amplitude names the frequency dependence") {
+  testing::check_trial({Effect::frequency}, 0.02, testing::trial_seeds(12, 1)[0], "master_curve");
+}
+
+TEST_CASE("diagnose designs: a preload series names the preload dependence") {
+  // The preload effect is the subtlest (README, Limits): on 10 points without replicates the
+  // right extension is adopted with a held-out gain of 0.1-0.2, so the bar here is the adoption
+  // threshold itself, not the 0.2 of the other designs.
+  testing::check_trial({Effect::preload}, 0.02, testing::trial_seeds(13, 1)[0], "preload_series", {}, 0.1);
+}
+
+TEST_CASE("diagnose designs: an isotherm grid names the temperature dependence; without one, nothing") {
+  testing::check_trial({Effect::temperature}, 0.02, testing::trial_seeds(14, 1)[0], "isotherms");
+  testing::check_trial({}, 0.02, testing::trial_seeds(15, 1)[0], "isotherms");
+}
+
+TEST_CASE(
+    "diagnose designs: measured conditions are grouped into the nominal levels and the effect is found") {
+  // Expectation: preload, amplitude and frequency scatter by 2 %, 4 % and 0.5 % about the grid; the
+  // grouping tolerances (5 %, 10 %, 2 %; gaps between sorted values) recover 4, 3 and 6 levels, and the
+  // hidden friction is named as on the nominal grid.
+  const auto& reg = testing::diagnose_registry();
+  const auto protocol = diagnose::design_protocol("measured");
+  diagnose::CampaignNoise noise;
+  noise.relative = 0.02;
+  noise.seed = 77;
+  const auto truth = diagnose::draw_truth({Effect::amplitude}, 16, protocol);
+  const auto c = diagnose::make_campaign(truth, protocol, noise, reg);
+  std::size_t distinct_amplitudes = 0;
+  {
+    std::vector<double> a;
+    for (const auto& p : c.table.points)
+      if (std::find(a.begin(), a.end(), *p.amplitude) == a.end()) a.push_back(*p.amplitude);
+    distinct_amplitudes = a.size();
+  }
+  CHECK(distinct_amplitudes == c.table.points.size());  // every point its own measured value
+  const auto vars = diagnose::variables_of(c.table);
+  REQUIRE(vars.size() == 3);
+  CHECK(vars[0].values.size() == 6);  // frequency
+  CHECK(vars[1].values.size() == 4);  // preload
+  CHECK(vars[2].values.size() == 3);  // amplitude
+  testing::check_trial({Effect::amplitude}, 0.02, testing::trial_seeds(16, 1)[0], "measured");
+}
+
+TEST_CASE(
+    "diagnose designs: a cause the library has no extension for is named from the evidence, never none") {
+  // Expectation: kelvin_voigt as the baseline — no law nests it, it declares no amplitude
+  // extension — on an amplitude sweep with hidden friction: the residual moves with amplitude far
+  // beyond the noise, so amplitude_dependence is named, with no extension and a suggestion.
+  const auto& reg = testing::diagnose_registry();
+  const auto protocol = diagnose::design_protocol("amplitude_sweep");
+  diagnose::CampaignNoise noise;
+  noise.relative = 0.02;
+  noise.seed = 78;
+  const auto c =
+      diagnose::make_campaign(diagnose::draw_truth({Effect::amplitude}, 17, protocol), protocol, noise, reg);
+  diagnose::DiagnoseOptions o;
+  o.baseline_law = "kelvin_voigt";
+  const auto d = diagnose::diagnose(c.table, reg, o);
+  REQUIRE_FALSE(d.named.empty());
+  CHECK(d.cause() == "amplitude_dependence");
+  CHECK_FALSE(d.named.front().candidate.has_value());
+  CHECK_FALSE(d.named.front().suggestion.empty());
+  CHECK(d.named.front().evidence.effect >= 2.0);
+}
+
+TEST_CASE("diagnose designs: the noise estimate is not inflated by the baseline's misfit") {
+  // Expectation: a fractional (Cole-Cole) truth on a master curve at 1 % noise, no replicates. A
+  // Zener leaves a large systematic misfit in c_eq (tens of %); the smoothness estimate along the
+  // frequency sweep stays near the true 1 % (the additive-model estimate it replaces absorbed the
+  // misfit).
+  const auto& reg = testing::diagnose_registry();
+  const auto protocol = diagnose::design_protocol("master_curve");
+  diagnose::CampaignNoise noise;
+  noise.relative = 0.01;
+  noise.seed = 79;
+  const auto c =
+      diagnose::make_campaign(diagnose::draw_truth({Effect::frequency}, 18, protocol), protocol, noise, reg);
+  const auto d = diagnose::diagnose(c.table, reg, {});
+  MESSAGE("noise " << d.noise.method << ": k " << d.noise.sigma_k << ", c " << d.noise.sigma_c
+                   << "; baseline misfit RMS k " << d.baseline.outcome.rms_rel_k << ", c "
+                   << d.baseline.outcome.rms_rel_c);
+  CHECK(d.noise.method == "smoothness");
+  CHECK(d.noise.sigma_k < 0.02);
+  CHECK(d.noise.sigma_c < 0.02);
+  CHECK(d.baseline.outcome.rms_rel_c > 5 * d.noise.sigma_c);
+  CHECK(d.cause() == "frequency_dependence");
+}
+
+TEST_CASE(
+    "diagnose designs: without replicates, sweeps or a stated precision the data are refused with what to "
+    "add") {
+  // A 2 x 2 x 2 grid, no replicates: no sweep of 3 points, so no noise estimate.
+  diagnose::CampaignProtocol p;
+  p.preloads = {10e3, 40e3};
+  p.frequencies = {2.0, 20.0};
+  p.amplitudes = {1e3, 4e3};
+  diagnose::CampaignNoise noise;
+  noise.relative = 0.02;
+  const auto& reg = testing::diagnose_registry();
+  const auto c = diagnose::make_campaign(diagnose::draw_truth({}, 19, p), p, noise, reg);
+  try {
+    (void)diagnose::diagnose(c.table, reg, {});
+    FAIL("accepted");
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    CHECK(m.find("the noise cannot be estimated") != std::string::npos);
+    CHECK(m.find("--noise") != std::string::npos);
+  }
+  // With the instrument's precision stated, the same data are diagnosed (nothing hidden: none).
+  diagnose::DiagnoseOptions o;
+  o.noise.stated_k = o.noise.stated_c = 0.02;
+  const auto d = diagnose::diagnose(c.table, reg, o);
+  CHECK(d.noise.method == "stated");
+  CHECK(d.cause() == "none");
+}
