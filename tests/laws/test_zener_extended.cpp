@@ -1,6 +1,7 @@
 // The `zener_extended` law plugin (plugins/zener_extended): the seed preload-dependent Zener law
-// with three optional extensions -- a second Maxwell branch (k3_0, c3_0), Berg's friction element
-// (F_fmax, x2) and preload-dependent relaxation times (dx_c). The contract suite for several
+// with five optional extensions -- a second Maxwell branch (k3_0, c3_0), Berg's friction element
+// (F_fmax, x2), preload-dependent relaxation times (dx_c), an Iwan element (k_iwan, delta_iwan,
+// m_iwan) and a deflection-stiffening parallel spring (kappa_u). The contract suite for several
 // parameter sets; with the defaults it is zener_preload bit for bit, with the friction on and
 // k1_0 = k_e it is friction_zener bit for bit; its complex_stiffness and harmonic_stiffness
 // against the virtual lab bench (displacement control to a steady state, and force control) for
@@ -39,10 +40,12 @@ namespace lab = trackdyn::lab;
 const Law& zener_extended() { return registry().find("zener_extended"); }
 
 struct Params {
-  double k1_0 = 62e6, k2_0 = 9.6e6, c2_0 = 0.7e6;  // the seed ERS Zener (tau2 = 73 ms)
-  double k3_0 = 0.0, c3_0 = 1e6;                   // second branch (off)
-  double F_fmax = 0.0, x2 = 1e-4;                  // friction (off)
-  double dx_c = 0.0;                               // relaxation times' preload exponent (off)
+  double k1_0 = 62e6, k2_0 = 9.6e6, c2_0 = 0.7e6;        // the seed ERS Zener (tau2 = 73 ms)
+  double k3_0 = 0.0, c3_0 = 1e6;                         // second branch (off)
+  double F_fmax = 0.0, x2 = 1e-4;                        // friction (off)
+  double dx_c = 0.0;                                     // relaxation times' preload exponent (off)
+  double k_iwan = 0.0, delta_iwan = 1e-4, m_iwan = 0.5;  // Iwan element (off)
+  double kappa_u = 0.0;                                  // deflection stiffening (off)
   double P0 = 64e3, x = 0.21;
   const char* measure = "per_unit_length";
   const char* form = "incremental";
@@ -58,6 +61,10 @@ std::vector<double> zx_values(const Params& p) {
                           {"F_fmax", p.F_fmax},
                           {"x2", p.x2},
                           {"dx_c", p.dx_c},
+                          {"k_iwan", p.k_iwan},
+                          {"delta_iwan", p.delta_iwan},
+                          {"m_iwan", p.m_iwan},
+                          {"kappa_u", p.kappa_u},
                           {"P0", p.P0},
                           {"x", p.x},
                           {"preload_measure", choice_index(law, "preload_measure", p.measure)},
@@ -82,8 +89,23 @@ Params with_dx_c(Params p) {
   p.dx_c = 0.3;
   return p;
 }
+// The elements of 1.2.0 (example values of scenarios/laws/zener_extended_iwan_stiffening): an Iwan element
+// of 20 MN/m^2 (~25 % of the seed ERS's small-amplitude stiffness) whose storage halves at ~46 um,
+// inside the 20-100 um a 1-5 kN test gives on 0.75 m; a parallel spring that doubles its stiffness
+// at u = 1 mm (the seed's static deflections under 6-55 kN are 0.1-0.8 mm).
+Params with_iwan(Params p) {
+  p.k_iwan = 20e6;
+  p.delta_iwan = 20e-6;
+  p.m_iwan = 0.5;
+  return p;
+}
+Params with_stiffening(Params p) {
+  p.kappa_u = 1e3;
+  return p;
+}
 const Params kSeed{};
 const Params kAll = with_dx_c(with_friction(with_branch(kSeed)));
+const Params kFive = with_stiffening(with_iwan(kAll));
 
 void print_report(const trackdyn::sdk::ContractReport& r, const std::string& what) {
   for (const auto& n : r.notes)
@@ -158,6 +180,31 @@ double mean(const std::vector<double>& x) {
   return std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
 }
 
+/// A bench test (0.75 m) to a steady state against harmonic_stiffness where it applies: under
+/// displacement control at the test's mean force and the trapezoidal rule's frequency
+/// (2/dt) tan(w dt/2); under force control at the nominal preload, the continuous frequency and the
+/// measured |U1|. K, the mean force, H and |K - H|/|H|.
+struct BenchVsLaw {
+  lab::HarmonicResult r;
+  cplx K;
+  double F_mean;
+  cplx H;
+  double err;
+};
+BenchVsLaw bench_vs_law(const trackdyn::plugin::LawInstance& inst, lab::Control control, double P,
+                        double amplitude, double f) {
+  BenchVsLaw out;
+  out.r = bench(inst, control, P, amplitude, f);
+  out.K = {out.r.k_storage, out.r.k_loss};
+  out.F_mean = mean(out.r.f);
+  const double w = 2.0 * pi * f;
+  out.H = control == lab::Control::displacement
+              ? *inst.harmonic_stiffness(discrete_omega(w, 1.0 / (400.0 * f)), out.F_mean, amplitude, 0.75)
+              : *inst.harmonic_stiffness(w, P, out.r.displacement_amplitude, 0.75);
+  out.err = std::abs(out.K - out.H) / std::abs(out.H);
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("contract: zener_extended passes check_law (seed, each extension, combined, both forms)") {
@@ -171,15 +218,40 @@ TEST_CASE("contract: zener_extended passes check_law (seed, each extension, comb
   Params friction_x0 = with_friction(kSeed), all_x0 = kAll;
   friction_x0.x = 0.0;
   all_x0.x = 0.0;
-  const std::pair<Params, const char*> cases[] = {
-      {kSeed, "defaults (zener_preload)"}, {with_branch(kSeed), "second branch"},
-      {with_dx_c(kSeed), "dx_c 0.3"},      {total, "branch + dx_c, per_support total"},
-      {with_friction(kSeed), "friction"},  {kAll, "all three"},
-      {friction_x0, "friction, x = 0"},    {all_x0, "all three, x = 0"}};
+  Params iwan_x0 = with_iwan(kSeed), five_x0 = kFive, stiff_total = with_stiffening(with_branch(kSeed));
+  iwan_x0.x = 0.0;
+  five_x0.x = 0.0;
+  stiff_total.measure = "per_support";
+  stiff_total.form = "total";
+  const std::pair<Params, const char*> cases[] = {{kSeed, "defaults (zener_preload)"},
+                                                  {with_branch(kSeed), "second branch"},
+                                                  {with_dx_c(kSeed), "dx_c 0.3"},
+                                                  {total, "branch + dx_c, per_support total"},
+                                                  {with_friction(kSeed), "friction"},
+                                                  {kAll, "all three"},
+                                                  {friction_x0, "friction, x = 0"},
+                                                  {all_x0, "all three, x = 0"},
+                                                  {with_iwan(kSeed), "iwan"},
+                                                  {iwan_x0, "iwan, x = 0"},
+                                                  {with_stiffening(kSeed), "stiffening"},
+                                                  {stiff_total, "stiffening + branch, per_support total"},
+                                                  {with_stiffening(with_iwan(kSeed)), "iwan + stiffening"},
+                                                  {kFive, "all five"},
+                                                  {five_x0, "all five, x = 0"}};
   for (const auto& [p, what] : cases) {
     const std::string name = what;
     CAPTURE(name);
     trackdyn::sdk::ContractOptions opt;
+    if (p.k_iwan > 0.0) {
+      // The Iwan element's smallest slip displacements (0.1 and 0.6 um) slip in 1 um loops: the K*
+      // comparison runs at 0.1 um, where all 16 elements stick. Its loops shake down in one cycle
+      // about any preload, so the large loops (20, 50, 200 um) run about every static deflection --
+      // with x = 0 only: about u0 = 0 the map's kink at P = 0 (as for friction, below), and about a
+      // preload the mean force the sliding elements give up in the first cycle (g(P) of the
+      // pre-cycling force, not of the cycle's), are not what harmonic_stiffness describes.
+      opt.amplitude = 1e-4;
+      if (p.x == 0.0 && p.F_fmax == 0.0) opt.harmonic_amplitudes = {0.02, 0.05, 0.2};
+    }
     if (p.F_fmax > 0.0) {
       opt.static_deflections = {0.0};
       opt.amplitude = 1e-4;
@@ -189,6 +261,12 @@ TEST_CASE("contract: zener_extended passes check_law (seed, each extension, comb
       // harmonic_stiffness, linear in the map, does not describe (README).
       if (p.x == 0.0) opt.harmonic_amplitudes = {0.05, 0.2};
     }
+    // The stiffening spring's large loops: the contract compares them with harmonic_stiffness at the
+    // pre-cycling static force, while this law takes the static force as the cycle's mean force
+    // (README): under displacement control the cubic spring raises the mean force by
+    // l g k1_0 kappa_u^2 u0 a^2/2, so only small loops (the default 1 um) are compared here; the
+    // large ones are checked against the bench below, at the test's mean force.
+    if (p.kappa_u > 0.0) opt.harmonic_amplitudes.clear();
     const auto r = trackdyn::sdk::check_law(zener_extended().raw(), zx_values(p), opt);
     print_report(r, std::string("zener_extended ") + what);
     CHECK(r.ok());
@@ -350,14 +428,11 @@ TEST_CASE("laws: zener_extended on the lab bench, displacement control: harmonic
           CAPTURE(x);
           CAPTURE(P);
           CAPTURE(f);
-          const auto r = bench(*inst, lab::Control::displacement, P, a, f);
-          const double w = 2.0 * pi * f, wd = discrete_omega(w, 1.0 / (400.0 * f));
-          const cplx K(r.k_storage, r.k_loss);
-          const double F_mean = mean(r.f);
-          const cplx H_d = *inst->harmonic_stiffness(wd, F_mean, a, L);
+          const auto [r, K, F_mean, H_d, e_d] = bench_vs_law(*inst, lab::Control::displacement, P, a, f);
+          const double w = 2.0 * pi * f;
           const cplx H_c = *inst->harmonic_stiffness(w, F_mean, a, L);
           const cplx H_P = *inst->harmonic_stiffness(w, P, a, L);
-          const double e_d = std::abs(K - H_d) / std::abs(H_d), e_c = std::abs(K - H_c) / std::abs(H_c);
+          const double e_c = std::abs(K - H_c) / std::abs(H_c);
           const double e_P = std::abs(K - H_P) / std::abs(H_P);
           worst.discrete = std::max(worst.discrete, e_d);
           worst.continuous = std::max(worst.continuous, e_c);
@@ -425,15 +500,11 @@ TEST_CASE("laws: zener_extended on the lab bench, force control: harmonic_stiffn
         CAPTURE(what);
         CAPTURE(P);
         CAPTURE(f);
-        const auto r = bench(*inst, lab::Control::force, P, F_amp, f);
-        const double w = 2.0 * pi * f;
-        const cplx K(r.k_storage, r.k_loss);
-        const double a = r.displacement_amplitude;
-        const cplx H = *inst->harmonic_stiffness(w, P, a, L);
-        const double err = std::abs(K - H) / std::abs(H);
+        const auto [r, K, F_mean, H, err] = bench_vs_law(*inst, lab::Control::force, P, F_amp, f);
+        const double w = 2.0 * pi * f, a = r.displacement_amplitude;
         worst = std::max(worst, err);
         CHECK(err <= tolerance);
-        CHECK(mean(r.f) == doctest::Approx(P).epsilon(1e-9));
+        CHECK(F_mean == doctest::Approx(P).epsilon(1e-9));
         if (c.p.F_fmax == 0.0) {
           const cplx K0 = *inst->complex_stiffness(w, P, L);
           CHECK(std::abs(K - K0) <= tolerance * std::abs(K0));
@@ -557,6 +628,10 @@ TEST_CASE("laws: zener_extended schema, state size, refused parameters, example 
                          "F_fmax",
                          "x2",
                          "dx_c",
+                         "k_iwan",
+                         "delta_iwan",
+                         "m_iwan",
+                         "kappa_u",
                          "P0",
                          "x",
                          "preload_measure",
@@ -572,7 +647,7 @@ TEST_CASE("laws: zener_extended schema, state size, refused parameters, example 
   CHECK(law.schema()[7].lower == -1.0);
   CHECK(law.schema()[7].upper == 1.0);
   CHECK(law.has_harmonic_stiffness());
-  CHECK(law.plugin().version == "1.1.0");
+  CHECK(law.plugin().version == "1.2.0");
   CHECK(law.create(zx_values(kSeed))->state_size() == 3);
   CHECK(law.create(zx_values(with_branch(kSeed)))->state_size() == 4);
   CHECK(law.create(zx_values(with_friction(kSeed)))->state_size() == 7);
@@ -586,11 +661,30 @@ TEST_CASE("laws: zener_extended schema, state size, refused parameters, example 
   v = zx_values(kAll);
   v[7] = 1.5;  // dx_c outside [-1, 1]
   CHECK_FALSE(create_error(law, v).empty());
-  const std::string dir = std::string(TRACKDYN_SOURCE_DIR) + "/scenarios/laws/zener_extended/";
-  const auto protocol = lab::load_lab_protocol(dir + "lab.toml", registry());
-  CHECK(protocol.law.name == "zener_extended");
-  const auto study = trackdyn::scenario::load_study(dir + "passage.toml", registry());
-  CHECK(study.runs.size() >= 1);
+  CHECK(law.schema()[8].default_value == 0.0);   // k_iwan: off
+  CHECK(law.schema()[11].default_value == 0.0);  // kappa_u: off
+  CHECK(law.schema()[10].lower == 0.2);
+  CHECK(law.schema()[10].upper == 5.0);
+  CHECK(law.create(zx_values(with_iwan(kSeed)))->state_size() == 3 + 16);
+  CHECK(law.create(zx_values(with_stiffening(kSeed)))->state_size() == 3);
+  CHECK(law.create(zx_values(kFive))->state_size() == 8 + 16);
+  v = zx_values(kFive);
+  v[9] = 0.0;  // delta_iwan below its bound
+  CHECK_FALSE(create_error(law, v).empty());
+  v = zx_values(kFive);
+  v[10] = 0.1;  // m_iwan below its bound
+  CHECK_FALSE(create_error(law, v).empty());
+  v = zx_values(kFive);
+  v[11] = -1.0;  // kappa_u < 0
+  CHECK_FALSE(create_error(law, v).empty());
+  for (const char* folder : {"zener_extended", "zener_extended_iwan_stiffening"}) {
+    CAPTURE(folder);
+    const std::string dir = std::string(TRACKDYN_SOURCE_DIR) + "/scenarios/laws/" + folder + "/";
+    const auto protocol = lab::load_lab_protocol(dir + "lab.toml", registry());
+    CHECK(protocol.law.name == "zener_extended");
+    const auto study = trackdyn::scenario::load_study(dir + "passage.toml", registry());
+    CHECK(study.runs.size() >= 1);
+  }
 }
 
 namespace {
@@ -618,9 +712,9 @@ std::vector<Params> extension_grid() {
   return out;
 }
 std::string describe(const Params& p) {
-  char text[160];
-  std::snprintf(text, sizeof text, "k3_0 %g F_fmax %g dx_c %g x %g %s %s", p.k3_0, p.F_fmax, p.dx_c, p.x,
-                p.measure, p.form);
+  char text[200];
+  std::snprintf(text, sizeof text, "k3_0 %g F_fmax %g dx_c %g k_iwan %g kappa_u %g x %g %s %s", p.k3_0,
+                p.F_fmax, p.dx_c, p.k_iwan, p.kappa_u, p.x, p.measure, p.form);
   return text;
 }
 
@@ -679,6 +773,18 @@ TEST_CASE("laws: zener_extended batch evaluation equals point-by-point evaluatio
     CHECK(batch_mismatches(*zener_extended().create(zx_values(p)), 43, 2e-5, 60, 1e-3, &checked) == 0);
     CHECK(checked > 0);
   }
+  // The Iwan element and the stiffening spring (alone, together, with the others), both forms.
+  for (const Params& base :
+       {with_iwan(kSeed), with_stiffening(kSeed), with_stiffening(with_iwan(kSeed)), kFive})
+    for (const char* form : {"incremental", "total"}) {
+      Params p = base;
+      p.form = form;
+      p.measure = "per_support";
+      CAPTURE(describe(p));
+      long checked = 0;
+      CHECK(batch_mismatches(*zener_extended().create(zx_values(p)), 43, 2e-5, 60, 1e-3, &checked) == 0);
+      CHECK(checked > 0);
+    }
 }
 
 TEST_CASE("laws: zener_extended 1.0.1 (h by its series) equals the std::pow update to rounding") {
@@ -707,4 +813,203 @@ TEST_CASE("laws: zener_extended 1.0.1 (h by its series) equals the std::pow upda
   MESSAGE("zener_extended 1.0.1 vs the std::pow update: "
           << differing << " of " << total << " outputs not bit-identical, worst relative " << worst);
   CHECK(worst <= 1e-14);
+}
+
+namespace {
+
+/// The elements of 1.2.0 on the bench, each alone and both together (the tests below set x).
+const BenchCase kElementCases[] = {{with_iwan(kSeed), "iwan"},
+                                   {with_stiffening(kSeed), "stiffening"},
+                                   {with_stiffening(with_iwan(kSeed)), "iwan + stiffening"}};
+
+}  // namespace
+
+TEST_CASE("laws: zener_extended Iwan element and stiffening spring, displacement control on the bench") {
+  // Expectation: u = u_P + a sin(w t) about the displacement a force-controlled preload P left
+  // (0.75 m; P = 0, 6 and 37 kN; 1 and 10 Hz; a = 10 um (where most of the Iwan element still
+  // sticks), 40 um (its knee, 2 delta_iwan) and 100 um), to a steady state (< 1e-9 between 4-cycle
+  // windows). The Iwan element shakes down in one cycle (its sliding elements' mean force goes to
+  // 0, the sticking ones' falls by k_j a), the cubic spring's mean force rises by ~ k1_0 kappa_u^2
+  // u_P a^2/2; harmonic_stiffness takes the static force as the cycle's mean force (README), so it
+  // is given the test's mean force and the trapezoidal rule's frequency (2/dt) tan(w dt/2).
+  // Without the preload map (x = 0) the describing functions and the mean-force balance are exact
+  // for a sinusoidal u: what is left is the bench's extraction of a loop with kinks (9 harmonics
+  // and a drift fitted; the Iwan loop has more): measured <= 1.4e-6, tolerance 5e-6. With
+  // x = 0.21 the map's own curvature, which harmonic_stiffness linearises, adds
+  // c = |x (2x - 1)| g^2 (A/(P0 + P))^2 / 8 (A = |K| a / l the force amplitude per unit length):
+  // measured <= 2.7 c + 1e-5 (the cubic spring's mean deflection, solved from Psi^-1 of the mean
+  // force, moves with the same curvature), tolerance 3 c + 2e-5 (c = 2e-4 at 6 and 37 kN and 100 um).
+  const double L = 0.75;
+  for (const auto& c : kElementCases) {
+    double worst_x0 = 0.0, worst_ratio = 0.0;
+    for (const double x : {0.0, 0.21}) {
+      Params p = c.p;
+      p.x = x;
+      const auto inst = zener_extended().create(zx_values(p));
+      for (const double P : {0.0, 6e3, 37e3}) {
+        if (x > 0.0 && P == 0.0) continue;  // the map's kink at P = 0 (README)
+        for (const double f : {1.0, 10.0})
+          for (const double a : {10e-6, 40e-6, 100e-6}) {
+            const std::string what = c.what;
+            CAPTURE(what);
+            CAPTURE(x);
+            CAPTURE(P);
+            CAPTURE(f);
+            CAPTURE(a);
+            const auto [r, K, F_mean, H, err] = bench_vs_law(*inst, lab::Control::displacement, P, a, f);
+            const double q = F_mean / L, g = std::pow(1.0 + q / p.P0, x), A = std::abs(H) * a / L;
+            const double curvature =
+                std::abs(x * (2.0 * x - 1.0)) * g * g * std::pow(A / (p.P0 + q), 2) / 8.0;
+            if (x == 0.0) {
+              worst_x0 = std::max(worst_x0, err);
+              CHECK(err <= 5e-6);
+            } else {
+              worst_ratio = std::max(worst_ratio, (err - 1e-5) / curvature);
+              CHECK(err <= 3.0 * curvature + 2e-5);
+            }
+            CHECK(K.imag() > 0.0);
+            MESSAGE(what << ", x " << x << ", P " << P << " N, " << f << " Hz, a " << a * 1e6 << " um: "
+                         << r.harmonic_cycles << " cycles, mean force " << F_mean << " N; |K - H|/|H| " << err
+                         << " (map curvature " << curvature << "; k_eq " << K.real() / L << " N/m^2)");
+          }
+      }
+    }
+    MESSAGE(std::string(c.what) << ", displacement control: worst " << worst_x0
+                                << " (x = 0), (err - 1e-5)/c <= " << worst_ratio << " (x = 0.21)");
+  }
+}
+
+TEST_CASE("laws: zener_extended Iwan element and stiffening spring, force control on the bench") {
+  // Expectation: F_a = P + F_amp sin(w t), F_amp = 1 and 5 kN (|U1| ~ 15-90 um), about P = 0
+  // (x = 0), 6 and 37 kN (x = 0.21), 1 and 10 Hz, steady. The mean force is the preload, so
+  // harmonic_stiffness(w, P, |U1|) applies at the nominal preload. The displacement is not
+  // sinusoidal under a sinusoidal force (the Iwan loop's and the cubic spring's harmonics), while
+  // the describing functions assume it is, and the preload map's curvature (above) acts on the
+  // larger force loops: measured <= 4.7e-4 (Iwan), 8.0e-4 (stiffening), 7.6e-4 (both), tolerance
+  // 1e-3.
+  const double L = 0.75;
+  for (const auto& c : kElementCases) {
+    double worst = 0.0;
+    for (const double P : {0.0, 6e3, 37e3}) {
+      Params p = c.p;
+      if (P == 0.0) p.x = 0.0;
+      const auto inst = zener_extended().create(zx_values(p));
+      for (const double f : {1.0, 10.0})
+        for (const double F_amp : {1e3, 5e3}) {
+          const std::string what = c.what;
+          CAPTURE(what);
+          CAPTURE(P);
+          CAPTURE(f);
+          CAPTURE(F_amp);
+          const auto [r, K, F_mean, H, err] = bench_vs_law(*inst, lab::Control::force, P, F_amp, f);
+          const double w = 2.0 * pi * f, a = r.displacement_amplitude;
+          worst = std::max(worst, err);
+          CHECK(err <= 1e-3);
+          CHECK(std::abs(F_mean - P) <= 1e-9 * (P + F_amp));
+          MESSAGE(what << ", P " << P << " N, " << f << " Hz, F_amp " << F_amp << " N: |U1| " << a * 1e6
+                       << " um, " << r.harmonic_cycles << " cycles; |K - H|/|H| " << err << " (k_eq "
+                       << K.real() / L << " N/m^2, c_eq " << K.imag() / (w * L) << " N s/m^2)");
+        }
+    }
+    MESSAGE(std::string(c.what) << ", force control: worst " << worst);
+  }
+}
+
+TEST_CASE("laws: zener_extended stiffening spring: static deflection and K* in closed form") {
+  // Expectation: under a static force P on l = 0.75 m the Maxwell branch relaxes and
+  // k1_0 (u0 + kappa_u^2 u0^3/3) = p_ref0, p_ref0 = Psi^-1(P/l) (incremental: (P0/(1-x))
+  // ((1 + p/P0)^(1-x) - 1), per unit length) or p/g(p) (total): a cubic, solved here by
+  // Cardano's formula. The bench's deflection at the end of the preload hold is that root (to
+  // the hold's relaxation, exp(-2 s/73 ms), and the Newton tolerance), and complex_stiffness is
+  // l G(P) [k1_0 (1 + (kappa_u u0)^2) + k2_0 i w c2_0/(k2_0 + i w c2_0)] with G = g(p)
+  // (incremental) or g/(1 - x p/(P0 + p)) (total).
+  const double L = 0.75;
+  for (const std::string form : {"incremental", "total"}) {
+    Params p = with_stiffening(kSeed);
+    p.form = form.c_str();
+    const bool total = form == "total";
+    const auto inst = zener_extended().create(zx_values(p));
+    for (const double P : {6e3, 37e3, 55e3}) {
+      CAPTURE(form);
+      CAPTURE(P);
+      const double q = P / L, g = std::pow(1.0 + q / p.P0, p.x);
+      const double p_ref = total ? q / g : p.P0 / (1.0 - p.x) * (std::pow(1.0 + q / p.P0, 1.0 - p.x) - 1.0);
+      // u^3 + (3/kappa^2) u - 3 y/kappa^2 = 0, y = p_ref/k1_0: t^3 + a t + b = 0, one real root
+      const double kk = p.kappa_u * p.kappa_u, ca = 3.0 / kk, cb = -3.0 * (p_ref / p.k1_0) / kk;
+      const double D = std::sqrt(cb * cb / 4.0 + ca * ca * ca / 27.0);
+      const double u0 = std::cbrt(-cb / 2.0 + D) + std::cbrt(-cb / 2.0 - D);
+      const auto r = bench(*inst, lab::Control::force, P, 1e3, 1.0);
+      MESSAGE(form << ", P " << P << " N: static deflection " << r.static_displacement * 1e3
+                   << " mm, Cardano " << u0 * 1e3 << " mm (linear spring: " << p_ref / p.k1_0 * 1e3
+                   << " mm)");
+      CHECK(r.static_displacement == doctest::Approx(u0).epsilon(1e-9));
+      for (const double f : {1.0, 10.0}) {
+        const double w = 2.0 * pi * f;
+        const cplx iwc(0.0, w * p.c2_0);
+        const double G = total ? g / (1.0 - p.x * q / (p.P0 + q)) : g;
+        const cplx K = L * G * (p.k1_0 * (1.0 + kk * u0 * u0) + p.k2_0 * iwc / (p.k2_0 + iwc));
+        CHECK(std::abs(*inst->complex_stiffness(w, P, L) - K) <= 1e-12 * std::abs(K));
+        CHECK(std::abs(*inst->harmonic_stiffness(w, P, 1e-9, L) - K) <= 1e-9 * std::abs(K));
+      }
+    }
+  }
+  // About u0 >= a the first harmonic adds k1_0 kappa_u^2 a^2/4 at the cycle's mean deflection; about
+  // u0 = 0 (P = 0) only the compression half stiffens: k1_0 (1 + kappa_u^2 a^2/8) (first harmonic of
+  // (a sin)+^3 = 3/8 a^3).
+  Params p = with_stiffening(kSeed);
+  p.x = 0.0;
+  const auto inst = zener_extended().create(zx_values(p));
+  const double a = 2e-4, w = 2.0 * pi;
+  const cplx maxwell = p.k2_0 * cplx(0.0, w * p.c2_0) / (p.k2_0 + cplx(0.0, w * p.c2_0));
+  // at P = 0 the mean force k1_0 kappa_u^2 a^3 <(sin)+^3>/3 must be balanced: the cycle's mean
+  // deflection is then slightly negative; with the static force the cycle's mean force at u0 = 0,
+  // u0 = 0 exactly: <(sin)+^3> = 2/(3 pi).
+  const double F0 = L * p.k1_0 * p.kappa_u * p.kappa_u * a * a * a * (2.0 / (3.0 * pi)) / 3.0;
+  const cplx H = *inst->harmonic_stiffness(w, F0, a, L);
+  const cplx expect = L * (p.k1_0 * (1.0 + p.kappa_u * p.kappa_u * a * a / 8.0) + maxwell);
+  CHECK(std::abs(H - expect) <= 1e-10 * std::abs(expect));
+}
+
+TEST_CASE("laws: zener_extended stiffening spring makes a K(P) that g(P) = (1 + P/P0)^x cannot shape") {
+  // Expectation: the spring stiffens with the deflection, k1_0 (1 + (kappa_u u0)^2): quadratic in u0
+  // and so flat in the preload at first, then rising faster (convex in P while kappa_u u0 < ~1),
+  // while g(P) = (1 + P/P0)^x is concave in P for every x <= 1 and scales the Maxwell branch with
+  // the spring. Over the campaign's preloads (6, 20, 40, 55 kN on 0.75 m) at 1 and 20 Hz, the best
+  // zener_preload -- its own stiffness scale per frequency (k1_0, k2_0), x and even P0 fitted to
+  // log k_eq on a grid -- leaves a residual of several per cent (measured), above a lab's 1-3 %
+  // noise.
+  const double L = 0.75;
+  const auto truth = zener_extended().create(zx_values(with_stiffening(kSeed)));
+  const std::vector<double> preloads{6e3, 20e3, 40e3, 55e3}, freqs{1.0, 20.0};
+  const auto log_keq = [&](const trackdyn::plugin::LawInstance& law, double P, double f) {
+    return std::log(law.complex_stiffness(2 * pi * f, P, L)->real());
+  };
+  const auto misfit = [&](double x, double P0) {
+    Params q = kSeed;
+    q.x = x;
+    q.P0 = P0;
+    const auto model = zener_extended().create(zx_values(q));
+    double worst = 0.0;
+    for (const double f : freqs) {
+      std::vector<double> r;
+      for (const double P : preloads) r.push_back(log_keq(*truth, P, f) - log_keq(*model, P, f));
+      const double m = mean(r);  // the best stiffness scale at this frequency
+      for (const double v : r) worst = std::max(worst, std::abs(v - m));
+    }
+    return worst;
+  };
+  double best = HUGE_VAL, best_x = 0.0, best_P0 = 0.0;
+  for (int i = 0; i <= 100; ++i)
+    for (int j = 0; j <= 24; ++j) {
+      const double x = -1.0 + 0.02 * i, P0 = 1e3 * std::pow(10.0, 0.2 * j);
+      const double e = misfit(x, P0);
+      if (e < best) best = e, best_x = x, best_P0 = P0;
+    }
+  const double rise = std::exp(log_keq(*truth, 55e3, 1.0) - log_keq(*truth, 6e3, 1.0));
+  const auto seed = zener_extended().create(zx_values(kSeed));
+  const double rise0 = std::exp(log_keq(*seed, 55e3, 1.0) - log_keq(*seed, 6e3, 1.0));
+  MESSAGE("stiffening (kappa_u 1000 1/m): k_eq(55 kN)/k_eq(6 kN) at 1 Hz "
+          << rise << " (without it " << rise0 << "); the best g(P) (x " << best_x << ", P0 " << best_P0
+          << " N/m) leaves " << best << " in log k_eq");
+  CHECK(best >= 0.02);
 }

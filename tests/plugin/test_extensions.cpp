@@ -89,10 +89,38 @@ TEST_CASE("extensions: zener_extended with every extension off is zener_preload 
     for (const auto& [name, off] : e.off) set(ze, on, name, off == 0.0 ? 0.3 * 9.6e6 : 2.0 * off);
     if (e.id == "damping_exponent") set(ze, on, "dx_c", 0.3);
     if (e.id == "berg_friction") set(ze, on, "x2", 5e-5);
+    if (e.id == "iwan") set(ze, on, "delta_iwan", 2e-5);
+    if (e.id == "deflection_stiffening") set(ze, on, "kappa_u", 1e3);  // doubles k1_0 at u = 1 mm
     const auto c = ze.create(on);
     CHECK_MESSAGE(rel(*c->harmonic_stiffness(2 * M_PI * 20.0, 30e3, 5e-5, 0.6),
                       *a->complex_stiffness(2 * M_PI * 20.0, 30e3, 0.6)) > 1e-3,
                   e.id);
+  }
+}
+
+TEST_CASE("extensions: zener_extended declares each effect it models (1.2.0: iwan, deflection_stiffening)") {
+  // The diagnosis looks extensions up by effect: each id under the effect it models, with the
+  // parameters it frees and the values that switch it off.
+  const Law& ze = registry().find("zener_extended");
+  struct Expected {
+    const char *effect, *id, *off;
+    std::vector<std::string> parameters;
+  };
+  const Expected expected[] = {{"frequency_dependence", "maxwell2", "k3_0", {"k3_0", "c3_0"}},
+                               {"amplitude_dependence", "berg_friction", "F_fmax", {"F_fmax", "x2"}},
+                               {"preload_dependence", "damping_exponent", "dx_c", {"dx_c"}},
+                               {"amplitude_dependence", "iwan", "k_iwan", {"k_iwan", "delta_iwan", "m_iwan"}},
+                               {"preload_dependence", "deflection_stiffening", "kappa_u", {"kappa_u"}}};
+  const auto extensions = ze.extensions();
+  for (const auto& x : expected) {
+    const auto it =
+        std::find_if(extensions.begin(), extensions.end(), [&](const auto& e) { return e.id == x.id; });
+    REQUIRE_MESSAGE(it != extensions.end(), x.id);
+    CHECK(it->effect == x.effect);
+    CHECK(it->parameters == x.parameters);
+    REQUIRE(it->off.size() == 1);
+    CHECK(it->off[0].first == x.off);
+    CHECK(it->off[0].second == 0.0);
   }
 }
 
