@@ -296,7 +296,7 @@ struct ZenerExtended {
   /// (max(P_n,0)/P0 > 0.05) or whose map needs map_general (a large load, the total form) goes
   /// through evaluate(). Every lane performs evaluate()'s operations in its order, so the results
   /// are identical bit for bit (a test checks it).
-  template <bool kLagged, bool kFriction, bool kBranch3>
+  template <bool kLagged, bool kFriction, bool kBranch3, bool kElements>
   [[nodiscard]] int64_t batch(const td_batch& b) const {
     using namespace trackdyn::sdk::simd;
     const int64_t ss = size;
@@ -344,23 +344,22 @@ struct ZenerExtended {
         p_ref += head[3];
         kt += kb3;
       }
-      // The elements of 1.2.0 (runtime branches: one test per four points), evaluate()'s operations.
-      if (kappa > 0.0) {
+      // The elements of 1.2.0 (kElements: one of them on; then a runtime test per four points for
+      // each), evaluate()'s operations. Without them the loop is 1.1.0's.
+      if (kElements && kappa > 0.0) {
         const v4 up = u < 0.0 ? splat4(0.0) : u;  // std::max(u, 0.0)
         const v4 sc_up2 = stiff_c * up * up;
         p_ref += no_contract(sc_up2 * up);
         kt += no_contract(3.0 * sc_up2);
       }
-      if (i_iwan >= 0) {
-        // per point: the 16 Jenkins elements of one point are four vectors (IwanElement::update)
-        v4 fi{}, si{};
-        for (int q = 0; q < 4; ++q) {
-          const IwanElement::Result r = iwan.update(c + ss * q + i_iwan, du[q], t + ss * q + i_iwan);
-          fi[q] = r.force;
-          si[q] = r.slope;
-        }
-        p_ref += fi;
-        kt += si;
+      if (kElements && i_iwan >= 0) {
+        // per point: the 16 Jenkins elements of one point are four vectors; the four points'
+        // partial sums reduced at once, in IwanElement::update()'s order
+        IwanElement::Partial r[4];
+        for (int q = 0; q < 4; ++q)
+          r[q] = iwan.update_partial(c + ss * q + i_iwan, du[q], t + ss * q + i_iwan);
+        p_ref += IwanElement::sum4(r[0].force, r[1].force, r[2].force, r[3].force);
+        kt += IwanElement::sum4(r[0].slope, r[1].slope, r[2].slope, r[3].slope);
       }
       const auto mapped = preload.map4(p_ref, l);
       mapped.store(b, i, l, kt);
@@ -382,23 +381,27 @@ struct ZenerExtended {
   }
   [[nodiscard]] int64_t evaluate_batch(const td_batch& b) const {
     const int key = (dx_c != 0.0 ? 4 : 0) + (i_friction >= 0 ? 2 : 0) + (i_f3 >= 0 ? 1 : 0);
+    return i_iwan >= 0 || kappa > 0.0 ? dispatch<true>(key, b) : dispatch<false>(key, b);
+  }
+  template <bool kElements>
+  [[nodiscard]] int64_t dispatch(int key, const td_batch& b) const {
     switch (key) {
       case 0:
-        return batch<false, false, false>(b);
+        return batch<false, false, false, kElements>(b);
       case 1:
-        return batch<false, false, true>(b);
+        return batch<false, false, true, kElements>(b);
       case 2:
-        return batch<false, true, false>(b);
+        return batch<false, true, false, kElements>(b);
       case 3:
-        return batch<false, true, true>(b);
+        return batch<false, true, true, kElements>(b);
       case 4:
-        return batch<true, false, false>(b);
+        return batch<true, false, false, kElements>(b);
       case 5:
-        return batch<true, false, true>(b);
+        return batch<true, false, true, kElements>(b);
       case 6:
-        return batch<true, true, false>(b);
+        return batch<true, true, false, kElements>(b);
       default:
-        return batch<true, true, true>(b);
+        return batch<true, true, true, kElements>(b);
     }
   }
 

@@ -43,10 +43,9 @@
 //   F_j = k_j z_j,  |z_j| <= delta_j.
 // Discrete update (exact: the element is rate independent and piecewise linear in u):
 //   z_j = clamp(z_j,n + (u - u_n), -delta_j, delta_j),   F = sum_j k_j z_j,
-//   dF/du = sum_j k_j s_j,  s_j = 1 (|z_j| < delta_j, sticking), 0 (|z_j| > delta_j before the
-//   clamp: slipping), 1/2 (|z_j| = delta_j exactly: at a hold u = u_n of a slipping element, or a
-//   landing on the limit -- the mean of the one-sided slopes 0 and k_j, what a central difference
-//   sees, as Berg's element at a hold).
+//   dF/du = sum_j k_j s_j,  s_j = 1 (sticking: the clamp leaves z_j), 0 (slipping: clamped), and
+//   at a hold (u = u_n) 1/2 for an element at its limit (|z_j| = delta_j): the mean of its
+//   one-sided slopes 0 and k_j, what a central difference sees, as Berg's element at a hold.
 // Virgin state z = 0; virgin curve F_v(u) = sum_j k_j clamp(u, -delta_j, delta_j). Reversals follow
 // Masing's rule by construction: from a reversal (u_r, F_r) reached from the virgin state, the
 // branch is F = F_r - 2 F_v((u_r - u)/2) (closed loops: the parallel elements remember every
@@ -73,6 +72,9 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 namespace trackdyn::sdk {
 
@@ -102,6 +104,7 @@ class IwanElement {
       const double x = gauss_nodes[static_cast<std::size_t>(j)];
       stiffness_[static_cast<std::size_t>(j)] = 0.5 * k * gauss_weights[static_cast<std::size_t>(j)];
       slip_[static_cast<std::size_t>(j)] = delta_c * std::pow((1.0 + x) / (1.0 - x), 0.5 / m);
+      neg_slip_[static_cast<std::size_t>(j)] = -slip_[static_cast<std::size_t>(j)];
     }
   }
 
@@ -122,24 +125,67 @@ class IwanElement {
   };
 
   /// The update from the committed state (16 doubles) by du = u - u_n (m); writes the trial state
-  /// (may not alias the committed one). Exact; pure. Four elements per vector operation.
-  [[nodiscard, gnu::always_inline]] inline Result update(const double* committed, double du,
-                                                         double* trial) const {
+  /// (may not alias the committed one). Exact; pure. Four elements per vector operation, two
+  /// accumulators; a sticking element is one the clamp leaves alone (slope k_j), a slipping one
+  /// is clamped (0); at a hold (du = 0) an element at its limit has the one-sided slopes 0 and k_j,
+  /// and counts k_j/2. Partial: force and slope as four partial sums, F = (F[0] + F[1]) + (F[2] +
+  /// F[3]) (update() sums them; a batch of four points sums four partials at once, sum4()).
+  struct Partial {
+    simd::v4 force, slope;
+  };
+  [[nodiscard, gnu::always_inline]] inline Partial update_partial(const double* committed, double du,
+                                                                  double* trial) const {
     using namespace simd;
-    v4 force{}, slope{};
-    const v4 d = splat4(du), one = splat4(1.0), half = splat4(0.5), zero{};
+    const v4 d = splat4(du), zero{};
+    v4 f[2] = {zero, zero}, s[2] = {zero, zero};
     for (int c = 0; c < elements; c += 4) {
       const v4 z = load4(committed + c) + d;
-      const v4 lim = load4(slip_.data() + c), k = load4(stiffness_.data() + c);
-      const v4 neg = -lim;
-      const v4 zc = z < neg ? neg : (lim < z ? lim : z);
-      const v4 az = z < zero ? -z : z;
-      const v4 s = az < lim ? one : (az == lim ? half : zero);
+      const v4 lim = load4(slip_.data() + c), neg = load4(neg_slip_.data() + c);
+      const v4 k = load4(stiffness_.data() + c);
+      const v4 zc = clamp(z, neg, lim);
       store4(trial + c, zc);
-      force += k * zc;
-      slope += k * s;
+      const int acc = (c / 4) & 1;
+      f[acc] += k * zc;
+      s[acc] += zc == z ? k : zero;
     }
-    return {(force[0] + force[1]) + (force[2] + force[3]), (slope[0] + slope[1]) + (slope[2] + slope[3])};
+    Partial r{f[0] + f[1], s[0] + s[1]};
+    if (du == 0.0) {
+      v4 at_limit = zero;
+      for (int c = 0; c < elements; c += 4) {
+        const v4 z = load4(committed + c);
+        const v4 lim = load4(slip_.data() + c), neg = load4(neg_slip_.data() + c);
+        const m4 limit = (z == lim) | (z == neg);
+        at_limit += limit ? load4(stiffness_.data() + c) : zero;
+      }
+      r.slope -= 0.5 * at_limit;
+    }
+    return r;
+  }
+  [[nodiscard, gnu::always_inline]] inline Result update(const double* committed, double du,
+                                                         double* trial) const {
+    const Partial p = update_partial(committed, du, trial);
+    return {(p.force[0] + p.force[1]) + (p.force[2] + p.force[3]),
+            (p.slope[0] + p.slope[1]) + (p.slope[2] + p.slope[3])};
+  }
+  /// Lane q = (x_q[0] + x_q[1]) + (x_q[2] + x_q[3]): four partial sums reduced at once, in
+  /// update()'s order (bit for bit).
+  [[nodiscard, gnu::always_inline]] static inline simd::v4 sum4(simd::v4 x0, simd::v4 x1, simd::v4 x2,
+                                                                simd::v4 x3) {
+    simd::transpose4(x0, x1, x2, x3);
+    return (x0 + x1) + (x2 + x3);
+  }
+
+  /// clamp(z, lo, hi) lane by lane, as (lo > z ? lo : z) then (hi < . ? hi : .): one vmaxpd and one
+  /// vminpd where AVX is there (the same selections, NaN included), else the selects.
+  [[nodiscard, gnu::always_inline]] static inline simd::v4 clamp(simd::v4 z, simd::v4 lo, simd::v4 hi) {
+#if defined(__AVX__)
+    return reinterpret_cast<simd::v4>(
+        _mm256_min_pd(reinterpret_cast<__m256d>(hi),
+                      _mm256_max_pd(reinterpret_cast<__m256d>(lo), reinterpret_cast<__m256d>(z))));
+#else
+    const simd::v4 t = z < lo ? lo : z;
+    return hi < t ? hi : t;
+#endif
   }
 
   /// The virgin curve F_v(u) = sum_j k_j clamp(u, -delta_j, delta_j) (N/m) and its slope (N/m^2,
@@ -208,7 +254,7 @@ class IwanElement {
 
  private:
   double k_ = 0.0, delta_c_ = 1.0, m_ = 1.0;
-  std::array<double, elements> stiffness_{}, slip_{};
+  std::array<double, elements> stiffness_{}, slip_{}, neg_slip_{};
 };
 
 }  // namespace trackdyn::sdk
