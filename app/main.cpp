@@ -284,6 +284,9 @@ int main(int argc, char** argv) {
                    "TOML: [diagnose] thresholds, [baseline.parameters] fixed values");
   diag->add_option("--out", diag_rq.out, "results folder: diagnosis.json, report.md, figures (atomic)")
       ->required();
+  diag->add_option("--noise", diag_rq.stated_noise,
+                   "the instrument's relative precision (0.01 = 1 %), used where the data have no replicates "
+                   "or sweeps to estimate it");
   diag->add_flag("--no-figure", diag_no_figure, "do not run gnuplot (the .gp scripts are still written)");
   diag->add_flag("--quiet", diag_rq.quiet, "no progress output");
   diag->add_option("--plugin-dir", plugin_dirs, "extra folder to search for plugins");

@@ -6,9 +6,10 @@
 // For every case — a design of the tests (diagnose/campaign.hpp design_protocol) and a hidden-effect
 // set — and noise level, N truths are drawn (seeds from a generator seeded with --master),
 // measured on the virtual bench and diagnosed against the Zener baseline. The cases: on the
-// factorial grid (4 preloads x 6 frequencies x 3 amplitudes) none, each single effect and each
-// pair; on each one-factor design (amplitude sweep, master curve, preload series) none and its
-// variable's effect; on the isotherm grid none and temperature; with measured (jittered)
+// factorial grid (4 preloads x 6 frequencies x 3 amplitudes) none, each single effect (Payne
+// softening and preload stiffening included) and each pair; on each one-factor design (amplitude
+// sweep, master curve, preload series) none and its variable's effects (both amplitude and both
+// preload effects); on the isotherm grid none and temperature; with measured (jittered)
 // conditions none and each single effect. A trial succeeds when the named causes are exactly the
 // hidden ones (`none` for none).
 // Prints one line per (effects, noise) with the success rate, its 95 % Wilson interval, the median
@@ -113,16 +114,22 @@ int main(int argc, char** argv) {
                                                           {Effect::frequency},
                                                           {Effect::amplitude},
                                                           {Effect::preload},
+                                                          {Effect::payne},
+                                                          {Effect::stiffening},
                                                           {Effect::frequency, Effect::amplitude},
                                                           {Effect::amplitude, Effect::preload},
                                                           {Effect::frequency, Effect::preload}})
       cases.push_back({"factorial", e});
   if (wanted("amplitude_sweep"))
-    cases.insert(cases.end(), {{"amplitude_sweep", {}}, {"amplitude_sweep", {Effect::amplitude}}});
+    cases.insert(cases.end(), {{"amplitude_sweep", {}},
+                               {"amplitude_sweep", {Effect::amplitude}},
+                               {"amplitude_sweep", {Effect::payne}}});
   if (wanted("master_curve"))
     cases.insert(cases.end(), {{"master_curve", {}}, {"master_curve", {Effect::frequency}}});
   if (wanted("preload_series"))
-    cases.insert(cases.end(), {{"preload_series", {}}, {"preload_series", {Effect::preload}}});
+    cases.insert(cases.end(), {{"preload_series", {}},
+                               {"preload_series", {Effect::preload}},
+                               {"preload_series", {Effect::stiffening}}});
   if (wanted("isotherms"))
     cases.insert(cases.end(), {{"isotherms", {}}, {"isotherms", {Effect::temperature}}});
   if (wanted("measured"))

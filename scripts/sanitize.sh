@@ -5,9 +5,12 @@
 # Uses build-san/ (separate from build/). Long fuzz runs: see README "Sanitizers and fuzzing".
 #
 # What is instrumented: core (engines, readers, fits), the plugins (the laws and the SDK adapters
-# compiled into them), the command line and the fuzz targets. The unit-test executable is built
-# (-O1, not instrumented: its own code is not what is checked) and links the sanitizer runtime.
-# Not built: the benchmarks and the validation group.
+# compiled into them), the command line and the fuzz targets. The unit tests are not compiled
+# again: the Release build's test objects (build/, scripts/test.sh; brought up to date here) are
+# linked against the instrumented core with the sanitizer runtime, and find the instrumented
+# plugins through TRACKDYN_TEST_BUILTIN_PLUGIN_DIR / TRACKDYN_TEST_PLUGIN_DIR
+# (tests/support/build_paths.hpp). Their own code is not what is checked.
+# Not built: the benchmarks, the validation group and the allocation test.
 # What runs: every doctest unit test (core, readers, laws, SDK adapters, engines, fits). Not run
 # here (they run in build/ by scripts/test.sh): the command-line process tests (label cli: exit
 # codes, messages, signals; the code they drive is the code the unit tests and fuzzers cover), the
@@ -19,10 +22,14 @@ runs="${1:-20000}"
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 # -O1 with line tables: the optimisation ASan's documentation recommends, and line numbers in every
 # report, at a fraction of -O2 -g's compile time. The fuzzers' coverage hooks go on the readers only.
+# The Release build's test objects, current (a no-op after scripts/test.sh).
+if [ ! -f "$root/build/CMakeCache.txt" ]; then bash "$root/scripts/build.sh"; fi
+cmake --build "$root/build" -j 2 --target trackdyn_tests
 CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-san" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -gline-tables-only -DNDEBUG" \
   -DTRACKDYN_BUILD_BENCH=OFF -DTRACKDYN_BUILD_VALIDATION=OFF -DTRACKDYN_BUILD_FUZZ=ON \
+  "-DTRACKDYN_TEST_OBJECTS_FROM=$root/build" \
   "-DTRACKDYN_READER_COVERAGE_FLAGS=-fsanitize=fuzzer-no-link" \
   "-DTRACKDYN_SANITIZE_FLAGS=$san" > /dev/null
 ninja -C "$root/build-san" -j 2
@@ -31,7 +38,8 @@ ninja -C "$root/build-san" -j 2
 # reported, with the plugin's frames as module offsets.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir "$root/build-san" --output-on-failure -j 2 -L unit -LE "cli|sdk|format|alloc"
+TRACKDYN_TEST_BUILTIN_PLUGIN_DIR="$root/build-san/plugins" TRACKDYN_TEST_PLUGIN_DIR="$root/build-san/tests/test_plugins" \
+  ctest --test-dir "$root/build-san" --output-on-failure -j 2 -L unit -LE "cli|sdk|format|alloc"
 for target in scenario measured; do
   bin="$root/build-san/fuzz/fuzz_$target"
   corpus="$root/fuzz/corpus/$target"

@@ -23,15 +23,40 @@ endif()
 add_library(trackdyn_doctest_main OBJECT main.cpp)
 target_link_libraries(trackdyn_doctest_main PRIVATE doctest::doctest)
 
+# The sanitizer pass (scripts/sanitize.sh) links the unit-test executable from another build's
+# test objects (the Release build's, compiled once) against this build's instrumented core; the
+# objects find this build's plugins through the environment that sanitize.sh sets
+# (TRACKDYN_TEST_BUILTIN_PLUGIN_DIR, TRACKDYN_TEST_PLUGIN_DIR: tests/support/build_paths.hpp).
+set(TRACKDYN_TEST_OBJECTS_FROM "" CACHE PATH
+    "Build folder whose trackdyn_tests objects to link instead of compiling the test sources")
+
 function(trackdyn_test_executable name)
-  add_executable(${name} $<TARGET_OBJECTS:trackdyn_doctest_main> ${ARGN})
+  set(sources ${ARGN})
+  set(main_object $<TARGET_OBJECTS:trackdyn_doctest_main>)
+  if(TRACKDYN_TEST_OBJECTS_FROM AND name STREQUAL "trackdyn_tests")
+    set(objects "")
+    foreach(src IN LISTS sources)
+      file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+      list(APPEND objects ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_tests.dir/${rel}.o)
+    endforeach()
+    set(main_object ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_doctest_main.dir/main.cpp.o)
+    foreach(obj IN LISTS objects main_object)
+      if(NOT EXISTS ${obj})
+        message(FATAL_ERROR "TRACKDYN_TEST_OBJECTS_FROM: ${obj} is missing; build that folder's trackdyn_tests first")
+      endif()
+    endforeach()
+    set_source_files_properties(${objects} ${main_object} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+    set(sources ${objects})
+  endif()
+  add_executable(${name} ${main_object} ${sources})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trackdyn::core doctest::doctest)
+  target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/build_paths.hpp)
   target_compile_definitions(${name} PRIVATE
     TRACKDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    TRACKDYN_TEST_PLUGIN_DIR="${TRACKDYN_TEST_PLUGIN_DIR}"
-    TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}"
-    TRACKDYN_CLI="$<TARGET_FILE:trackdyn>"
+    TRACKDYN_COMPILED_TEST_PLUGIN_DIR="${TRACKDYN_TEST_PLUGIN_DIR}"
+    TRACKDYN_COMPILED_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}"
+    TRACKDYN_COMPILED_CLI="$<TARGET_FILE:trackdyn>"
     TRACKDYN_BUILTIN_LAWS="${TRACKDYN_BUILTIN_LAWS_SORTED}"
     TRACKDYN_BUILTIN_LAW_COUNT=${TRACKDYN_BUILTIN_LAW_COUNT})
   add_dependencies(${name} trackdyn ${TRACKDYN_TEST_PLUGIN_TARGETS})
@@ -41,7 +66,18 @@ function(trackdyn_test_executable name)
 endfunction()
 
 trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
+# Unity batches: the test sources share heavy headers (doctest, Eigen, core), parsed once per
+# batch instead of once per file. The law tests each define their own small helpers under common
+# names (Params, psi, print_report) and stay single files.
+set_target_properties(trackdyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+file(GLOB _td_single_tests ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
+set_source_files_properties(${_td_single_tests} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
+# ctest cuts a test name at ';' (a CMake list separator) and then runs a filter that matches no
+# case, which passes: no test case may have one in its name.
+add_test(NAME test_names
+         COMMAND bash -c "! $<TARGET_FILE:trackdyn_tests> --list-test-cases --no-version | grep ';'")
+set_tests_properties(test_names PROPERTIES LABELS "unit")
 
 # The validation group: long runs, on demand (ctest -L validation). CI runs only the cases named
 # "validation_ci: ..." (label validation_ci), within the budget stated in the README's test
@@ -99,11 +135,14 @@ if(CLANG_FORMAT)
   set_tests_properties(clang_format PROPERTIES LABELS "unit;format")
 endif()
 
-# No allocation in the step loop (counts operator new in its own executable).
-add_executable(trackdyn_alloc_test alloc/alloc_main.cpp)
-target_include_directories(trackdyn_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core doctest::doctest)
-target_compile_definitions(trackdyn_alloc_test PRIVATE TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}")
-add_dependencies(trackdyn_alloc_test trackdyn_plugin_zener_preload)
-add_test(NAME no_allocation_in_step_loop COMMAND trackdyn_alloc_test)
-set_tests_properties(no_allocation_in_step_loop PROPERTIES LABELS "unit;alloc")
+# No allocation in the step loop (counts operator new in its own executable; not in the sanitizer
+# pass, whose allocator ASan owns).
+if(NOT TRACKDYN_TEST_OBJECTS_FROM)
+  add_executable(trackdyn_alloc_test alloc/alloc_main.cpp)
+  target_include_directories(trackdyn_alloc_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(trackdyn_alloc_test PRIVATE trackdyn::core doctest::doctest)
+  target_compile_definitions(trackdyn_alloc_test PRIVATE TRACKDYN_BUILTIN_PLUGIN_DIR="${TRACKDYN_PLUGIN_OUTPUT_DIR}")
+  add_dependencies(trackdyn_alloc_test trackdyn_plugin_zener_preload)
+  add_test(NAME no_allocation_in_step_loop COMMAND trackdyn_alloc_test)
+  set_tests_properties(no_allocation_in_step_loop PROPERTIES LABELS "unit;alloc")
+endif()

@@ -145,6 +145,32 @@ Friction size_friction(Zener& z, double share, double x2, const CampaignProtocol
   return {k_friction * x2 / berg_storage_ratio(a / x2), x2, share};
 }
 
+// The Iwan element of a Payne truth: a share of the drawn Zener's storage at the smallest
+// amplitude moves to it (so k_eq there is unchanged), its median slip a multiple of the
+// geometric-mean displacement amplitude.
+struct IwanSize {
+  double k = 0.0, delta = 0.0;
+};
+IwanSize size_iwan(Zener& z, double share, double slip, const CampaignProtocol& p, double P0) {
+  const double P = median(p.preloads), w = 2.0 * M_PI * geometric_mean(p.frequencies);
+  const double g = std::pow(1.0 + P / P0, z.x);
+  const std::complex<double> K = z.K(w);
+  const double a = p.control == lab::Control::force
+                       ? geometric_mean(p.amplitudes) / (p.sample_length * g * std::abs(K))
+                       : geometric_mean(p.amplitudes);
+  const double k = share * K.real();
+  z.k1 = std::max(0.2 * z.k1, z.k1 - k);
+  return {k, slip * a};
+}
+
+// kappa_u such that the parallel spring is stiffer by `gain` at the largest static deflection
+// u0 = P_max / (l k1_0 g(P_max)): (kappa_u u0)^2 = gain.
+double stiffening_kappa(const Zener& z, double gain, const CampaignProtocol& p, double P0) {
+  const double P = *std::max_element(p.preloads.begin(), p.preloads.end());
+  const double u0 = P / (p.sample_length * z.k1 * std::pow(1.0 + P / P0, z.x));
+  return std::sqrt(gain) / u0;
+}
+
 std::string effects_text(const TruthLaw& truth) {
   const std::vector<Effect>& hidden = truth.hidden;
   if (hidden.empty()) return truth.draw_seed ? "none" : "none declared";
@@ -214,17 +240,33 @@ std::string to_string(Effect effect) {
       return "preload_dependence";
     case Effect::temperature:
       return "temperature_dependence";
+    case Effect::payne:
+      return "payne_softening";
+    case Effect::stiffening:
+      return "preload_stiffening";
   }
   return "unknown";
 }
 
+std::string cause_name(Effect effect) {
+  switch (effect) {
+    case Effect::payne:
+      return to_string(Effect::amplitude);
+    case Effect::stiffening:
+      return to_string(Effect::preload);
+    default:
+      return to_string(effect);
+  }
+}
+
 std::vector<std::string> effect_names() {
-  return {to_string(Effect::frequency), to_string(Effect::amplitude), to_string(Effect::preload),
-          to_string(Effect::temperature)};
+  std::vector<std::string> out;
+  for (Effect e : kAllEffects) out.push_back(to_string(e));
+  return out;
 }
 
 std::optional<Effect> parse_effect(std::string_view name) {
-  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload, Effect::temperature})
+  for (Effect e : kAllEffects)
     if (to_string(e) == name) return e;
   return std::nullopt;
 }
@@ -290,8 +332,13 @@ lab::HarmonicTest campaign_numerics() {
 TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long seed,
                     const CampaignProtocol& protocol) {
   std::vector<Effect> hidden;
-  for (Effect e : {Effect::frequency, Effect::amplitude, Effect::preload, Effect::temperature})
+  for (Effect e : kAllEffects)
     if (has(hidden_in, e)) hidden.push_back(e);
+  if (has(hidden, Effect::amplitude) && has(hidden, Effect::payne))
+    throw InputError(
+        "campaign: amplitude_dependence and payne_softening are both amplitude causes; hide one");
+  if (has(hidden, Effect::preload) && has(hidden, Effect::stiffening))
+    throw InputError("campaign: preload_dependence and preload_stiffening are both preload causes; hide one");
   if (has(hidden, Effect::temperature) && protocol.temperatures.size() < 2)
     throw InputError(
         "campaign: a hidden temperature dependence needs a protocol with two temperatures or more");
@@ -312,6 +359,13 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
   // a_T spans 4-9 decades, the range rubber pads and ERS compounds show near room temperature.
   Rng tx(seed ^ 0x74656d70ull);
   const double c1 = tx.uniform(6.0, 12.0), c2 = tx.uniform(80.0, 150.0);
+  // Payne softening and deflection stiffening (their own stream too): an Iwan element carrying
+  // 20-45 % of k_eq at the smallest amplitude, its median slip 0.3-1.5 times the geometric-mean
+  // amplitude (so the storage falls across the protocol's amplitudes), sharpness m 0.4-0.8; a
+  // spring that stiffens by 15-60 % at the largest static deflection.
+  Rng px(seed ^ 0x7061796eull);
+  const double iwan_share = px.uniform(0.20, 0.45), iwan_slip = px.log_uniform(0.3, 1.5),
+               iwan_m = px.uniform(0.4, 0.8), stiffening = px.uniform(0.15, 0.60);
 
   TruthLaw t;
   t.hidden = hidden;
@@ -327,7 +381,8 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
   // The law carries the effects but temperature (the host's shift).
   std::vector<Effect> in_law = hidden;
   std::erase(in_law, Effect::temperature);
-  const bool extended = in_law.size() > 1 || has(in_law, Effect::preload) ||
+  const bool extended = in_law.size() > 1 || has(in_law, Effect::preload) || has(in_law, Effect::payne) ||
+                        has(in_law, Effect::stiffening) ||
                         (in_law.size() == 1 && in_law[0] != Effect::preload && alternative);
   if (in_law.empty()) {
     t.law = "zener_preload";
@@ -371,6 +426,19 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
     if (has(hidden, Effect::preload)) {
       extra.emplace_back("dx_c", dx_c);
       what += "; preload dependence: dashpots scale with (1 + P/P0)^(x + " + num(dx_c) + ")";
+    }
+    if (has(hidden, Effect::payne)) {
+      const IwanSize iw = size_iwan(z, iwan_share, iwan_slip, protocol, P0);
+      extra.insert(extra.end(), {{"k_iwan", iw.k}, {"delta_iwan", iw.delta}, {"m_iwan", iwan_m}});
+      what += "; Payne softening: Iwan element k_iwan " + num(iw.k / 1e6) + " MN/m^2, median slip " +
+              num(iw.delta * 1e6) + " um, m " + num(iwan_m) + ", " + num(100 * iwan_share) +
+              " % of k_eq at the smallest amplitude";
+    }
+    if (has(hidden, Effect::stiffening)) {
+      const double kappa = stiffening_kappa(z, stiffening, protocol, P0);
+      extra.emplace_back("kappa_u", kappa);
+      what += "; preload stiffening: k1_0 (1 + (kappa_u u)^2), kappa_u " + num(kappa) + " 1/m (+" +
+              num(100 * stiffening) + " % at the largest static deflection)";
     }
     t.parameters = {{"k1_0", z.k1}, {"k2_0", z.k2}, {"c2_0", z.c2}};
     t.parameters.insert(t.parameters.end(), extra.begin(), extra.end());

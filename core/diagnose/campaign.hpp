@@ -75,10 +75,19 @@
 
 namespace trackdyn::diagnose {
 
-enum class Effect { frequency, amplitude, preload, temperature };
+/// A hidden effect of a drawn truth. payne (an Iwan element: amplitude softening of the Payne /
+/// Kraus kind) is an amplitude cause like amplitude (Berg friction); stiffening (the parallel
+/// spring stiffening with the static deflection, which the power law g(P) cannot shape) a preload
+/// cause like preload (a separate damping exponent). One effect per cause at a time.
+enum class Effect { frequency, amplitude, preload, temperature, payne, stiffening };
+inline constexpr Effect kAllEffects[] = {Effect::frequency,   Effect::amplitude, Effect::preload,
+                                         Effect::temperature, Effect::payne,     Effect::stiffening};
 
-/// "frequency_dependence", "amplitude_dependence", "preload_dependence".
+/// "frequency_dependence", "amplitude_dependence", "preload_dependence", "temperature_dependence",
+/// "payne_softening", "preload_stiffening".
 [[nodiscard]] std::string to_string(Effect effect);
+/// The cause the diagnosis must name for `effect` ("amplitude_dependence" for payne, ...).
+[[nodiscard]] std::string cause_name(Effect effect);
 /// The effect named `name` (to_string's words), or nullopt.
 [[nodiscard]] std::optional<Effect> parse_effect(std::string_view name);
 /// Every effect's name, in enum order.

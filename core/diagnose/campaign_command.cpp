@@ -55,11 +55,15 @@ void read_protocol(scenario::Reader& root, CampaignProtocol& p) {
   static const toml::table empty;
   auto opt = root.table("protocol", false, "the test matrix and the bench numerics");
   scenario::Reader r = opt ? *opt : scenario::Reader({&empty}, "protocol", root.file());
-  const std::vector<std::string> keys{"sample_length", "preloads",      "frequencies",     "amplitudes",
-                                      "cycles",        "settle_cycles", "steps_per_cycle", "steady_tolerance",
-                                      "max_cycles",    "preload_ramp",  "preload_hold"};
+  const std::vector<std::string> keys{"design",     "sample_length", "preloads",        "frequencies",
+                                      "amplitudes", "temperatures",  "control",         "jitter",
+                                      "cycles",     "settle_cycles", "steps_per_cycle", "steady_tolerance",
+                                      "max_cycles", "preload_ramp",  "preload_hold"};
   r.expect(keys);
-  const CampaignProtocol d;
+  // A design (diagnose/campaign.hpp design_protocol) gives the defaults; the keys below override.
+  const std::string design =
+      r.word("design", "the test design the defaults come from", design_names(), "factorial");
+  const CampaignProtocol d = design_protocol(design);
   auto list = [&](const char* key, const char* unit, const char* doc, double lo, double hi,
                   const std::vector<double>& fallback) {
     if (!r.has(key)) {
@@ -72,11 +76,32 @@ void read_protocol(scenario::Reader& root, CampaignProtocol& p) {
   p.sample_length = r.real("sample_length", "m", "sample length", d.sample_length, 1e-6, 1e3);
   p.preloads = list("preloads", "N", "static force on the sample", 0.0, inf, d.preloads);
   p.frequencies = list("frequencies", "Hz", "test frequency", 1e-3, 1e4, d.frequencies);
-  p.amplitudes = list("amplitudes", "N", "force amplitude", 0.0, inf, d.amplitudes);
+  p.control =
+      r.word("control", "what the amplitudes are: forces (N) or displacements (m)", {"force", "displacement"},
+             d.control == lab::Control::force ? "force" : "displacement") == "force"
+          ? lab::Control::force
+          : lab::Control::displacement;
+  p.amplitudes =
+      list("amplitudes", p.control == lab::Control::force ? "N" : "m", "amplitude", 0.0, inf, d.amplitudes);
+  p.temperatures = list("temperatures", "deg C", "test temperature (none: no temperature column)", -100.0,
+                        300.0, d.temperatures);
+  p.jitter = d.jitter;
+  if (auto j = r.table("jitter", false, "scatter of the measured conditions about the nominal ones")) {
+    j->expect({"frequency", "preload", "amplitude", "temperature"});
+    p.jitter.frequency =
+        j->real("frequency", "1", "relative scatter of the frequency", d.jitter.frequency, 0.0, 0.1);
+    p.jitter.preload = j->real("preload", "1", "relative scatter of the preload", d.jitter.preload, 0.0, 0.1);
+    p.jitter.amplitude =
+        j->real("amplitude", "1", "relative scatter of the amplitude", d.jitter.amplitude, 0.0, 0.1);
+    p.jitter.temperature =
+        j->real("temperature", "K", "scatter of the temperature", d.jitter.temperature, 0.0, 2.0);
+    j->finish({"frequency", "preload", "amplitude", "temperature"});
+    r.resolved["jitter"] = j->resolved;
+  }
   for (double a : p.amplitudes)
     if (!(a > 0.0))
       throw InputError(r.where("amplitudes") + "key '" + r.path("amplitudes") +
-                       "': an amplitude must be > 0 N");
+                       "': an amplitude must be > 0 " + (p.control == lab::Control::force ? "N" : "m"));
   lab::HarmonicTest& n = p.numerics;
   n.cycles = static_cast<int>(r.integer("cycles", "measured cycles per window", d.numerics.cycles, 1, 1000));
   n.settle_cycles = static_cast<int>(

@@ -59,7 +59,18 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
                              nlohmann::json& resolved) {
   DiagnoseOptions o;
   o.baseline_law = rq.law;
-  if (!rq.config) return o;
+  const auto command_line_noise = [&] {
+    if (!rq.stated_noise) return;
+    if (!(*rq.stated_noise >= 1e-6 && *rq.stated_noise <= 1.0))
+      throw scenario::InputError(
+          "--noise " + num(*rq.stated_noise) +
+          ": the instrument's relative precision must lie in [1e-06, 1] (0.01 is 1 %)");
+    o.noise.stated_k = o.noise.stated_c = *rq.stated_noise;
+  };
+  if (!rq.config) {
+    command_line_noise();
+    return o;
+  }
   const toml::table doc = scenario::parse_toml_file(*rq.config, "diagnose configuration");
   const std::string file = rq.config->string();
   scenario::Reader root({&doc}, "", file);
@@ -85,11 +96,12 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
   if (d.has("noise_c"))
     o.noise.stated_c =
         d.real("noise_c", "1", "the instrument's precision of c_eq, relative", std::nullopt, 1e-6, 1.0);
+  command_line_noise();
   o.noise.force_stated =
       d.flag("use_stated_noise", "use the stated precision even where the data give one", false);
   if (o.noise.force_stated && !o.noise.stated_k)
-    throw scenario::InputError(file +
-                               ": [diagnose] use_stated_noise = true needs noise (or noise_k) to be given");
+    throw scenario::InputError(
+        file + ": [diagnose] use_stated_noise = true needs noise (or noise_k, or --noise) to be given");
   if (auto gt = d.table("grouping", false, "tolerances that group measured conditions into levels")) {
     o.grouping.frequency =
         gt->real("frequency", "1", "relative tolerance of a frequency level", 0.02, 0.0, 0.5);

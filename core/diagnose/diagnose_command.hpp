@@ -41,6 +41,9 @@ struct DiagnoseRequest {
   std::filesystem::path data, out;
   std::string law = "zener_preload";
   std::optional<std::filesystem::path> scenario, config;
+  /// The instrument's precision (relative, both quantities), used where the data give no noise
+  /// estimate; overrides [diagnose] noise of the configuration.
+  std::optional<double> stated_noise;
   bool figure = true;
   bool quiet = false;
   std::string command_line;

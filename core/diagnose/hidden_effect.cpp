@@ -25,7 +25,7 @@ TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, 
   const Diagnosis d = diagnose(campaign.table, registry, options);
   r.cause = d.cause();
   std::vector<std::string> expected;
-  for (Effect e : hidden) expected.push_back(to_string(e));
+  for (Effect e : hidden) expected.push_back(cause_name(e));
   r.min_gain = d.named.empty() ? 0.0 : 1.0;
   for (const auto& nc : d.named) {
     r.causes.push_back(to_string(nc.cause));

@@ -29,11 +29,12 @@ namespace trackdyn::engine {
 /// One law group of a layer: the elements of `sleepers` share a law instance.
 struct SupportGroup {
   std::shared_ptr<const plugin::LawInstance> law;
-  std::vector<std::size_t> sleepers;  ///< indices into DiscreteSupports::node
-  bool unilateral = false;            ///< carries no tension (lifts off); see foundation/law_host.hpp
-  double gap = 0.0;                   ///< m, free play before the element is compressed (unilateral)
-  double length = 1.0;                ///< m, the length the law is evaluated on
-  std::string where;                  ///< scenario position, prefix of errors the law raises later
+  std::vector<std::size_t> sleepers;    ///< indices into DiscreteSupports::node
+  bool unilateral = false;              ///< carries no tension (lifts off); see foundation/law_host.hpp
+  double gap = 0.0;                     ///< m, free play before the element is compressed (unilateral)
+  double length = 1.0;                  ///< m, the length the law is evaluated on
+  std::string where;                    ///< scenario position, prefix of errors the law raises later
+  double shift_a = 1.0, shift_b = 1.0;  ///< time-temperature shift a_T, b_T (foundation/law_host.hpp)
 };
 
 enum class SupportLayerKind { pad, ballast, subgrade };

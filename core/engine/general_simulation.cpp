@@ -250,6 +250,7 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     g.layer = layer;
     g.where = grp.where;
     g.host.set_unilateral(grp.unilateral);
+    if (grp.shift_a != 1.0 || grp.shift_b != 1.0) g.host.set_temperature_shift(grp.shift_a, grp.shift_b);
     for (const auto k : grp.sleepers) {
       if (k >= ds->sleepers())
         throw std::invalid_argument("simulation: support group names a missing sleeper");
@@ -285,6 +286,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     for (std::size_t i = 0; i < s.nodes; ++i) lengths[i] = mesh.tributary_length(i);
     auto& g = s.groups.emplace_back(tm.nodal_law, lengths);
     g.host.set_unilateral(tm.unilateral_supports);
+    if (tm.nodal_shift_a != 1.0 || tm.nodal_shift_b != 1.0)
+      g.host.set_temperature_shift(tm.nodal_shift_a, tm.nodal_shift_b);
     for (std::size_t i = 0; i < s.nodes; ++i) {
       g.p.push_back(s.gdof[2 * i]);
       g.q.push_back(ground);

@@ -381,6 +381,8 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     for (std::size_t i = 0; i < s.nodes; ++i) lengths[i] = mesh.tributary_length(i);
     s.host.emplace(tm.nodal_law, lengths);
     s.host->set_unilateral(tm.unilateral_supports);
+    if (tm.nodal_shift_a != 1.0 || tm.nodal_shift_b != 1.0)
+      s.host->set_temperature_shift(tm.nodal_shift_a, tm.nodal_shift_b);
     // Reference tangent: the law at rest from its virgin state.
     std::fill(s.host->u().begin(), s.host->u().end(), 0.0);
     std::fill(s.host->v().begin(), s.host->v().end(), 0.0);

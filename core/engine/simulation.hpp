@@ -52,6 +52,7 @@ struct TrackModel {
   std::shared_ptr<const plugin::LawInstance> nodal_law;
   /// Nodal supports carry no tension (lift off); see foundation/law_host.hpp.
   bool unilateral_supports = false;
+  double nodal_shift_a = 1.0, nodal_shift_b = 1.0;  ///< time-temperature shift of nodal_law (a_T, b_T)
   /// Non-reflecting ends: viscous layers at the rail ends (length 0: none); see track/beam.hpp.
   track::AbsorbingLayer left_absorber, right_absorber;
   /// Sleepers, pads, ballast (instead of a continuous or nodal foundation); run by the general

@@ -30,9 +30,9 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
   scenario::Reader root({&doc}, "", f);
   root.text("description", "free text", "", false);
   auto law = root.table("law", true, "the law under test: law = NAME and [law.parameters]");
-  law->expect({"law", "parameters"});
-  p.law = scenario::read_law(*law, registry);
-  law->finish({"law", "parameters"});
+  law->expect({"law", "parameters", "temperature"});
+  p.law = scenario::read_law(*law, registry, true);
+  law->finish({"law", "parameters", "temperature"});
   root.resolved["law"] = law->resolved;
 
   static const toml::table empty;
@@ -40,6 +40,10 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
   scenario::Reader sr = sample ? *sample : scenario::Reader({&empty}, "sample", f);
   p.base.sample_length = sr.real("length", "m", "sample length", 0.75, 1e-6, 1e3);
   p.base.mass = sr.real("mass", "kg", "rigid mass on the sample", 0.0, 0.0, inf);
+  if (p.law.temperature) {
+    p.base.temperature = p.law.temperature->value;
+    p.base.shift = p.law.temperature->shift;
+  }
   sr.finish({"length", "mass"});
   root.resolved["sample"] = sr.resolved;
 
@@ -113,9 +117,11 @@ std::size_t run_lab(const LabProtocol& p, const fs::path& out, const std::string
           const HarmonicResult r = run_harmonic_test(*p.law.instance, t);
           // The law's own linearisation about the preload (NaN when it offers none).
           double mk = std::numeric_limits<double>::quiet_NaN(), ml = mk;
-          if (const auto K = p.law.instance->complex_stiffness(2.0 * M_PI * fr, P, L)) {
-            mk = K->real();
-            ml = K->imag();
+          // At a temperature: b_T K*(a_T w; P / b_T), the shifted law (temperature/shift.hpp).
+          const double aT = p.base.shift.a(p.base.temperature), bT = p.base.shift.b(p.base.temperature);
+          if (const auto K = p.law.instance->complex_stiffness(2.0 * M_PI * fr * aT, P / bT, L)) {
+            mk = bT * K->real();
+            ml = bT * K->imag();
           }
           const double w = 2.0 * M_PI * fr;
           csv.row({P,

@@ -22,7 +22,15 @@ engine::DiscreteSupports discrete_supports(const scenario::Scenario& s, const tr
   auto assign = [&](std::vector<engine::SupportGroup>& groups, int layer, long zone,
                     const scenario::SupportLayerChoice& c, std::size_t sleeper) {
     auto [it, fresh] = group_of.try_emplace({layer, zone}, groups.size());
-    if (fresh) groups.push_back({c.instance, {}, c.unilateral, c.gap, c.length, c.where});
+    if (fresh)
+      groups.push_back({c.instance,
+                        {},
+                        c.unilateral,
+                        c.gap,
+                        c.length,
+                        c.where,
+                        c.temperature ? c.temperature->a() : 1.0,
+                        c.temperature ? c.temperature->b() : 1.0});
     groups[it->second].sleepers.push_back(sleeper);
   };
   for (std::size_t k = 0; k < count; ++k) {
@@ -88,6 +96,10 @@ engine::SimulationSetup build_setup(const scenario::Scenario& s) {
   } else {
     t.nodal_law = s.law_instance;
     t.unilateral_supports = s.unilateral;
+    if (s.law_temperature) {
+      t.nodal_shift_a = s.law_temperature->a();
+      t.nodal_shift_b = s.law_temperature->b();
+    }
   }
   setup.vehicle = make_vehicle(s);
   setup.contact = s.contact;

@@ -116,7 +116,7 @@ void read_track(Reader& root, Scenario& s) {
 
 }  // namespace
 
-LawChoice read_law(Reader& table, const plugin::Registry& registry) {
+LawChoice read_law(Reader& table, const plugin::Registry& registry, bool with_temperature) {
   LawChoice out;
   out.name = table.text("law", "foundation law plugin name (see `trackdyn plugins`)", std::nullopt, true);
   out.where = table.where("law") + "key '" + table.path("law") + "': ";
@@ -162,6 +162,7 @@ LawChoice read_law(Reader& table, const plugin::Registry& registry) {
     throw InputError(table.where("parameters") + "key '" + table.path("parameters") + "': " + e.what());
   }
   table.resolved["parameters"] = params.resolved;
+  if (with_temperature) out.temperature = temperature::read_setting(table);
   table.resolved["plugin"] = {
       {"id", law->plugin().id}, {"version", law->plugin().version}, {"file_hash", law->plugin().file_hash}};
   return out;
@@ -171,11 +172,12 @@ namespace {
 
 SupportLayerChoice read_support_layer(Reader& t, const plugin::Registry& registry, bool with_gap) {
   SupportLayerChoice out;
-  LawChoice law = read_law(t, registry);
+  LawChoice law = read_law(t, registry, true);
   out.name = law.name;
   out.where = law.where;
   out.values = law.values;
   out.instance = law.instance;
+  out.temperature = law.temperature;
   out.unilateral = t.flag("unilateral", "the elements carry no tension: they lift off", false);
   out.length = t.real("length", "m", "length the law is evaluated on (its per-length parameters x length)",
                       1.0, 1e-6, 1e3);
@@ -186,7 +188,7 @@ SupportLayerChoice read_support_layer(Reader& t, const plugin::Registry& registr
       throw InputError(t.where("gap") + "key '" + t.path("gap") +
                        "': a gap needs unilateral = true (an element with free play cannot pull)");
   }
-  t.finish({"law", "parameters", "unilateral", "length", "gap"});
+  t.finish({"law", "parameters", "temperature", "unilateral", "length", "gap"});
   return out;
 }
 
@@ -271,8 +273,8 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
 void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
   auto f = root.table("foundation", true,
                       "the rail support: continuous Kelvin-Voigt, nodal law or discrete sleepers");
-  f->expect({"type", "stiffness", "damping", "law", "parameters", "unilateral", "sleeper_spacing",
-             "first_sleeper", "sleeper_mass", "ballast_mass", "ballast_shear_stiffness",
+  f->expect({"type", "stiffness", "damping", "law", "parameters", "temperature", "unilateral",
+             "sleeper_spacing", "first_sleeper", "sleeper_mass", "ballast_mass", "ballast_shear_stiffness",
              "ballast_shear_damping", "pad", "ballast", "subgrade", "zones"});
   const std::string type = f->word(
       "type",
@@ -291,13 +293,14 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     f->finish({"type", "stiffness", "damping"});
   } else {
     s.foundation = FoundationType::nodal;
-    LawChoice choice = read_law(*f, registry);
+    LawChoice choice = read_law(*f, registry, true);
     s.law = choice.name;
     s.law_values = choice.values;
     s.law_instance = choice.instance;
     s.law_where = choice.where;
+    s.law_temperature = choice.temperature;
     s.unilateral = f->flag("unilateral", "supports carry no tension: they lift off the rail", false);
-    f->finish({"type", "law", "parameters", "unilateral"});
+    f->finish({"type", "law", "parameters", "temperature", "unilateral"});
   }
   root.resolved["foundation"] = f->resolved;
 }

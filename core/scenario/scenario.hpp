@@ -10,6 +10,7 @@
 #include "irregularity/irregularity.hpp"
 #include "plugin/registry.hpp"
 #include "scenario/input_error.hpp"
+#include "temperature/shift_keys.hpp"
 #include "track/beam.hpp"
 #include "vehicle/half_car.hpp"
 #include "vehicle/sprung_mass.hpp"
@@ -58,8 +59,9 @@ struct Scenario {
   std::string law;                 ///< nodal law name
   std::vector<double> law_values;  ///< schema order
   std::shared_ptr<const plugin::LawInstance> law_instance;
-  std::string law_where;    ///< "file:line:column: key 'foundation.law': ", prefix of later plugin errors
-  bool unilateral = false;  ///< nodal supports carry no tension (lift off)
+  std::string law_where;  ///< "file:line:column: key 'foundation.law': ", prefix of later plugin errors
+  std::optional<temperature::Setting> law_temperature;  ///< [foundation.temperature] (nodal)
+  bool unilateral = false;                              ///< nodal supports carry no tension (lift off)
   struct DiscreteTrack;
   /// type = "discrete": sleepers, pads, ballast (engine/discrete_supports.hpp); null otherwise.
   std::shared_ptr<const DiscreteTrack> discrete;
@@ -112,8 +114,9 @@ struct SupportLayerChoice {
   std::vector<double> values;
   std::shared_ptr<const plugin::LawInstance> instance;
   bool unilateral = false;
-  double gap = 0.0;     ///< m (unilateral only)
-  double length = 1.0;  ///< m the law is evaluated on
+  double gap = 0.0;                                 ///< m (unilateral only)
+  double length = 1.0;                              ///< m the law is evaluated on
+  std::optional<temperature::Setting> temperature;  ///< the layer's temperature and shift, if given
 };
 /// [[foundation.zones]]: sleepers with from <= x <= to use these layers / masses instead.
 struct SupportZone {
@@ -149,8 +152,12 @@ struct LawChoice {
   std::vector<double> values;
   std::shared_ptr<const plugin::LawInstance> instance;
   std::string where;  ///< "file:line:column: key 'T.law': ": prefix of errors the law raises later
+  /// The law table's optional [T.temperature] (temperature/shift_keys.hpp): the law runs at that
+  /// temperature through the host's time-temperature shift. Only tables that list the key take it.
+  std::optional<temperature::Setting> temperature;
 };
-[[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry);
+[[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry,
+                                 bool with_temperature = false);
 
 /// Parse and validate a scenario file. Laws are looked up in `registry` and instantiated, so
 /// every error — syntax, key, type, range, unknown law, bad plugin — is raised here. A file

@@ -42,6 +42,7 @@ std::optional<Setting> read_setting(scenario::Reader& law_table) {
     known.push_back("beta");
   }
   t->finish(known);
+  law_table.resolved["temperature"] = t->resolved;
   return s;
 }
 

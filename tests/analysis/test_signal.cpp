@@ -74,7 +74,7 @@ TEST_CASE("dominant_frequency: linear trend is removed when asked") {
   CHECK(an::dominant_frequency(x, kDt, 0.5, 500.0, false) < 10.0);
 }
 
-TEST_CASE("dominant_frequency: the stronger of two sines wins; band limits are honoured") {
+TEST_CASE("dominant_frequency: the stronger of two sines wins, band limits are honoured") {
   const std::size_t n = samples(0.9, kDt);
   const auto a = tones(n, kDt, {{1.0, 80.0}, {0.3, 150.0}});
   CHECK(std::abs(an::dominant_frequency(a, kDt, 1.0, 500.0, false) - 80.0) < 0.05);

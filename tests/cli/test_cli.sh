@@ -408,6 +408,11 @@ expect_rc 2
 expect_one_error_line
 expect_contains stderr "--scenario needs a single scenario"
 expect_no_results "$WORK/diag_bad3"
+run "$BIN" diagnose "$WORK/campaign/table.csv" --noise 2 --out "$WORK/diag_bad4" --quiet
+expect_rc 2
+expect_one_error_line
+expect_contains stderr "--noise 2: the instrument's relative precision must lie in [1e-06, 1]"
+expect_no_results "$WORK/diag_bad4"
 
 check "the shipped example campaign is reproduced by its TOML, and its diagnosis names both hidden effects"
 run "$BIN" campaign "$SRC/scenarios/diagnose/ers_campaign.toml" --out "$WORK/ers_campaign" --quiet

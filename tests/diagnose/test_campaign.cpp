@@ -8,6 +8,7 @@
 #include "lab/measured_table.hpp"
 #include "scenario/reader.hpp"
 #include "support/message_checks.hpp"
+#include "support/read_text.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
@@ -25,10 +26,7 @@ using diagnose::Effect;
 
 namespace {
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 
 /// A small protocol: few tests, the default numerics.
 diagnose::CampaignProtocol small_protocol(std::vector<double> preloads, std::vector<double> frequencies,
@@ -345,7 +343,7 @@ TEST_CASE("campaign: a truth needing a law that is not there, or bad noise, is a
                        doctest::Contains("identical rows"), scenario::InputError);
 }
 
-TEST_CASE("campaign command: bad input names file:line:column, the key and the range; nothing is written") {
+TEST_CASE("campaign command: bad input names file:line:column, the key and the range, nothing is written") {
   const auto& reg = testing::builtin_registry();
   testing::TempDir dir("trackdyn_campaign_bad");
   struct Case {
@@ -359,7 +357,8 @@ TEST_CASE("campaign command: bad input names file:line:column, the key and the r
       {"[draw]\neffects = [\"amplitude\"]\n",
        "bad.toml:2:12: key 'draw.effects': \"amplitude\" is not an effect; use any of "
        "\"frequency_dependence\", "
-       "\"amplitude_dependence\", \"preload_dependence\" (did you mean \"amplitude_dependence\"?)"},
+       "\"amplitude_dependence\", \"preload_dependence\", \"temperature_dependence\", \"payne_softening\", "
+       "\"preload_stiffening\" (did you mean \"amplitude_dependence\"?)"},
       {"[draw]\neffects = []\n[truth]\nlaw = \"zener_preload\"\n", "bad.toml:1:1: give either [truth]"},
       {"description = \"x\"\n", "bad.toml:1:1: missing the truth: give [truth]"},
       {"[truth]\nlaw = \"zener_preload\"\n[truth.parameters]\nk2_0 = 9.6e6\nc2_0 = 0.7e6\n",

@@ -20,6 +20,19 @@ TEST_CASE("diagnose designs: an amplitude sweep at one frequency names the ampli
   testing::check_trial({Effect::amplitude}, 0.02, testing::trial_seeds(11, 1)[0], "amplitude_sweep");
 }
 
+TEST_CASE(
+    "diagnose designs: Payne softening (an Iwan element) on an amplitude sweep is an amplitude dependence") {
+  // Expectation: the storage falls across the sweep as the Iwan element's slips open; the Zener
+  // cannot follow it, and a library amplitude extension (Berg friction or the Iwan element) gains.
+  testing::check_trial({Effect::payne}, 0.02, testing::trial_seeds(21, 1)[0], "amplitude_sweep");
+}
+
+TEST_CASE("diagnose designs: a spring stiffening with the static deflection is a preload dependence") {
+  // Expectation: k_eq grows about quadratically with the static deflection across the preload
+  // series, a shape the power law g(P) of the baseline does not take.
+  testing::check_trial({Effect::stiffening}, 0.02, testing::trial_seeds(22, 1)[0], "preload_series", {}, 0.1);
+}
+
 TEST_CASE("diagnose designs: a master curve at one amplitude names the frequency dependence") {
   testing::check_trial({Effect::frequency}, 0.02, testing::trial_seeds(12, 1)[0], "master_curve");
 }
@@ -31,7 +44,7 @@ TEST_CASE("diagnose designs: a preload series names the preload dependence") {
   testing::check_trial({Effect::preload}, 0.02, testing::trial_seeds(13, 1)[0], "preload_series", {}, 0.1);
 }
 
-TEST_CASE("diagnose designs: an isotherm grid names the temperature dependence; without one, nothing") {
+TEST_CASE("diagnose designs: an isotherm grid names the temperature dependence, without one, nothing") {
   testing::check_trial({Effect::temperature}, 0.02, testing::trial_seeds(14, 1)[0], "isotherms");
   testing::check_trial({}, 0.02, testing::trial_seeds(15, 1)[0], "isotherms");
 }

@@ -15,7 +15,7 @@ using namespace trackdyn::testing;
 
 namespace {
 
-constexpr double kDt = 2e-5, kWindow = 0.04;  // s: 2000 steps
+constexpr double kStepDt = 2e-5, kWindow = 0.04;  // s: 2000 steps
 
 struct Midspan final : recorder::Recorder {
   double x;
@@ -31,7 +31,7 @@ struct Midspan final : recorder::Recorder {
 // beta 2e-5, h = 0.1 m) of length L under the half wheelset (750 kg, 55 kN, contact 1e9 N/m)
 // standing at mid-span, loaded from t = 0 (a step load).
 Midspan midspan_response(double L, const track::AbsorbingLayer& layer) {
-  auto s = seed_setup(L, 0.1, kDt, false, kWindow);
+  auto s = seed_setup(L, 0.1, kStepDt, false, kWindow);
   s.vehicle = std::make_shared<vehicle::Wheelset>(750.0, 55e3, 0.0, 0.5 * L);
   s.track.left_absorber = layer;
   s.track.right_absorber = layer;

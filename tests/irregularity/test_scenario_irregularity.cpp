@@ -22,7 +22,7 @@ integrator = { duration = 0.5 }
 )";
 }  // namespace
 
-TEST_CASE("irregularity scenario: absent table adds nothing; a measured file and a dip are sampled") {
+TEST_CASE("irregularity scenario: absent table adds nothing, a measured file and a dip are sampled") {
   // Without [irregularity]: no model, no engine input, no 'irregularity' in the resolved JSON
   // (smooth scenarios keep their hash). With a measured file (relative to the scenario), a taper
   // of 1 m from the start x = 2 m and a cosine dip at 5 m: the engine input at step n is

@@ -4,6 +4,7 @@
 // file:line:column.
 #include "lab/frf.hpp"
 #include "support/message_checks.hpp"
+#include "support/read_text.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
@@ -22,10 +23,7 @@ namespace {
 
 constexpr double kM = 60.21;  // kg, UIC60 rail per metre
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 
 const lab::FrfPoint& at(const lab::FrfCurve& c, double f) {
   for (const auto& p : c.points)
@@ -200,7 +198,8 @@ TEST_CASE("frf: a law without complex stiffness gives the time-domain curve only
   testing::TempDir dir("trackdyn_frf_test");
   // test_spring (tests/plugins/good_extra): F = l k u, no K*. Without a mass the response is static:
   // H = 1/k at every frequency.
-  const plugin::Registry registry({TRACKDYN_BUILTIN_PLUGIN_DIR, TRACKDYN_TEST_PLUGIN_DIR "/good_extra"});
+  const plugin::Registry registry({std::filesystem::path(TRACKDYN_BUILTIN_PLUGIN_DIR),
+                                   std::filesystem::path(TRACKDYN_TEST_PLUGIN_DIR) / "good_extra"});
   const auto file = dir.write("spring.toml", R"([sample]
 mass = 0.0
 [[cases]]

@@ -7,6 +7,7 @@
 #include "lab/measured_histories.hpp"
 #include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
+#include "support/read_text.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
@@ -100,10 +101,7 @@ std::string error_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 
 const std::string kMeasured = "[measured]\nsample_length = 0.75\n";
 
@@ -206,7 +204,7 @@ TEST_CASE("histories: noisy records stay within the least-squares bound") {
   }
 }
 
-TEST_CASE("histories: the extract output reads back as a measured table; read_measured_data dispatches") {
+TEST_CASE("histories: the extract output reads back as a measured table, read_measured_data dispatches") {
   testing::TempDir dir("trackdyn_hist_test");
   Synthetic a, b;
   b.freq = 8.0, b.k = 9e7, b.c = 2e5, b.rate = 800.0, b.duration = 1.0;

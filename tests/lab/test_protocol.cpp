@@ -2,6 +2,7 @@
 // refused with file:line:column and no result folder.
 #include "lab/measured_table.hpp"
 #include "lab/protocol.hpp"
+#include "support/read_text.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
@@ -15,10 +16,7 @@
 using namespace trackdyn;
 
 namespace {
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 }  // namespace
 
 TEST_CASE("lab: the seed protocol runs every case and agrees with the law's K* about each preload") {

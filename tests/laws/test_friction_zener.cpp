@@ -375,7 +375,7 @@ TEST_CASE("laws: friction_zener steady loops: k_eq falls with amplitude as Berg'
   MESSAGE("steady loops vs Berg's model: worst relative error " << worst);
 }
 
-TEST_CASE("laws: friction_zener friction loop is rate independent; the Maxwell branch adds rate dependence") {
+TEST_CASE("laws: friction_zener friction loop is rate independent, the Maxwell branch adds rate dependence") {
   // Physical expectation: Berg's friction force depends on the path of u only, so the loop of the
   // friction element alone is the same at 0.1 Hz and 10 Hz (<= 0.5 %; the update has no time step
   // in it, so to rounding). In the full law the branches are in parallel and add: the loop area

@@ -40,7 +40,7 @@ fs::path test_plugin_file(const std::string& name) {
 fs::path builtin_dir() { return fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR); }
 
 /// The PluginError message of load_file(file); fails the test if it loads or throws another type.
-std::string load_error(const fs::path& file) {
+std::string plugin_load_error(const fs::path& file) {
   REQUIRE_MESSAGE(fs::exists(file), "test plugin not built: " << file.string());
   try {
     (void)Registry::load_file(file);
@@ -60,7 +60,7 @@ std::string rejected_by_registry(const std::string& name) {
   CHECK(reg.laws().empty());
   REQUIRE(reg.rejected().size() == 1);
   CHECK(reg.rejected()[0].file.filename() == test_plugin_file(name).filename());
-  CHECK(reg.rejected()[0].reason == load_error(test_plugin_file(name)));
+  CHECK(reg.rejected()[0].reason == plugin_load_error(test_plugin_file(name)));
   return reg.rejected()[0].reason;
 }
 
@@ -141,7 +141,7 @@ struct Batch {
 
 TEST_CASE("loader: a plugin exporting the ABI 2 entry point is refused naming both majors") {
   const fs::path file = test_plugin_file("wrong_abi_major");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "has ABI major 2");
   CHECK_CONTAINS(msg, "'trackdyn_plugin_abi2'");
@@ -153,7 +153,7 @@ TEST_CASE("loader: a plugin exporting the ABI 2 entry point is refused naming bo
 
 TEST_CASE("loader: abi_major = 2 behind the abi1 entry point is refused naming found and expected") {
   const fs::path file = test_plugin_file("wrong_abi_major_field");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "ABI major is 2");
   CHECK_CONTAINS(msg, "expected " + std::to_string(TRACKDYN_ABI_MAJOR));
@@ -162,7 +162,7 @@ TEST_CASE("loader: abi_major = 2 behind the abi1 entry point is refused naming f
 
 TEST_CASE("loader: a plugin built for a newer ABI minor is refused") {
   const fs::path file = test_plugin_file("wrong_abi_minor");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "ABI minor is " + std::to_string(TRACKDYN_ABI_MINOR + 1));
   CHECK_CONTAINS(msg, "expected <= " + std::to_string(TRACKDYN_ABI_MINOR));
@@ -172,7 +172,7 @@ TEST_CASE("loader: a plugin built for a newer ABI minor is refused") {
 
 TEST_CASE("loader: a td_plugin struct size mismatch is refused with both sizes in bytes") {
   const fs::path file = test_plugin_file("wrong_struct_size");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "td_plugin struct size is " + std::to_string(sizeof(td_plugin) + 8) + " bytes");
   CHECK_CONTAINS(msg, "expected " + std::to_string(sizeof(td_plugin)) + " bytes");
@@ -181,7 +181,7 @@ TEST_CASE("loader: a td_plugin struct size mismatch is refused with both sizes i
 
 TEST_CASE("loader: a shared library without an entry point is not a trackdyn plugin") {
   const fs::path file = test_plugin_file("not_a_plugin");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "is not a trackdyn plugin");
   CHECK_CONTAINS(msg, "does not export '" TRACKDYN_ENTRY_SYMBOL "'");
@@ -192,7 +192,7 @@ TEST_CASE("loader: a file named like a plugin that is not a shared library is re
   TempDir dir;
   const fs::path file = dir.path() / "trackdyn_garbage.so";
   std::ofstream(file) << "this is not an ELF file\n";
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, "cannot load plugin file " + file.string());
   CHECK_CONTAINS(msg, "expected a shared library built with the trackdyn SDK");
   Registry reg({dir.path()});
@@ -203,7 +203,7 @@ TEST_CASE("loader: a file named like a plugin that is not a shared library is re
 
 TEST_CASE("loader: a schema default outside its bounds is an invalid schema naming the parameter") {
   const fs::path file = test_plugin_file("bad_schema_default");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "law 'bad_default_law'");
   CHECK_CONTAINS(msg, "invalid schema");
@@ -214,7 +214,7 @@ TEST_CASE("loader: a schema default outside its bounds is an invalid schema nami
 
 TEST_CASE("loader: a parameter declared twice is an invalid schema naming the parameter") {
   const fs::path file = test_plugin_file("bad_schema_duplicate");
-  const std::string msg = load_error(file);
+  const std::string msg = plugin_load_error(file);
   CHECK_CONTAINS(msg, file.string());
   CHECK_CONTAINS(msg, "law 'duplicate_param_law'");
   CHECK_CONTAINS(msg, "invalid schema");

@@ -375,7 +375,7 @@ TEST_SUITE("reference.closed_forms.moving_load") {
     }
   }
 
-  TEST_CASE("undamped at or above the critical speed throws; damped above is fine") {
+  TEST_CASE("undamped at or above the critical speed throws, damped above is fine") {
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, kVcr), std::domain_error);
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, 1.2 * kVcr), std::domain_error);
     CHECK_THROWS_AS(ref::moving_load_deflection(0.0, kQ, kEI, kM, kK, 0.0, -kVcr), std::domain_error);

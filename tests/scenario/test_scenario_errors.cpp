@@ -35,7 +35,7 @@ using trackdyn::scenario::Study;
 namespace {
 
 /// Built-in laws plus the `throwing` test plugin (law test_throwing).
-const Registry& registry() {
+const Registry& registry_with_throwing() {
   static const Registry reg(
       {fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR), fs::path(TRACKDYN_TEST_PLUGIN_DIR) / "throwing"});
   return reg;
@@ -105,9 +105,9 @@ class Workspace : public trackdyn::testing::TempDir {
 };
 
 /// The InputError message of load_study(file); fails the test if it loads or throws another type.
-std::string load_error(const fs::path& file) {
+std::string study_load_error(const fs::path& file) {
   try {
-    (void)load_study(file, registry());
+    (void)load_study(file, registry_with_throwing());
   } catch (const InputError& e) {
     return e.what();
   } catch (const std::exception& e) {
@@ -138,7 +138,8 @@ speed = 50.0
 // Valid inputs
 
 TEST_CASE("scenario: the seed scenarios load") {
-  const Study linear = load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/linear.toml", registry());
+  const Study linear =
+      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/linear.toml", registry_with_throwing());
   REQUIRE(linear.runs.size() == 1);
   CHECK_FALSE(linear.has_variants);
   CHECK(linear.runs[0].foundation == FoundationType::continuous);
@@ -148,14 +149,15 @@ TEST_CASE("scenario: the seed scenarios load") {
   CHECK(linear.runs[0].probes[0].name == "midspan");
 
   const Study nonlinear =
-      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry());
+      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry_with_throwing());
   REQUIRE(nonlinear.runs.size() == 1);
   CHECK(nonlinear.runs[0].foundation == FoundationType::nodal);
   CHECK(nonlinear.runs[0].law == "zener_preload");
   REQUIRE(nonlinear.runs[0].law_instance != nullptr);
   CHECK(nonlinear.runs[0].law_values.size() == 8);
 
-  const Study study = load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/study.toml", registry());
+  const Study study =
+      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/study.toml", registry_with_throwing());
   CHECK(study.has_variants);
   REQUIRE(study.runs.size() == 2);
   CHECK(study.runs[0].name == "linear");
@@ -169,7 +171,7 @@ TEST_CASE("scenario: a TOML syntax error gives file:line:column and 'TOML syntax
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "mass = 750.0", "mass = = 750.0");
   const fs::path file = ws.write("syntax.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   // toml++ reports the offending '=' (the second one) on the mass line.
   CHECK_STARTS_WITH(msg, at(file, text, "= 750.0") + "TOML syntax error");
 }
@@ -178,7 +180,7 @@ TEST_CASE("scenario: an unterminated table header is a TOML syntax error on its 
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "[contact]", "[contact");
   const fs::path file = ws.write("syntax2.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at_line(file, text, "[contact"));
   CHECK_CONTAINS(msg, ": TOML syntax error: ");
 }
@@ -186,7 +188,7 @@ TEST_CASE("scenario: an unterminated table header is a TOML syntax error on its 
 TEST_CASE("scenario: a missing scenario file names the file") {
   Workspace ws;
   const fs::path file = fs::temp_directory_path() / "trackdyn_scenario_test_no_such_file.toml";
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, file.string() + ": ");
   CHECK_CONTAINS(msg, "could not be opened");
   // A file that does not exist has no syntax to be wrong about.
@@ -198,7 +200,7 @@ TEST_CASE("scenario: an unknown key gives file:line:column and 'did you mean'") 
   const std::string text =
       replaced(seed("linear.toml"), "length = 160.0                 # m", "length = 160.0\nlenght = 160.0");
   const fs::path file = ws.write("unknown_key.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   // The position is that of the offending key on the `lenght` line.
   CHECK_STARTS_WITH(msg, at(file, text, "lenght = 160.0") + "unknown key 'track.lenght'");
   CHECK_CONTAINS(msg, "did you mean 'length'");
@@ -212,7 +214,7 @@ TEST_CASE("scenario: a misspelt required key is reported as the misspelling with
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "length = 160.0", "lenght = 160.0");
   const fs::path file = ws.write("misspelt.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at_line(file, text, "lenght = "));
   CHECK_CONTAINS(msg, "'track.lenght'");
   CHECK_CONTAINS(msg, "did you mean 'length'");
@@ -223,7 +225,7 @@ TEST_CASE("scenario: an unknown law parameter or table name gives 'did you mean'
   {
     const std::string text = replaced(seed("nonlinear.toml"), "preload_measure = ", "preload_mesure = ");
     const fs::path file = ws.write("param.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, at(file, text, "preload_mesure = "));
     CHECK_CONTAINS(msg, "unknown key 'foundation.parameters.preload_mesure'");
     CHECK_CONTAINS(msg, "did you mean 'preload_measure'");
@@ -231,7 +233,7 @@ TEST_CASE("scenario: an unknown law parameter or table name gives 'did you mean'
   {
     const std::string text = replaced(seed("linear.toml"), "[output]", "[outptu]");
     const fs::path file = ws.write("table.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, file.string() + ":");
     CHECK_CONTAINS(msg, "unknown key 'outptu'");
     CHECK_CONTAINS(msg, "did you mean 'output'");
@@ -242,19 +244,19 @@ TEST_CASE("scenario: a string where a number is expected gives file:line:column 
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "length = 160.0", "length = \"160\"");
   const fs::path file = ws.write("type.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "\"160\"") + "key 'track.length': expected a number in m");
   CHECK_CONTAINS(msg, "found a string \"160\"");
 }
 
 TEST_CASE("scenario: an integer is a number but a fraction is not an integer") {
   Workspace ws;
-  const Study study =
-      load_study(ws.write("int.toml", replaced(minimal, "length = 20.0", "length = 20")), registry());
+  const Study study = load_study(ws.write("int.toml", replaced(minimal, "length = 20.0", "length = 20")),
+                                 registry_with_throwing());
   CHECK(study.runs[0].length == 20.0);
   const std::string text = std::string(minimal) + "\n[integrator]\nmax_iterations = 30.5\n";
   const fs::path file = ws.write("frac.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "30.5") + "key 'integrator.max_iterations': expected an integer");
   CHECK_CONTAINS(msg, "found a number 30.5");
 }
@@ -263,7 +265,7 @@ TEST_CASE("scenario: a number where a word is expected names the allowed words")
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "boundary = \"pinned\"", "boundary = 3");
   const fs::path file = ws.write("word.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "3\n\n[vehicle]") + "key 'track.boundary': expected a string");
   CHECK_CONTAINS(msg, "\"pinned\", \"clamped\", \"free\"");
 }
@@ -272,7 +274,7 @@ TEST_CASE("scenario: a negative speed is outside the allowed range with unit and
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "speed = 55.55555555555556", "speed = -5.0");
   const fs::path file = ws.write("speed.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(
       msg, at(file, text, "-5.0") + "key 'vehicle.speed': value -5 m/s is outside the allowed range");
   CHECK_CONTAINS(msg, "[1e-06, 300] m/s");
@@ -282,7 +284,7 @@ TEST_CASE("scenario: x = 3 for zener_preload is outside the allowed range of its
   Workspace ws;
   const std::string text = replaced(seed("nonlinear.toml"), "x = 0.21", "x = 3.0");
   const fs::path file = ws.write("x.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "3.0\npreload_measure") +
                              "key 'foundation.parameters.x': value 3 - is outside the allowed range");
   CHECK_CONTAINS(msg, "[-1, 1] -");
@@ -292,7 +294,7 @@ TEST_CASE("scenario: a missing required key is named with the table's position a
   Workspace ws;
   const std::string text = without_line(seed("linear.toml"), "mass = 750.0");
   const fs::path file = ws.write("missing.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at_line(file, text, "[vehicle]"));
   CHECK_CONTAINS(msg, "missing required key 'vehicle.mass'");
   CHECK_CONTAINS(msg, "kg");
@@ -304,14 +306,14 @@ TEST_CASE("scenario: a missing required table or law parameter is named") {
     std::string text = seed("linear.toml");
     text = text.substr(0, text.find("[foundation]"));
     const fs::path file = ws.write("no_foundation.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, file.string() + ":");
     CHECK_CONTAINS(msg, "missing required table [foundation]");
   }
   {
     const std::string text = without_line(seed("nonlinear.toml"), "k1_0 = 62e6");
     const fs::path file = ws.write("no_k1.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, at_line(file, text, "[foundation.parameters]"));
     CHECK_CONTAINS(msg, "missing required law parameter 'foundation.parameters.k1_0' of law 'zener_preload'");
     CHECK_CONTAINS(msg, "N/m^2");
@@ -323,7 +325,7 @@ TEST_CASE("scenario: an unknown law gives file:line:column and 'unknown foundati
   const std::string text =
       replaced(seed("nonlinear.toml"), "law = \"zener_preload\"", "law = \"zener_preloa\"");
   const fs::path file = ws.write("law.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "\"zener_preloa\"") + "key 'foundation.law': ");
   CHECK_CONTAINS(msg, "unknown foundation law 'zener_preloa'");
   CHECK_CONTAINS(msg, "available: " TRACKDYN_BUILTIN_LAWS " test_throwing");
@@ -336,7 +338,7 @@ TEST_CASE("scenario: a law that refuses its parameters is an input error naming 
   text = text.substr(0, text.find("[foundation]")) +
          "[foundation]\ntype = \"nodal\"\nlaw = \"test_throwing\"\n[foundation.parameters]\nrefuse = 1.0\n";
   const fs::path file = ws.write("refuse.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at_line(file, text, "[foundation.parameters]"));
   CHECK_CONTAINS(msg,
                  "key 'foundation.parameters': law 'test_throwing' (plugin trackdyn.test.throwing 1.2.0)");
@@ -351,7 +353,7 @@ TEST_CASE("scenario: a probe outside the rail is refused with the rail's extent"
   for (const std::string value : {"200.0", "-1.0"}) {
     const std::string text = replaced(seed("linear.toml"), "position = 80.0", "position = " + value);
     const fs::path file = ws.write("probe.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, at(file, text, value + " }") + "key 'output.probes[0].position': ");
     CHECK_CONTAINS(msg, "is outside the rail [0, 160] m");
   }
@@ -363,7 +365,7 @@ TEST_CASE("scenario: duplicate probe names are refused") {
       replaced(seed("linear.toml"), "probes = [{ name = \"midspan\", position = 80.0 }]",
                "probes = [{ name = \"midspan\", position = 80.0 }, { name = \"midspan\", position = 40.0 }]");
   const fs::path file = ws.write("probes.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_CONTAINS(msg, "key 'output.probes[1].name': probe name \"midspan\" is used twice");
 }
 
@@ -371,7 +373,7 @@ TEST_CASE("scenario: a start position beyond the track is refused") {
   Workspace ws;
   const std::string text = replaced(seed("linear.toml"), "start_position = 0.0", "start_position = 170.0");
   const fs::path file = ws.write("start.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "170.0") + "key 'vehicle.start_position': ");
   CHECK_CONTAINS(msg, "170 m is not on the rail [0, 160] m");
 }
@@ -381,7 +383,7 @@ TEST_CASE("scenario: a duration past the rail end is refused with the arrival ti
   const std::string text =
       replaced(seed("linear.toml"), "time_step = 2e-5 ", "duration = 5.0\ntime_step = 2e-5 ");
   const fs::path file = ws.write("duration.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(msg, at(file, text, "5.0\ntime_step") + "key 'integrator.duration': ");
   CHECK_CONTAINS(msg, "past the rail end (it arrives at " + g4(160.0 / 55.55555555555556) + " s)");
 }
@@ -391,7 +393,7 @@ TEST_CASE("scenario: a time step above the accuracy limit names the limit") {
   SUBCASE("limited by the wheel-on-contact-spring period") {
     const std::string text = replaced(seed("linear.toml"), "time_step = 2e-5", "time_step = 1e-3");
     const fs::path file = ws.write("dt_contact.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     const double limit = 2.0 * M_PI * std::sqrt(750.0 / 1e9) / 20.0;
     CHECK_STARTS_WITH(msg, at(file, text, "1e-3") +
                                "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
@@ -405,7 +407,7 @@ TEST_CASE("scenario: a time step above the accuracy limit names the limit") {
     // A soft foundation (cut-on 91.7 Hz), so the cut-on period (20 steps: 5.45e-4 s) is not the limit.
     text = replaced(text, "stiffness = 80e6", "stiffness = 20e6");
     const fs::path file = ws.write("dt_mesh.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     const double limit = 0.1 / (4.0 * 55.55555555555556);
     CHECK_STARTS_WITH(msg, at(file, text, "1e-3") +
                                "key 'integrator.time_step': 0.001 s is larger than the accuracy limit " +
@@ -428,7 +430,7 @@ std::string track_at(double speed, const std::string& track_extra = "", const st
 }
 bool loads(const fs::path& file) {
   try {
-    (void)load_study(file, registry());
+    (void)load_study(file, registry_with_throwing());
     return true;
   } catch (const InputError&) {
     return false;
@@ -439,21 +441,21 @@ const double seed_cut_on = std::sqrt(80e6 / 60.21) / (2.0 * M_PI);  // Hz, rail 
 
 TEST_CASE("scenario: the cut-on frequency is sqrt(k/m)/2pi, a nodal law's K* taken at f0 itself") {
   Workspace ws;
-  const Study c = load_study(ws.write("c.toml", track_at(50.0)), registry());
+  const Study c = load_study(ws.write("c.toml", track_at(50.0)), registry_with_throwing());
   CHECK(trackdyn::scenario::cut_on_frequency(c.runs[0]) == doctest::Approx(seed_cut_on).epsilon(1e-12));
   CHECK(seed_cut_on == doctest::Approx(183.47).epsilon(1e-4));  // the ~180 Hz of DESIGN.md
   // Kelvin-Voigt at every node: Re K* = k for every frequency, so the same f0.
   std::string kv =
       replaced(track_at(50.0), "type = \"continuous\"\nstiffness = 80e6",
                "type = \"nodal\"\nlaw = \"kelvin_voigt\"\n[foundation.parameters]\nk = 80e6\nc = 1e3");
-  const Study n = load_study(ws.write("kv.toml", kv), registry());
+  const Study n = load_study(ws.write("kv.toml", kv), registry_with_throwing());
   CHECK(trackdyn::scenario::cut_on_frequency(n.runs[0]) == doctest::Approx(seed_cut_on).epsilon(1e-12));
   // Zener (seed ERS law): f0 is the fixed point f = sqrt(Re K*(2 pi f)/m)/2pi, above the static
   // value sqrt(k1/m)/2pi since the Maxwell branch stiffens with frequency.
   std::string zp = replaced(track_at(50.0), "type = \"continuous\"\nstiffness = 80e6",
                             "type = \"nodal\"\nlaw = \"zener_preload\"\n[foundation.parameters]\n"
                             "k1_0 = 62e6\nk2_0 = 9.6e6\nc2_0 = 0.7e6\nx = 0.21");
-  const Study z = load_study(ws.write("zp.toml", zp), registry());
+  const Study z = load_study(ws.write("zp.toml", zp), registry_with_throwing());
   const double f0 = trackdyn::scenario::cut_on_frequency(z.runs[0]);
   const auto K = z.runs[0].law_instance->complex_stiffness(2.0 * M_PI * f0, 0.0, 1.0);
   REQUIRE(K.has_value());
@@ -469,7 +471,7 @@ TEST_CASE("scenario: the mesh-passing frequency v/h may not be amplified more th
   CHECK(loads(ws.write("above.toml", track_at(1.01 * upper * seed_cut_on * h))));
   const std::string text = track_at(0.99 * upper * seed_cut_on * h);
   const fs::path below = ws.write("below.toml", text);
-  const std::string msg = load_error(below);
+  const std::string msg = study_load_error(below);
   CHECK_STARTS_WITH(msg, at(below, text, "0.125") +
                              "key 'track.element_size': the mesh-passing frequency v/h = " +
                              g4(0.99 * upper * seed_cut_on) + " Hz");
@@ -493,7 +495,7 @@ TEST_CASE("scenario: the time step resolves the Hertz contact and the cut-on per
                           "\n[contact]\nlaw = \"hertz\"\ncoefficient = 9.4e10\n");
     };
     CHECK(loads(ws.write("ok.toml", hertz(0.99 * limit))));
-    const std::string msg = load_error(ws.write("long.toml", hertz(1.01 * limit)));
+    const std::string msg = study_load_error(ws.write("long.toml", hertz(1.01 * limit)));
     CHECK_CONTAINS(msg, "is larger than the accuracy limit " + g4(limit) +
                             " s (20 steps per wheel-on-contact-spring "
                             "period, Hertz stiffness at the static load " +
@@ -506,7 +508,7 @@ TEST_CASE("scenario: the time step resolves the Hertz contact and the cut-on per
                       "stiffness = 80e6", "stiffness = 8e9");
     };
     CHECK(loads(ws.write("ok.toml", stiff(0.99 / (20.0 * f0)))));
-    const std::string msg = load_error(ws.write("long.toml", stiff(1.01 / (20.0 * f0))));
+    const std::string msg = study_load_error(ws.write("long.toml", stiff(1.01 / (20.0 * f0))));
     CHECK_CONTAINS(msg, "(20 steps per period of the track's cut-on frequency " + g4(f0) + " Hz)");
   }
 }
@@ -528,7 +530,7 @@ vehicle = { speed = 30.0 }
 x = 0.5
 )";
   const fs::path file = ws.write("variants.toml", text);
-  const Study study = load_study(file, registry());
+  const Study study = load_study(file, registry_with_throwing());
   CHECK(study.has_variants);
   REQUIRE(study.runs.size() == 2);
   const auto& base = study.runs[0];
@@ -567,9 +569,9 @@ x = 0.5
 
 TEST_CASE("scenario: the seed study's variants resolve to the seed single scenarios") {
   const auto dir = fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed";
-  const Study study = load_study(dir / "study.toml", registry());
-  const Study linear = load_study(dir / "linear.toml", registry());
-  const Study nonlinear = load_study(dir / "nonlinear.toml", registry());
+  const Study study = load_study(dir / "study.toml", registry_with_throwing());
+  const Study linear = load_study(dir / "linear.toml", registry_with_throwing());
+  const Study nonlinear = load_study(dir / "nonlinear.toml", registry_with_throwing());
   REQUIRE(study.runs.size() == 2);
   auto strip = [](nlohmann::json j) {
     j.erase("variant");
@@ -585,14 +587,14 @@ TEST_CASE("scenario: duplicate or missing variant names are refused") {
     const std::string text =
         seed("linear.toml") + "\n[[variants]]\nname = \"a\"\n\n[[variants]]\nname = \"a\"\n";
     const fs::path file = ws.write("dup.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(
         msg, at(file, text, "\"a\"", true) + "key 'variants[1].name': \"a\" is used by an earlier variant");
   }
   {
     const std::string text = seed("linear.toml") + "\n[[variants]]\ndescription = \"no name\"\n";
     const fs::path file = ws.write("noname.toml", text);
-    const std::string msg = load_error(file);
+    const std::string msg = study_load_error(file);
     CHECK_STARTS_WITH(msg, file.string() + ":");
     CHECK_CONTAINS(msg, "key 'variants[0].name': missing; every variant needs a name");
   }
@@ -603,7 +605,7 @@ TEST_CASE("scenario: an error inside a variant points into the variant") {
   const std::string text =
       seed("linear.toml") + "\n[[variants]]\nname = \"fast\"\nvehicle = { speed = 400.0 }\n";
   const fs::path file = ws.write("variant_range.toml", text);
-  const std::string msg = load_error(file);
+  const std::string msg = study_load_error(file);
   CHECK_STARTS_WITH(
       msg, at(file, text, "400.0") + "key 'vehicle.speed': value 400 m/s is outside the allowed range");
 }
@@ -611,7 +613,7 @@ TEST_CASE("scenario: an error inside a variant points into the variant") {
 TEST_CASE("scenario: the resolved JSON includes every default") {
   Workspace ws;
   const fs::path file = ws.write("minimal.toml", minimal);
-  const Study study = load_study(file, registry());
+  const Study study = load_study(file, registry_with_throwing());
   REQUIRE(study.runs.size() == 1);
   const auto& s = study.runs[0];
   const nlohmann::json& r = s.resolved;
@@ -647,7 +649,8 @@ TEST_CASE("scenario: the resolved JSON includes every default") {
   CHECK(s.steps == 20000);
 
   // A nodal law's defaults and provenance are resolved too.
-  const Study nl = load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry());
+  const Study nl =
+      load_study(fs::path(TRACKDYN_SOURCE_DIR) / "scenarios/seed/nonlinear.toml", registry_with_throwing());
   const nlohmann::json& f = nl.runs[0].resolved["foundation"];
   CHECK(f["law"].get<std::string>() == "zener_preload");
   CHECK(f["parameters"]["reference_length"].get<double>() == 1.0);
@@ -664,8 +667,8 @@ TEST_CASE("scenario: the scenario hash follows the resolved values") {
   const fs::path b =
       ws.write("b.toml", replaced(minimal, "speed = 50.0", "speed = 50.0\nstart_position = 0.0"));
   const fs::path c = ws.write("c.toml", replaced(minimal, "speed = 50.0", "speed = 40.0"));
-  const auto ha = load_study(a, registry()).runs[0].hash();
+  const auto ha = load_study(a, registry_with_throwing()).runs[0].hash();
   CHECK(ha.size() == 16);
-  CHECK(load_study(b, registry()).runs[0].hash() == ha);  // an explicit default changes nothing
-  CHECK(load_study(c, registry()).runs[0].hash() != ha);
+  CHECK(load_study(b, registry_with_throwing()).runs[0].hash() == ha);  // an explicit default changes nothing
+  CHECK(load_study(c, registry_with_throwing()).runs[0].hash() != ha);
 }

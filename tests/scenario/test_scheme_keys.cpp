@@ -3,6 +3,7 @@
 // and an unstable Zhai pair are refused with the key's position.
 #include <doctest/doctest.h>
 
+#include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
 #include "plugin/registry.hpp"
@@ -18,11 +19,6 @@ using trackdyn::scenario::InputError;
 using trackdyn::scenario::load_study;
 
 namespace {
-const trackdyn::plugin::Registry& registry() {
-  static const trackdyn::plugin::Registry reg({fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR)});
-  return reg;
-}
-
 // A continuous-foundation scenario whose [integrator] table holds `keys` (from line 19).
 trackdyn::scenario::Scenario with_integrator(const std::string& keys) {
   const std::string text = R"([track]
@@ -45,7 +41,7 @@ probes = [{ name = "midspan", position = 10.0 }]
 duration = 0.01
 )" + keys;
   trackdyn::testing::TempDir dir("trackdyn_scheme_keys");
-  return load_study(dir.write("s.toml", text), registry()).runs.at(0);
+  return load_study(dir.write("s.toml", text), trackdyn::testing::builtin_registry()).runs.at(0);
 }
 
 std::string error_of(const std::string& keys) {

@@ -4,6 +4,7 @@
 // the balanced partition used for MPI ranks and job-array shards.
 #include <doctest/doctest.h>
 
+#include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
 #include "plugin/registry.hpp"
@@ -29,11 +30,6 @@ using namespace trackdyn::sweep;
 
 namespace {
 
-const Registry& registry() {
-  static const Registry reg({fs::path(TRACKDYN_BUILTIN_PLUGIN_DIR)});
-  return reg;
-}
-
 /// The tests' base scenario (a 20 m track, a linear and a non-linear variant) + `sweep` as written.
 std::string base(const std::string& sweep) {
   std::ifstream in(fs::path(TRACKDYN_SOURCE_DIR) / "tests/sweep/small_study.toml");
@@ -50,10 +46,10 @@ std::set<std::string> ids(const Definition& d) {
 }
 
 /// The error message of loading `text` as a sweep file.
-std::string load_error(const trackdyn::testing::TempDir& dir, const std::string& text) {
+std::string definition_load_error(const trackdyn::testing::TempDir& dir, const std::string& text) {
   const fs::path f = dir.write("sweep.toml", text);
   try {
-    (void)load_definition(f, registry());
+    (void)load_definition(f, trackdyn::testing::builtin_registry());
   } catch (const InputError& e) {
     return e.what();
   }
@@ -75,7 +71,7 @@ to = 0.4
 steps = 3
 variants = ["nonlinear"]
 )"));
-  const Definition d = load_definition(f, registry());
+  const Definition d = load_definition(f, trackdyn::testing::builtin_registry());
   // linear: 3 speeds; nonlinear: 3 speeds x 3 exponents.
   REQUIRE(d.cases.size() == 12);
   CHECK(ids(d).size() == 12);
@@ -115,12 +111,12 @@ from = 20
 to = 30
 steps = 2
 )";
-  const Definition da = load_definition(dir.write("a.toml", base(a)), registry());
+  const Definition da = load_definition(dir.write("a.toml", base(a)), trackdyn::testing::builtin_registry());
   std::string renamed = base(b);
   const std::string description = "description = \"sweep test\"";
   REQUIRE(renamed.find(description) != std::string::npos);
   renamed.replace(renamed.find(description), description.size(), "description = \"another\"");
-  const Definition db = load_definition(dir.write("b.toml", renamed), registry());
+  const Definition db = load_definition(dir.write("b.toml", renamed), trackdyn::testing::builtin_registry());
   REQUIRE(da.cases.size() == 8);
   CHECK(ids(da) == ids(db));
 
@@ -129,13 +125,14 @@ steps = 2
   std::string plain = base("");
   plain.replace(plain.find("speed = 40.0"), 12, "speed = 30.0");
   plain.replace(plain.find("static_load = 55e3"), 18, "static_load = 50e3");
-  const auto study = trackdyn::scenario::load_study(dir.write("plain.toml", plain), registry());
+  const auto study =
+      trackdyn::scenario::load_study(dir.write("plain.toml", plain), trackdyn::testing::builtin_registry());
   const std::string id = case_id(study.runs[1]);
   CHECK(ids(da).count(id) == 1);
   CHECK(study.runs[1].resolved.contains("variant"));  // a study still records its variant name
 }
 
-TEST_CASE("zip pairs values; random draws are reproducible, within bounds and per axis") {
+TEST_CASE("zip pairs values, random draws are reproducible, within bounds and per axis") {
   trackdyn::testing::TempDir dir("td_sweep");
   const Definition z = load_definition(dir.write("z.toml", base(R"([sweep]
 mode = "zip"
@@ -146,7 +143,7 @@ values = [20.0, 30.0, 40.0]
 key = "vehicle.static_load"
 values = [40e3, 50e3, 60e3]
 )")),
-                                       registry());
+                                       trackdyn::testing::builtin_registry());
   REQUIRE(z.cases.size() == 6);
   CHECK(z.cases[1].scenario->speed == 30.0);
   CHECK(z.cases[1].scenario->static_load == 50e3);
@@ -158,7 +155,7 @@ values = [40e3, 50e3, 60e3]
     return load_definition(
         dir.write("r.toml", base("[sweep]\nmode = \"random\"\ndraws = 5\nseed = " + std::to_string(seed) +
                                  "\n" + (swapped ? load + speed : speed + load))),
-        registry());
+        trackdyn::testing::builtin_registry());
   };
   const Definition r1 = random(7, false), r2 = random(7, true), r3 = random(8, false);
   REQUIRE(r1.cases.size() == 10);
@@ -182,7 +179,7 @@ TEST_CASE("cases that resolve equal run once") {
 key = "vehicle.speed"
 values = [40.0, 40]
 )")),
-                                       registry());
+                                       trackdyn::testing::builtin_registry());
   CHECK(d.cases.size() == 2);  // one per variant
   CHECK(d.duplicates == 2);
 }
@@ -199,7 +196,8 @@ values = [20.0, 400.0]
   const long line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
   const long column = static_cast<long>(at - text.rfind('\n', at));
   const fs::path f = dir.write("sweep.toml", text);
-  const Definition d = load_definition(f, registry());  // the other cases load: not fatal
+  const Definition d =
+      load_definition(f, trackdyn::testing::builtin_registry());  // the other cases load: not fatal
   REQUIRE(d.cases.size() == 4);
   const auto& bad = d.cases[1];
   CHECK(!bad.scenario);
@@ -215,52 +213,53 @@ TEST_CASE("an unknown axis key path is an error with 'did you mean' at the axis'
   const std::string text = base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.sped\"\nvalues = [20.0]\n");
   const std::size_t at = text.find("\"vehicle.sped\"");
   const long line = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n') + 1;
-  const std::string e = load_error(dir, text);
+  const std::string e = definition_load_error(dir, text);
   CHECK_CONTAINS(e, ":" + std::to_string(line) + ":7: unknown key 'vehicle.sped' (did you mean 'speed'?)");
 
+  CHECK_CONTAINS(definition_load_error(
+                     dir, base("[sweep]\n[[sweep.axes]]\nkey = \"foundation.parameters.xx\"\nvalues = [0.1]\n"
+                               "variants = [\"nonlinear\"]\n")),
+                 "unknown key 'foundation.parameters.xx' (did you mean 'x'?)");
   CHECK_CONTAINS(
-      load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"foundation.parameters.xx\"\nvalues = [0.1]\n"
-                           "variants = [\"nonlinear\"]\n")),
-      "unknown key 'foundation.parameters.xx' (did you mean 'x'?)");
-  CHECK_CONTAINS(load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [20.0]\n"
+      definition_load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [20.0]\n"
                                       "variants = [\"nonlinar\"]\n")),
-                 "\"nonlinar\" is not a variant of this file (did you mean \"nonlinear\"?)");
+      "\"nonlinar\" is not a variant of this file (did you mean \"nonlinear\"?)");
 }
 
 TEST_CASE("a malformed [sweep] table names the key and the fix") {
   trackdyn::testing::TempDir dir("td_sweep");
   CHECK_CONTAINS(
-      load_error(dir,
-                 base("[sweep]\nmode = \"grdi\"\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [1.0]\n")),
+      definition_load_error(
+          dir, base("[sweep]\nmode = \"grdi\"\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [1.0]\n")),
       "key 'sweep.mode': \"grdi\" is not allowed; use one of \"grid\", \"zip\", \"random\" (did you mean "
       "\"grid\"?)");
-  CHECK_CONTAINS(load_error(dir, base("[sweep]\nmode = \"grid\"\n")), "missing [[sweep.axes]]");
-  CHECK_CONTAINS(load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\n")),
+  CHECK_CONTAINS(definition_load_error(dir, base("[sweep]\nmode = \"grid\"\n")), "missing [[sweep.axes]]");
+  CHECK_CONTAINS(definition_load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\n")),
                  "give its values: values = [...] or from, to, steps");
+  CHECK_CONTAINS(definition_load_error(
+                     dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nfrom = 1.0\nto = 2.0\n")),
+                 "missing required key 'sweep.axes[0].steps'");
   CHECK_CONTAINS(
-      load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nfrom = 1.0\nto = 2.0\n")),
-      "missing required key 'sweep.axes[0].steps'");
-  CHECK_CONTAINS(
-      load_error(
+      definition_load_error(
           dir, base("[sweep]\nmode = \"zip\"\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [1.0, 2.0]\n"
                     "[[sweep.axes]]\nkey = \"vehicle.mass\"\nvalues = [1.0]\n")),
       "all axes need the same number of values: 'vehicle.speed' has 2, 'vehicle.mass' has 1");
   CHECK_CONTAINS(
-      load_error(dir,
-                 base("[sweep]\nmode = \"random\"\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nlower = 1.0\n"
-                      "upper = 2.0\n")),
+      definition_load_error(
+          dir, base("[sweep]\nmode = \"random\"\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nlower = 1.0\n"
+                    "upper = 2.0\n")),
       "missing required key 'sweep.draws'");
-  CHECK_CONTAINS(
-      load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle\"\nvalues = [1.0]\n[[sweep.axes]]\n"
-                           "key = \"vehicle.speed\"\nvalues = [1.0]\n")),
-      "\"vehicle.speed\" overlaps the axis \"vehicle\"");
-  CHECK_CONTAINS(
-      load_error(dir, base("[sweep]\n[[sweep.axes]]\nkey = \"output.probes[0]\"\nvalues = [1.0]\n")),
-      "is not a valid name");
-  CHECK_CONTAINS(
-      load_error(dir, base("[sweep]\nhistory_cases = [99]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\n"
-                           "values = [20.0]\n")),
-      "key 'sweep.history_cases': expected a case number in [1, 2]");
+  CHECK_CONTAINS(definition_load_error(
+                     dir, base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle\"\nvalues = [1.0]\n[[sweep.axes]]\n"
+                               "key = \"vehicle.speed\"\nvalues = [1.0]\n")),
+                 "\"vehicle.speed\" overlaps the axis \"vehicle\"");
+  CHECK_CONTAINS(definition_load_error(
+                     dir, base("[sweep]\n[[sweep.axes]]\nkey = \"output.probes[0]\"\nvalues = [1.0]\n")),
+                 "is not a valid name");
+  CHECK_CONTAINS(definition_load_error(
+                     dir, base("[sweep]\nhistory_cases = [99]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\n"
+                               "values = [20.0]\n")),
+                 "key 'sweep.history_cases': expected a case number in [1, 2]");
 }
 
 TEST_CASE("`trackdyn run` refuses a sweep file and a plain scenario is not a sweep") {
@@ -268,12 +267,12 @@ TEST_CASE("`trackdyn run` refuses a sweep file and a plain scenario is not a swe
   const auto f =
       dir.write("s.toml", base("[sweep]\n[[sweep.axes]]\nkey = \"vehicle.speed\"\nvalues = [20.0]\n"));
   try {
-    (void)trackdyn::scenario::load_study(f, registry());
+    (void)trackdyn::scenario::load_study(f, trackdyn::testing::builtin_registry());
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK_CONTAINS(e.what(), "this file defines a [sweep] (a parameter study): run it with `trackdyn sweep");
   }
-  CHECK_CONTAINS(load_error(dir, base("")), "no [sweep] table");
+  CHECK_CONTAINS(definition_load_error(dir, base("")), "no [sweep] table");
 }
 
 TEST_CASE("the partition balances cost and does not depend on the items' order") {
