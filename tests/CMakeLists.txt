@@ -23,6 +23,12 @@ endif()
 add_library(trackdyn_doctest_main OBJECT main.cpp)
 target_link_libraries(trackdyn_doctest_main PRIVATE doctest::doctest)
 
+# Unity batches: the test sources share heavy headers (doctest, Eigen, core), parsed once per
+# batch of TRACKDYN_UNITY_BATCH files instead of once per file. The law tests each define their
+# own small helpers under common names (Params, psi, print_report) and stay single files.
+set(TRACKDYN_UNITY_BATCH 8)
+file(GLOB TRACKDYN_SINGLE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
+
 # The sanitizer pass (scripts/sanitize.sh) links the unit-test executable from another build's
 # test objects (the Release build's, compiled once) against this build's instrumented core; the
 # objects find this build's plugins through the environment that sanitize.sh sets
@@ -34,11 +40,26 @@ function(trackdyn_test_executable name)
   set(sources ${ARGN})
   set(main_object $<TARGET_OBJECTS:trackdyn_doctest_main>)
   if(TRACKDYN_TEST_OBJECTS_FROM AND name STREQUAL "trackdyn_tests")
+    # That build's objects: the single files by name, the unity batches (below) by number, in
+    # the order CMake forms them (consecutive runs of the batch size over the listed sources).
+    set(dir ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_tests.dir)
     set(objects "")
+    set(batched 0)
     foreach(src IN LISTS sources)
-      file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
-      list(APPEND objects ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_tests.dir/${rel}.o)
+      if(src IN_LIST TRACKDYN_SINGLE_TESTS)
+        file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
+        list(APPEND objects ${dir}/${rel}.o)
+      else()
+        math(EXPR batched "${batched} + 1")
+      endif()
     endforeach()
+    math(EXPR batches "(${batched} + ${TRACKDYN_UNITY_BATCH} - 1) / ${TRACKDYN_UNITY_BATCH}")
+    if(batches GREATER 0)
+      math(EXPR last "${batches} - 1")
+      foreach(k RANGE ${last})
+        list(APPEND objects ${dir}/Unity/unity_${k}_cxx.cxx.o)
+      endforeach()
+    endif()
     set(main_object ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_doctest_main.dir/main.cpp.o)
     foreach(obj IN LISTS objects main_object)
       if(NOT EXISTS ${obj})
@@ -66,12 +87,10 @@ function(trackdyn_test_executable name)
 endfunction()
 
 trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
-# Unity batches: the test sources share heavy headers (doctest, Eigen, core), parsed once per
-# batch instead of once per file. The law tests each define their own small helpers under common
-# names (Params, psi, print_report) and stay single files.
-set_target_properties(trackdyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
-file(GLOB _td_single_tests ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
-set_source_files_properties(${_td_single_tests} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+if(NOT TRACKDYN_TEST_OBJECTS_FROM)
+  set_target_properties(trackdyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${TRACKDYN_UNITY_BATCH})
+  set_source_files_properties(${TRACKDYN_SINGLE_TESTS} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
 # ctest cuts a test name at ';' (a CMake list separator) and then runs a filter that matches no
 # case, which passes: no test case may have one in its name.
