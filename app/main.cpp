@@ -367,14 +367,23 @@ int main(int argc, char** argv) {
     if (*extract) {
       const auto x = lab::extract_histories(extract_index);
       lab::write_extraction(x, extract_out, join_args(argc, argv));
-      if (!extract_quiet)
-        for (const auto& e : x.tests)
+      if (!extract_quiet) {
+        for (std::size_t k = 0; k < x.tests.size(); ++k) {
+          const auto& e = x.tests[k];
           spdlog::info(
               "extract: test {} ({}): f = {} Hz, {} cycles, k_eq = {:.4g} N/m^2, c_eq = {:.4g} N s/m^2",
-              e.test.index, e.test.entry, e.test.frequency, e.window.cycles,
-              x.table.points[e.test.index - 1].k_eq, x.table.points[e.test.index - 1].c_eq);
+              e.test.index, e.test.entry, e.test.frequency, e.window.cycles, x.table.points[k].k_eq,
+              x.table.points[k].c_eq);
+        }
+        for (const auto& t : x.table.trimmed) spdlog::info("extract: window: {}", t);
+        for (const auto& c : x.table.conversions) spdlog::info("extract: conversion: {}", c);
+      }
+      for (const auto& w : x.table.warnings) spdlog::warn("extract: {}", w);
+      for (const auto& r : x.table.rejected) spdlog::warn("extract: rejected: {}", r);
       std::cout << "extract: " << x.tests.size() << " tests of " << extract_index << " in " << extract_out
-                << "/table.csv\n";
+                << "/table.csv";
+      if (!x.rejected.empty()) std::cout << " (" << x.rejected.size() << " rejected: see run.json)";
+      std::cout << "\n";
       return 0;
     }
     if (*sweepc && !sweep_collect.empty()) {

@@ -43,6 +43,8 @@ add_library(trackdyn_core STATIC
   lab/measured_table.cpp
   lab/frf.cpp
   lab/measured_histories.cpp
+  lab/measured_columns.cpp
+  lab/measured_data.cpp
   fit/law_fit.cpp
   fit/fit_command.cpp
   diagnose/diagnose.cpp

@@ -765,7 +765,7 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
 
   std::optional<lab::ExtractedHistories> histories;
   lab::MeasuredTable table;
-  if (rq.data.extension() == ".toml") {
+  if (lab::is_histories_index(rq.data)) {  // else a table or a tables index ([[table]])
     histories = lab::extract_histories(rq.data);
     table = histories->table;
     table.sample_length = histories->index.sample_length;

@@ -257,8 +257,14 @@ TEST_CASE("campaign: the histories extract to the table's k_eq and c_eq") {
     for (std::size_t k = 0; k < 16; ++k) {
       const auto& h = x.table.points[k];
       CHECK(h.frequency == table.points[k].frequency);
-      CHECK(h.preload == table.points[k].preload);
-      CHECK(h.amplitude == table.points[k].amplitude);
+      // The table's conditions are the nominal labels; the extraction's are measured in each
+      // record (force control: the mean force and |F1|), the labels kept beside them. A record's
+      // force harmonic is the bench's moved to the noisy K* (1 % relative noise): |F1| within 5 %;
+      // the fitted mean force (at the window's middle, beside the drift term) within 0.1 %.
+      CHECK(h.nominal_preload == table.points[k].preload);
+      CHECK(h.nominal_amplitude == table.points[k].amplitude);
+      CHECK(*h.preload == doctest::Approx(*table.points[k].preload).epsilon(1e-3));
+      CHECK(*h.amplitude == doctest::Approx(*table.points[k].amplitude).epsilon(0.05));
       CHECK(h.k_eq == doctest::Approx(table.points[k].k_eq).epsilon(1e-11));
       CHECK(h.c_eq == doctest::Approx(table.points[k].c_eq).epsilon(1e-9));
       CHECK(x.tests[k].window.cycles == c.tests[c.rows[k].test].cycles);

@@ -2,6 +2,7 @@
 // fit. Exact signals give exactly the known k_eq/c_eq, noisy ones stay within the least-squares
 // bound, the extract output reads back as a measured table, a bench record reduces to the
 // bench's own numbers, and every malformed file is refused with file:line and the fix.
+#include "foundation/law_host.hpp"
 #include "io/fnv1a.hpp"
 #include "lab/harmonic_test.hpp"
 #include "lab/measured_histories.hpp"
@@ -25,6 +26,7 @@
 #include <functional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -91,14 +93,7 @@ std::string history_text(const Synthetic& s) {
   return out;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const scenario::InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing::error_of;
 
 std::string read_text(const fs::path& p) {
   std::ifstream in(p);
@@ -154,14 +149,17 @@ TEST_CASE("histories: exact sinusoids with drifting means and a transient reduce
     CHECK(p.row == i + 1);
     CHECK(p.frequency == s[i]->freq);
     CHECK(p.force_amplitude);
-    CHECK(*p.amplitude == 5000.0);
+    CHECK(*p.nominal_amplitude == 5000.0);
+    CHECK(rel(*p.amplitude, 5000.0) < 1e-9);  // measured: |F1| of the record
     CHECK(rel(p.k_eq, s[i]->k) < 1e-9);
     CHECK(rel(p.c_eq, s[i]->c) < 1e-9);
     const auto& q = x.tests[i].q;
     CHECK(std::abs(q.K - s[i]->K()) / std::abs(s[i]->K()) < 1e-9);
     CHECK(q.force_rms_residual < 1e-9 * s[i]->A);
   }
-  CHECK(*x.table.points[2].preload == 0.0);
+  // The measured mean force at the window's middle (P + drift t_mid), the label 0 kept.
+  CHECK(*x.table.points[2].nominal_preload == 0.0);
+  CHECK(rel(*x.table.points[2].preload, c.P + c.drift_f * (c.t0 + 0.5 * (c.duration - 1.0 / c.rate))) < 1e-9);
   // The windows: 6 whole cycles after the 2 skipped (100 samples each); the last 3 cycles
   // (3 x 64.1 samples and the sample one period before the last); 10 whole cycles at 50 per cycle.
   CHECK(x.tests[0].window.cycles == 6);
@@ -172,9 +170,23 @@ TEST_CASE("histories: exact sinusoids with drifting means and a transient reduce
   CHECK(x.tests[2].window.cycles == 10);
   CHECK(x.tests[2].window.count == 500);
 
-  // Without skip_cycles the transient is in the window and the result is off: the window matters.
-  const auto y = lab::extract_histories(one_test(dir, a, "preload = 6000.0\n"));
-  CHECK(rel(y.table.points[0].k_eq, a.k) > 1e-3);
+  // Without skip_cycles the steady criterion drops the transient cycles by itself; forced to take
+  // the whole record (cycles = 8) the transient is in the window and the result is off.
+  // (The transient ends one sample earlier here: the window's first sample, one period before its
+  // last cycles, is sample 199.)
+  Synthetic a2 = a;
+  a2.clean_from = 1.0 - 1.5 / a.rate;
+  const auto y = lab::extract_histories(one_test(dir, a2, "preload = 6000.0\n"));
+  CHECK(y.tests[0].window.automatic);
+  CHECK(y.tests[0].window.first == 199);
+  CHECK(y.tests[0].window.cycles == 6);
+  CHECK(rel(y.table.points[0].k_eq, a.k) < 1e-9);
+  dir.write("h.csv", history_text(a2));
+  const auto z = lab::extract_histories(dir.write(
+      "z.toml",
+      "[measured]\nsample_length = 0.75\nfit_rejection = 10\n[[test]]\nfile = \"h.csv\"\nfrequency = "
+      "2.0\ncycles = 8\n"));
+  CHECK(rel(z.table.points[0].k_eq, a.k) > 1e-3);
 }
 
 TEST_CASE("histories: noisy records stay within the least-squares bound") {
@@ -242,8 +254,8 @@ TEST_CASE("histories: the extract output reads back as a measured table; read_me
   REQUIRE(via_toml.points.size() == 2);
   REQUIRE(via_csv.points.size() == 2);
   CHECK(via_toml.points[1].c_eq == via_csv.points[1].c_eq);
-  CHECK_CONTAINS(error_of([&] { (void)lab::read_measured_data(dir.write("d.txt", "x")); }),
-                 "a measured table (.csv) or a histories index (.toml)");
+  CHECK_CONTAINS(error_of([&] { (void)lab::read_measured_data(dir.write("d.xlsx", "x")); }),
+                 "a measured table (.csv, .tsv, .txt) or an index (.toml");
 
   // extraction.csv: every definition, one row per test.
   const std::string ex = read_text(out / "extraction.csv");
@@ -330,17 +342,21 @@ TEST_CASE("histories: malformed history files name file:line, the column and the
                     f + ":3: column 'displacement_m': 'nan' is not finite");
   CHECK_STARTS_WITH(history_error(head + "0,1,1e-4\n\n0.01,inf,1e-4\n"), f + ":5: column 'force_N': 'inf'");
   CHECK_STARTS_WITH(history_error("time_s,force_N\n"), f + ":1: missing column 'displacement_m'");
-  const auto mm = history_error("time_s,force_N,displacement_mm\n");
-  CHECK_STARTS_WITH(mm, f + ":1: column 'displacement_mm': give the displacement in m");
-  CHECK_CONTAINS(mm, "'displacement_m' (convert: m = mm x 0.001)");
-  CHECK_CONTAINS(history_error("time_ms,force_N,displacement_m\n"), "'time_s' (convert: s = ms x 0.001)");
-  CHECK_CONTAINS(history_error("time_s,force_kN,displacement_m\n"), "'force_N' (convert: N = kN x 1000)");
-  CHECK_CONTAINS(history_error("time_s,force_N,disp_m\n"),
-                 "unknown column 'disp_m' (did you mean 'displacement_m'?)");
+  const auto furlong = history_error("time_s,force_N,displacement_furlong\n");
+  CHECK_STARTS_WITH(furlong,
+                    f + ":1: column 'displacement_furlong': unit 'furlong' is not a unit of a length");
+  CHECK_CONTAINS(furlong, "(known: m, cm, mm");
+  CHECK_CONTAINS(history_error("time_s,force_kg,displacement_m\n"), "kg is a mass");
+  CHECK_CONTAINS(history_error("time,force_N,displacement_m\n"),
+                 "column 'time': the time needs its unit in the header, e.g. 'time_s' or 'time (s)'");
+  CHECK_CONTAINS(history_error("time_s,force_N,dsplacement_m\n"),
+                 "unknown column 'dsplacement_m' (did you mean 'displacement_m'?)");
   CHECK_CONTAINS(history_error("time_s,forse_N,displacement_m\n"),
                  "unknown column 'forse_N' (did you mean 'force_N'?)");
   CHECK_CONTAINS(history_error("time_s,force_N,displacement_m,strain\n"), "no other columns");
-  CHECK_CONTAINS(history_error("time_s;force_N;displacement_m\n"), "the separator is ','");
+  CHECK_CONTAINS(history_error("time_s;force_N;displacement_m\n"), "the separator is ',' or a tab");
+  CHECK_STARTS_WITH(history_error("time_s,force_N,displacement_m,force_kN\n"),
+                    f + ":1: column 'force_kN' gives the force again (column 'force_N')");
   CHECK_STARTS_WITH(history_error("time_s,force_N,time_s\n"), f + ":1: column 'time_s' appears twice");
   CHECK_STARTS_WITH(history_error(head + "0,1,1e-4\n0,5,1,1e-4\n"),
                     f + ":4: expected 3 values, found 4 (a decimal comma?");
@@ -532,4 +548,299 @@ TEST_CASE("histories: FNV-1a 64 file hashes match the reference values") {
   CHECK(io::fnv1a64_file_hex(dir.write("e", "")) == "cbf29ce484222325");
   CHECK(io::fnv1a64_file_hex(dir.write("a", "a")) == "af63dc4c8601ec8c");
   CHECK(io::fnv1a64_file_hex(dir.write("f", "foobar")) == "85944171f73967e8");
+}
+
+namespace {
+
+// A displacement-controlled record of a linear Zener (the seed law with x = 0: K*(w) = k1 + k2 i w
+// c2 / (k2 + i w c2) per unit length, whatever the preload and amplitude) through the bench's law
+// host, as a lab runs it: the preload displacement ramped up over t_pre and held for t_hold, the
+// harmonic amplitude ramped up over t_ramp, held for t_steady, ramped down, the preload held and
+// ramped down again. Force = the law's response (per sample of length L).
+struct Ramped {
+  double L = 0.75, freq = 5.0, uP = 2e-4, U = 1e-4;
+  double t_pre = 1.0, t_hold = 1.0, t_ramp = 2.0, t_steady = 4.0;
+  int per_cycle = 200;
+  double k1 = 62e6, k2 = 9.6e6, c2 = 0.7e6;
+  [[nodiscard]] cd K() const {
+    const double w = 2.0 * M_PI * freq;
+    return cd(k1, 0.0) + k2 * cd(0.0, w * c2) / cd(k2, w * c2);
+  }
+  [[nodiscard]] double duration() const { return 2.0 * (t_pre + t_hold + t_ramp) + t_steady; }
+};
+
+std::shared_ptr<const plugin::LawInstance> linear_zener(const Ramped& r) {
+  return testing::builtin_registry()
+      .find("zener_preload")
+      .create(std::vector<double>{r.k1, r.k2, r.c2, 64e3, 0.0, 0.0, 1.0, 0.0});
+}
+
+std::string ramped_history(const Ramped& r, std::shared_ptr<const plugin::LawInstance> law = nullptr) {
+  foundation::LawHost host(law ? law : linear_zener(r), {r.L});
+  const double w = 2.0 * M_PI * r.freq, dt = 1.0 / (r.freq * r.per_cycle), T = r.duration();
+  const double th = r.t_pre + r.t_hold, te = T - th;  // harmonic part [th, te]
+  // Piecewise-linear ramps and their slopes.
+  auto ramp = [](double t, double a, double b,
+                 double len) {  // 0 -> 1 over [a, a+len], 1 -> 0 over [b-len, b]
+    if (t <= a || t >= b) return std::pair{0.0, 0.0};
+    if (t < a + len) return std::pair{(t - a) / len, 1.0 / len};
+    if (t > b - len) return std::pair{(b - t) / len, -1.0 / len};
+    return std::pair{1.0, 0.0};
+  };
+  std::vector<double> t, f, u;
+  const auto steps = static_cast<long>(std::llround(T / dt));
+  for (long i = 1; i < steps; ++i) {
+    const double ti = static_cast<double>(i) * dt;
+    const auto [s, ds] = ramp(ti, 0.0, T, r.t_pre);
+    const auto [e, de] = ramp(ti, th, te, r.t_ramp);
+    const double sn = std::sin(w * (ti - th)), cs = std::cos(w * (ti - th));
+    host.u()[0] = r.uP * s + e * r.U * sn;
+    host.v()[0] = r.uP * ds + de * r.U * sn + e * r.U * w * cs;
+    if (host.evaluate(dt) != TD_OK) throw std::runtime_error(host.message());
+    host.commit();
+    t.push_back(ti), u.push_back(host.u()[0]), f.push_back(host.force()[0]);
+  }
+  std::string out =
+      "# SYNTHETIC: linear Zener, ramped preload and amplitude\ntime_s,force_N,displacement_m\n";
+  for (std::size_t i = 0; i < t.size(); ++i) out += g17(t[i]) + "," + g17(f[i]) + "," + g17(u[i]) + "\n";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("histories: ramps at the start and the end are trimmed by the steady criterion (k_eq within 1 %)") {
+  // A linear Zener: 59 whole cycles recorded, 20 steady. The steady window gives the closed form
+  // K*(w); the whole record mixes the ramps in (the fit leaves more than the first harmonic's rms:
+  // rejected by the default fit_rejection).
+  testing::TempDir dir("trackdyn_hist_test");
+  const Ramped r;
+  dir.write("ramp.csv", ramped_history(r));
+  const cd K = r.K();
+  const double w = 2.0 * M_PI * r.freq;
+  const auto x = lab::extract_histories(dir.write(
+      "r.toml", kMeasured + "[[test]]\nfile = \"ramp.csv\"\nfrequency = 5.0\namplitude_m = 1e-4\n"));
+  REQUIRE(x.tests.size() == 1);
+  const auto& e = x.tests.front();
+  const auto& p = x.table.points.front();
+  CHECK(e.window.automatic);
+  CHECK(e.window.record_cycles == 59);  // 11.999 s at 5 Hz: 59 whole cycles counted back from the end
+  // The cycles of the 4 s at full amplitude (20), give or take the one the Maxwell branch settles
+  // in; the ramps (10 cycles each) and the preload parts are out.
+  CHECK(e.window.cycles >= 19);
+  CHECK(e.window.cycles <= 21);
+  CHECK(e.window_start >= r.t_pre + r.t_hold + r.t_ramp - 0.2);
+  CHECK(e.window_end <= r.duration() - (r.t_pre + r.t_hold + r.t_ramp) + 0.2);
+  const double k_err = p.k_eq / K.real() - 1.0, c_err = p.c_eq / (K.imag() / w) - 1.0;
+  MESSAGE("linear Zener, steady window: k_eq error " << k_err << ", c_eq error " << c_err);
+  CHECK(std::abs(k_err) < 0.01);
+  CHECK(std::abs(c_err) < 0.01);
+  REQUIRE(x.table.trimmed.size() == 1);
+  CHECK_CONTAINS(x.table.trimmed[0], "[[test]] 1 (ramp.csv): steady window, cycles ");
+  CHECK_CONTAINS(x.table.trimmed[0], "cycle(s) dropped at the start");
+  // The measured displacement amplitude, the nominal label kept.
+  CHECK(*p.amplitude == doctest::Approx(r.U).epsilon(1e-3));
+  CHECK(*p.nominal_amplitude == 1e-4);
+  CHECK_FALSE(p.force_amplitude);
+  const std::string whole =
+      "[[test]]\nfile = \"ramp.csv\"\nfrequency = 5.0\namplitude_m = 1e-4\ntime_window = [0, 12]\n";
+  const auto rejected =
+      error_of([&] { (void)lab::extract_histories(dir.write("v.toml", kMeasured + whole)); });
+  CHECK_CONTAINS(rejected, "every record was left out: [[test]] 1 (ramp.csv): the harmonic fit leaves");
+
+  // Berg friction (the amplitude dependence of rail pads and ERS): the ramp cycles at small
+  // amplitudes are stiffer, so the whole record is far off the steady K*; the steady window is
+  // not. Reference: the same law driven straight to full amplitude, its settled cycles.
+  const auto friction =
+      testing::builtin_registry()
+          .find("friction_zener")
+          .create(std::vector<double>{40e6, 9e6, 0.7e6, 8000.0, 1e-5, 64e3, 0.0, 0.0, 1.0, 0.0});
+  Ramped f = r;
+  f.t_ramp = 3.0, f.t_steady = 2.0;
+  Ramped straight = f;
+  straight.t_ramp = 1.0 / (f.freq * f.per_cycle), straight.t_steady = 4.0;
+  dir.write("ref.csv", ramped_history(straight, friction));
+  dir.write("f.csv", ramped_history(f, friction));
+  const double settled = straight.t_pre + straight.t_hold + 1.0;
+  const auto ref = lab::extract_histories(
+      dir.write("ref.toml", kMeasured + "[[test]]\nfile = \"ref.csv\"\nfrequency = 5.0\ntime_window = [" +
+                                g17(settled) + ", " + g17(settled + 3.0) + "]\n"));
+  const auto steady = lab::extract_histories(
+      dir.write("f.toml", kMeasured + "[[test]]\nfile = \"f.csv\"\nfrequency = 5.0\n"));
+  const auto all = lab::extract_histories(
+      dir.write("all.toml",
+                "[measured]\nsample_length = 0.75\nfit_warning = 10\nfit_rejection = 10\n[[test]]\nfile = "
+                "\"f.csv\"\nfrequency = 5.0\ntime_window = [0, 12]\n"));
+  const double k_ref = ref.table.points[0].k_eq, c_ref = ref.table.points[0].c_eq;
+  const double k_steady = steady.table.points[0].k_eq / k_ref - 1.0,
+               k_all = all.table.points[0].k_eq / k_ref - 1.0;
+  MESSAGE("friction: steady window (" << steady.tests[0].window.cycles << " cycles) k_eq error " << k_steady
+                                      << ", c_eq error " << steady.table.points[0].c_eq / c_ref - 1.0
+                                      << "; whole record k_eq error " << k_all << ", c_eq error "
+                                      << all.table.points[0].c_eq / c_ref - 1.0);
+  CHECK(std::abs(k_steady) < 0.01);
+  CHECK(std::abs(steady.table.points[0].c_eq / c_ref - 1.0) < 0.01);
+  CHECK(k_all > 0.2);
+  CHECK_FALSE(all.tests[0].window.steady);
+}
+
+TEST_CASE("histories: the measured amplitude and mean force are the conditions, the nominal values labels") {
+  // A cubic (amplitude- and preload-dependent) law on the bench, force-controlled at 90 % of the
+  // nominal preload and 83 % of the nominal amplitude: the index says 3000 N and 5000 N. The
+  // extracted point carries the measured 2700 N and 4150 N; the bench at the measured conditions
+  // reproduces the record's k_eq, at the nominal ones it does not.
+  testing::TempDir dir("trackdyn_hist_test");
+  const auto cubic =
+      testing::builtin_registry().find("cubic").create(std::vector<double>{6e7, 1.3e15, 5e5, 0.0, 0.0, 0.01});
+  auto bench = [&](double P, double A) {
+    lab::HarmonicTest t;
+    t.sample_length = 0.75;
+    t.preload = P;
+    t.amplitude = A;
+    t.frequency = 2.0;
+    t.cycles = 4;
+    t.settle_cycles = 4;
+    t.steps_per_cycle = 200;
+    return lab::run_harmonic_test(*cubic, t);
+  };
+  const auto r = bench(2700.0, 4150.0);
+  lab::write_history_csv(dir.path() / "c.csv", r.t, r.f, r.u, {"SYNTHETIC: cubic law on the bench"});
+  const auto x = lab::extract_histories(dir.write(
+      "c.toml",
+      kMeasured + "[[test]]\nfile = \"c.csv\"\nfrequency = 2.0\npreload = \"3 kN\"\namplitude = 5000\n"));
+  const auto& p = x.table.points.front();
+  CHECK(*p.preload == doctest::Approx(2700.0).epsilon(1e-6));
+  CHECK(*p.amplitude == doctest::Approx(4150.0).epsilon(1e-6));
+  CHECK(*p.nominal_preload == 3000.0);
+  CHECK(*p.nominal_amplitude == 5000.0);
+  CHECK(p.force_amplitude);
+  std::string warnings;
+  for (const auto& s : x.table.warnings) warnings += s + "\n";
+  CHECK_CONTAINS(warnings, "the measured force amplitude 4150 N is -17 % off the nominal 5000");
+  CHECK_CONTAINS(warnings, "the measured mean force 2700 N is off the nominal preload 3000 N");
+  const double k_measured = bench(*p.preload, *p.amplitude).k_eq / 0.75;
+  const double k_nominal = bench(*p.nominal_preload, *p.nominal_amplitude).k_eq / 0.75;
+  MESSAGE("k_eq: record " << p.k_eq << ", bench at measured " << k_measured << ", at nominal " << k_nominal);
+  CHECK(std::abs(k_measured / p.k_eq - 1.0) < 1e-4);
+  CHECK(std::abs(k_nominal / p.k_eq - 1.0) > 0.03);
+  // table.csv: labels and measured values side by side; reading it back gives the same conditions.
+  lab::write_extraction(x, dir.path() / "out", "");
+  const std::string table = read_text(dir.path() / "out" / "table.csv");
+  CHECK_CONTAINS(table, "frequency_Hz,preload_N,mean_force_N,amplitude_N,measured_amplitude_N,k_eq_N_per_m2");
+  const auto back = lab::read_measured_table(dir.path() / "out" / "table.csv");
+  CHECK(*back.points[0].preload == *p.preload);
+  CHECK(*back.points[0].nominal_preload == 3000.0);
+  CHECK(*back.points[0].amplitude == *p.amplitude);
+  CHECK(*back.points[0].nominal_amplitude == 5000.0);
+}
+
+TEST_CASE("histories: fit quality warns or rejects; a record without a steady part is left out and listed") {
+  testing::TempDir dir("trackdyn_hist_test");
+  // Noise on the force: the residual / first-harmonic rms is sigma / (A / sqrt 2).
+  Synthetic quiet, noisy, bad;
+  quiet.t0 = noisy.t0 = bad.t0 = 0.0;
+  noisy.sigma_f = 0.08 * quiet.A / std::sqrt(2.0);  // 8 %: kept with a warning
+  noisy.seed = 2;
+  bad.sigma_f = 0.4 * quiet.A / std::sqrt(2.0);  // 40 %: rejected
+  bad.seed = 3;
+  // A record whose amplitude grows 5 % per cycle throughout: no steady part.
+  dir.write("q.csv", history_text(quiet));
+  dir.write("n.csv", history_text(noisy));
+  dir.write("b.csv", history_text(bad));
+  {
+    std::string text = "time_s,force_N,displacement_m\n";
+    Synthetic g;
+    for (int i = 0; i < 800; ++i) {
+      const double t = i / g.rate, e = std::exp(0.05 * g.freq * t);  // x 1.05 per cycle
+      const cd E = std::exp(cd(0.0, g.w() * t));
+      text += g17(t) + "," + g17(g.P + e * (g.F1() * E).real()) + "," +
+              g17(g.P / (g.L * g.k) + e * (g.U1() * E).real()) + "\n";
+    }
+    dir.write("g.csv", text);
+  }
+  const std::string tests =
+      "[[test]]\nfile = \"q.csv\"\nfrequency = 2.0\n[[test]]\nfile = \"n.csv\"\nfrequency = 2.0\n"
+      "[[test]]\nfile = \"b.csv\"\nfrequency = 2.0\n[[test]]\nfile = \"g.csv\"\nfrequency = 2.0\n";
+  const auto x = lab::extract_histories(dir.write("i.toml", kMeasured + tests));
+  REQUIRE(x.tests.size() == 2);
+  CHECK(x.tests[0].test.index == 1);
+  CHECK(x.tests[1].test.index == 2);
+  CHECK(x.tests[1].force_fit_residual == doctest::Approx(0.08).epsilon(0.1));
+  REQUIRE(x.rejected.size() == 2);
+  CHECK(x.rejected[0].test.index == 3);
+  CHECK_CONTAINS(x.rejected[0].reason, "the harmonic fit leaves");
+  CHECK_CONTAINS(x.rejected[0].reason, "in the force");
+  CHECK(x.rejected[1].test.index == 4);
+  CHECK_CONTAINS(x.rejected[1].reason, "no steady part: the longest run of cycles");
+  REQUIRE(x.table.rejected.size() == 2);
+  CHECK_STARTS_WITH(x.table.rejected[1], "[[test]] 4 (g.csv): no steady part");
+  REQUIRE(x.table.warnings.size() == 1);
+  CHECK_CONTAINS(x.table.warnings[0], "[[test]] 2 (n.csv): the harmonic fit leaves");
+  CHECK(x.table.sources.size() == 4);
+  CHECK(x.table.points[1].source == 1);
+  // The outputs keep only the records kept; run.json lists the rest with the reason.
+  lab::write_extraction(x, dir.path() / "out", "");
+  const auto run = nlohmann::json::parse(read_text(dir.path() / "out" / "run.json"));
+  REQUIRE(run["rejected"].size() == 2);
+  CHECK(run["rejected"][1]["file"] == "g.csv");
+  CHECK(run["trimmed"].size() == 2);
+  CHECK(run["warnings"].size() == 1);
+  CHECK(lab::read_measured_table(dir.path() / "out" / "table.csv").points.size() == 2);
+  CHECK_CONTAINS(read_text(dir.path() / "out" / "table.csv"), "# rejected: [[test]] 3 (b.csv)");
+  // A time window override: its last whole cycles; a non-steady choice is kept with a warning.
+  const auto tw = lab::extract_histories(dir.write(
+      "t.toml", kMeasured + "[[test]]\nfile = \"g.csv\"\nfrequency = 2.0\ntime_window = [1.0, 2.999]\n"));
+  REQUIRE(tw.tests.size() == 1);
+  CHECK_FALSE(tw.tests[0].window.automatic);
+  CHECK(tw.tests[0].window.cycles == 4);
+  CHECK(tw.tests[0].window_start == doctest::Approx(1.0));
+  CHECK(tw.tests[0].window_end == doctest::Approx(2.995));
+  CHECK_FALSE(tw.tests[0].window.steady);
+  std::string tw_warnings;
+  for (const auto& w : tw.table.warnings) tw_warnings += w + "\n";
+  CHECK_CONTAINS(tw_warnings, "[[test]] 1 (g.csv): the window chosen by the index is not steady");
+}
+
+TEST_CASE(
+    "histories: tab-separated records with units in the header are converted and the conversion named") {
+  testing::TempDir dir("trackdyn_hist_test");
+  Synthetic s;
+  std::vector<double> t, f, u;
+  s.generate(t, f, u);
+  std::string text = "Time (ms)\tForce [kN]\tDisplacement (mm)\n";
+  for (std::size_t i = 0; i < t.size(); ++i)
+    text += g17(t[i] * 1e3) + "\t" + g17(f[i] * 1e-3) + "\t" + g17(u[i] * 1e3) + "\n";
+  dir.write("h.tsv", text);
+  const auto x = lab::extract_histories(dir.write(
+      "i.toml", "[measured]\nsample_length = \"750 mm\"\n[[test]]\nfile = \"h.tsv\"\nfrequency = 2.0\n"));
+  CHECK(rel(x.table.points[0].k_eq, s.k) < 1e-9);
+  CHECK(rel(x.table.points[0].c_eq, s.c) < 1e-9);
+  std::string all;
+  for (const auto& c : x.table.conversions) all += c + "\n";
+  CHECK_CONTAINS(all, "history column 'Time (ms)': ms -> s (x 0.001)");
+  CHECK_CONTAINS(all, "history column 'Force [kN]': kN -> N (x 1000)");
+  CHECK_CONTAINS(all, "history column 'Displacement (mm)': mm -> m (x 0.001)");
+  // The index's new keys, malformed.
+  const std::string test = "[[test]]\nfile = \"h.tsv\"\nfrequency = 2.0\n";
+  auto index_error = [&](const std::string& body) {
+    const auto file = dir.write("bad.toml", body);
+    return error_of([&] { (void)lab::load_history_index(file); });
+  };
+  const std::string b = (dir.path() / "bad.toml").string();
+  CHECK_STARTS_WITH(index_error(kMeasured + test + "skip_cycles = 1\ntime_window = [0, 1]\n"),
+                    b + ":7:15: key 'test[0].time_window': give either skip_cycles or a time_window");
+  CHECK_STARTS_WITH(
+      index_error(kMeasured + test + "time_window = [2, 1]\n"),
+      b + ":6:15: key 'test[0].time_window': a time window is [start, end] in s with start < end");
+  CHECK_STARTS_WITH(
+      index_error(kMeasured + "control = \"displacement\"\n" + test + "amplitude = 5000.0\n"),
+      b + ":7:13: key 'test[0].amplitude': a force amplitude, but measured.control = \"displacement\"");
+  CHECK_STARTS_WITH(index_error(kMeasured + "fit_warning = 0.3\nfit_rejection = 0.2\n" + test),
+                    b + ":4:17: key 'measured.fit_rejection': 0.2 is below fit_warning = 0.3");
+  CHECK_STARTS_WITH(index_error(kMeasured + "steady_tolerance = 0.9\n" + test),
+                    b + ":3:20: key 'measured.steady_tolerance': value 0.9 1 is outside the allowed range");
+  CHECK_STARTS_WITH(index_error(kMeasured + test + "preload = \"6 kNm\"\n"),
+                    b + ":6:11: key 'test[0].preload': \"6 kNm\" has a unit that is not a force");
+  CHECK(lab::load_history_index(dir.write("ok.toml", kMeasured + test + "preload = \"6 kN\"\n"))
+            .tests[0]
+            .preload == 6000.0);
 }

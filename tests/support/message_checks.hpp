@@ -1,8 +1,11 @@
 // Assertions on message text shared by the bad-input tests.
 #pragma once
 
+#include "scenario/input_error.hpp"
+
 #include <doctest/doctest.h>
 
+#include <functional>
 #include <string>
 
 // The operands are evaluated once, before the assertion: doctest stringifies the message lazily,
@@ -21,3 +24,17 @@
     CHECK_MESSAGE(td_text_.rfind(td_prefix_, 0) == 0,                                        \
                   "message:\n  " << td_text_ << "\ndoes not start with:\n  " << td_prefix_); \
   } while (false)
+
+namespace trackdyn::testing {
+
+/// The message of the scenario::InputError that `f` throws, or "(no error)".
+inline std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const scenario::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace trackdyn::testing
