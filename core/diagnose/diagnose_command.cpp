@@ -719,6 +719,18 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     for (std::size_t i = 0; i < v.values.size(); ++i) o << (i ? ", " : "") << num(v.values[i]);
     o << ")\n";
   }
+  // What the reader did to the data (lab/measured_table.hpp): geometry, conversions, windows, rejections.
+  const std::pair<const char*, const std::vector<std::string>*> read_lists[] = {
+      {"conversion", &t.conversions},
+      {"window", &t.trimmed},
+      {"rejected", &t.rejected},
+      {"warning", &t.warnings}};
+  if (!t.geometry.empty() || !t.conversions.empty() || !t.trimmed.empty() || !t.rejected.empty() ||
+      !t.warnings.empty()) {
+    o << "\nAs read" << (t.geometry.empty() ? std::string() : ": " + t.geometry) << ".\n\n";
+    for (const auto& [what, list] : read_lists)
+      for (const auto& s : *list) o << "- " << what << ": " << s << "\n";
+  }
   o << "\nNoise (relative, one standard deviation): k_eq " << pct(d.noise.sigma_k) << ", c_eq "
     << pct(d.noise.sigma_c) << ", estimated from " << d.noise.detail
     << ". Every residual below is ln(measured/model) divided by this noise; the fits use the same weighting "

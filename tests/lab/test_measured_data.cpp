@@ -35,6 +35,7 @@ TEST_CASE("tables index: the NIST vinyl foam DMA set reads 209 points at 19 temp
   const auto t = lab::read_measured_data(dir / "index.toml");
   REQUIRE(t.points.size() == 209);
   REQUIRE(t.sources.size() == 19);
+  CHECK_FALSE(lab::is_histories_index(dir / "index.toml"));  // a tables index: no [[test]]
   CHECK(t.quantity == "modulus");
   CHECK_CONTAINS(t.geometry, "unit specimen");
   std::set<double> temperatures, frequencies;

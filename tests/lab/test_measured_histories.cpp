@@ -218,7 +218,7 @@ TEST_CASE("histories: noisy records stay within the least-squares bound") {
   }
 }
 
-TEST_CASE("histories: the extract output reads back as a measured table; read_measured_data dispatches") {
+TEST_CASE("histories: the extract output reads back as a measured table, read_measured_data dispatches") {
   testing::TempDir dir("trackdyn_hist_test");
   Synthetic a, b;
   b.freq = 8.0, b.k = 9e7, b.c = 2e5, b.rate = 800.0, b.duration = 1.0;
@@ -251,6 +251,9 @@ TEST_CASE("histories: the extract output reads back as a measured table; read_me
   // read_measured_data: the index and the written table give the same points.
   const auto via_toml = lab::read_measured_data(index);
   const auto via_csv = lab::read_measured_data(out / "table.csv");
+  // A caller that also wants the histories (diagnose: the loops) tells the kinds apart.
+  CHECK(lab::is_histories_index(index));
+  CHECK_FALSE(lab::is_histories_index(out / "table.csv"));
   REQUIRE(via_toml.points.size() == 2);
   REQUIRE(via_csv.points.size() == 2);
   CHECK(via_toml.points[1].c_eq == via_csv.points[1].c_eq);
@@ -733,7 +736,7 @@ TEST_CASE("histories: the measured amplitude and mean force are the conditions, 
   CHECK(*back.points[0].nominal_amplitude == 5000.0);
 }
 
-TEST_CASE("histories: fit quality warns or rejects; a record without a steady part is left out and listed") {
+TEST_CASE("histories: fit quality warns or rejects, a record without a steady part is left out and listed") {
   testing::TempDir dir("trackdyn_hist_test");
   // Noise on the force: the residual / first-harmonic rms is sigma / (A / sqrt 2).
   Synthetic quiet, noisy, bad;
