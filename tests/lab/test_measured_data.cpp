@@ -70,6 +70,15 @@ TEST_CASE("tables index: the NIST vinyl foam DMA set reads 209 points at 19 temp
   CHECK_CONTAINS(all, "'Storage Modulus': MPa (declared modulus_unit at ");
   CHECK_CONTAINS(all, "'Angular Frequency': rad/s (the name's unit (the header names none)) -> Hz");
   CHECK(t.warnings.empty());
+  // The one-isotherm index gives the 20 deg C points of the full set, exactly.
+  const auto one = lab::read_measured_data(dir / "index_20C.toml");
+  REQUIRE(one.points.size() == 11);
+  std::size_t same = 0;
+  for (const auto& q : one.points)
+    for (const auto& p : t.points)
+      same += p.temperature == 20.0 && q.temperature == 20.0 && p.frequency == q.frequency &&
+              p.k_eq == q.k_eq && p.c_eq == q.c_eq;
+  CHECK(same == 11);
   // The same files without the declaration: refused, never guessed.
   CHECK_CONTAINS(error_of([&] { (void)lab::read_measured_data(dir / "foam_dma_20C.csv"); }),
                  "moduli are never guessed");
