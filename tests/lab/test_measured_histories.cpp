@@ -8,6 +8,7 @@
 #include "lab/measured_histories.hpp"
 #include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
+#include "support/read_text.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
@@ -95,10 +96,7 @@ std::string history_text(const Synthetic& s) {
 
 using testing::error_of;
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testing::read_text;
 
 const std::string kMeasured = "[measured]\nsample_length = 0.75\n";
 
