@@ -3,6 +3,7 @@
 // scenario without them resolves to the Euler-Bernoulli rail with no layer.
 #include <doctest/doctest.h>
 
+#include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
 #include "model/build.hpp"
@@ -16,18 +17,13 @@ using namespace trackdyn;
 
 namespace {
 
-const plugin::Registry& registry() {
-  static const plugin::Registry reg({std::filesystem::path(TRACKDYN_BUILTIN_PLUGIN_DIR)});
-  return reg;
-}
-
 scenario::Scenario load(const std::string& track_extra) {
   testing::TempDir dir("trackdyn_rail_keys");
   const auto file = dir.write("s.toml", "[track]\nlength = 40.0\n" + track_extra +
                                             "\n[foundation]\ntype = \"continuous\"\nstiffness = 80e6\n"
                                             "[vehicle]\nmass = 750.0\nstatic_load = 55e3\nspeed = 50.0\n"
                                             "[integrator]\nduration = 0.01\n");
-  return scenario::load_study(file, registry()).runs.at(0);
+  return scenario::load_study(file, testing::builtin_registry()).runs.at(0);
 }
 
 }  // namespace
