@@ -18,6 +18,7 @@ add_library(trackdyn_core STATIC
   engine/simulation.cpp
   engine/general_simulation.cpp
   engine/rail_system.cpp
+  engine/static_equilibrium.cpp
   scenario/input_error.cpp
   scenario/reader.cpp
   scenario/scenario.cpp
@@ -27,11 +28,13 @@ add_library(trackdyn_core STATIC
   vehicle/wheelsets.cpp
   vehicle/half_car.cpp
   vehicle/sprung_mass.cpp
+  vehicle/force_signal.cpp
   io/csv_writer.cpp
   io/atomic_dir.cpp
   io/interrupt.cpp
   io/fnv1a.cpp
   io/text.cpp
+  io/numeric_csv.cpp
   io/json_file.cpp
   io/gnuplot.cpp
   recorder/standard.cpp

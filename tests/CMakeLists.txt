@@ -9,7 +9,7 @@ find_package(doctest REQUIRED)
 include(${doctest_DIR}/doctest.cmake)
 
 file(GLOB_RECURSE TRACKDYN_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
-list(FILTER TRACKDYN_UNIT_TESTS EXCLUDE REGEX "/validation/")
+list(FILTER TRACKDYN_UNIT_TESTS EXCLUDE REGEX "/(validation|benchmarks)/")
 file(GLOB TRACKDYN_VALIDATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/test_*.cpp)
 
 # Test plugins: deliberately broken ones for the loader tests, built into their own folder so
@@ -46,13 +46,15 @@ doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
 # The validation group: long runs, on demand (ctest -L validation). CI runs only the cases named
 # "validation_ci: ..." (label validation_ci), within the budget stated in the README's test
 # section; every other case is named "validation: ...". A check refuses any other name, so no
-# case goes undiscovered.
+# case goes undiscovered. Labels are regular expressions to ctest: "validation_ci" is also in
+# -L validation and -LE validation. (doctest_discover_tests takes one label: a list reaches
+# set_tests_properties as separate arguments and shifts every property after it.)
 option(TRACKDYN_BUILD_VALIDATION "Build the validation group (long runs)" ON)
 if(TRACKDYN_VALIDATION_TESTS AND TRACKDYN_BUILD_VALIDATION)
   trackdyn_test_executable(trackdyn_validation ${TRACKDYN_VALIDATION_TESTS})
   doctest_discover_tests(trackdyn_validation TEST_SPEC "validation: *" PROPERTIES LABELS "validation"
                          TEST_LIST trackdyn_validation_on_demand)
-  doctest_discover_tests(trackdyn_validation TEST_SPEC "validation_ci: *" PROPERTIES LABELS "validation;validation_ci"
+  doctest_discover_tests(trackdyn_validation TEST_SPEC "validation_ci: *" PROPERTIES LABELS "validation_ci"
                          TEST_LIST trackdyn_validation_in_ci)
   add_test(NAME validation_names
            COMMAND bash -c "! $<TARGET_FILE:trackdyn_validation> --list-test-cases --no-version | grep -v '^\\[doctest\\]' | grep -v '^=*$' | grep -Ev '^validation(_ci)?: '")
@@ -78,6 +80,35 @@ find_package(Python3 3.11 COMPONENTS Interpreter REQUIRED)
 add_test(NAME bad_inputs COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/catalogue.py check
          $<TARGET_FILE:trackdyn> ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
 set_tests_properties(bad_inputs PROPERTIES LABELS "unit;cli")
+
+# The benchmark rows (tests/benchmarks/): the field's benchmark cases against closed forms and
+# independent solutions. Each row is two cases: "validation_ci: benchmark: ..." (the stated run
+# against its reference and tolerances; label validation_ci_benchmark: in CI, within its budget)
+# and "validation: benchmark: ..., convergence" (the same with twice the element length and twice
+# the time step; label validation_benchmark, on demand). Each writes its measured result to the
+# results folder; benchmarks_report (on demand, with the whole group: ctest -L benchmark) then
+# requires docs/benchmarks.md to be what tests/benchmarks/report.py makes of them.
+file(GLOB TRACKDYN_BENCHMARK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/test_*.cpp)
+# (built with the validation group: TRACKDYN_BUILD_VALIDATION)
+if(TRACKDYN_BENCHMARK_TESTS AND TRACKDYN_BUILD_VALIDATION)
+  set(TRACKDYN_BENCHMARK_RESULTS ${CMAKE_CURRENT_BINARY_DIR}/benchmarks/results)
+  trackdyn_test_executable(trackdyn_benchmarks ${TRACKDYN_BENCHMARK_TESTS})
+  doctest_discover_tests(trackdyn_benchmarks TEST_SPEC "validation_ci: benchmark: *"
+                         PROPERTIES LABELS "validation_ci_benchmark" FIXTURES_SETUP benchmark_results
+                         ENVIRONMENT "TRACKDYN_BENCHMARK_RESULTS=${TRACKDYN_BENCHMARK_RESULTS}"
+                         TEST_LIST trackdyn_benchmarks_in_ci)
+  doctest_discover_tests(trackdyn_benchmarks TEST_SPEC "validation: benchmark: *"
+                         PROPERTIES LABELS "validation_benchmark" FIXTURES_SETUP benchmark_results
+                         ENVIRONMENT "TRACKDYN_BENCHMARK_RESULTS=${TRACKDYN_BENCHMARK_RESULTS}"
+                         TEST_LIST trackdyn_benchmarks_on_demand)
+  add_test(NAME benchmark_names
+           COMMAND bash -c "! $<TARGET_FILE:trackdyn_benchmarks> --list-test-cases --no-version | grep -v '^\\[doctest\\]' | grep -v '^=*$' | grep -Ev '^validation(_ci)?: benchmark: '")
+  add_test(NAME benchmarks_report
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/report.py check
+                   ${TRACKDYN_BENCHMARK_RESULTS} $<TARGET_FILE:trackdyn_benchmarks>)
+  set_tests_properties(benchmark_names PROPERTIES LABELS "unit")
+  set_tests_properties(benchmarks_report PROPERTIES LABELS "validation_benchmark" FIXTURES_REQUIRED benchmark_results)
+endif()
 
 # Nothing lost: SIGINT/SIGTERM during every writer command, a full disk, an unwritable output, a
 # plugin whose destructor throws, and a rerun from the scenario copy that run.json names.

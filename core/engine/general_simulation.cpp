@@ -2,9 +2,11 @@
 
 #include "engine/flush_denormals.hpp"
 #include "engine/rail_system.hpp"
+#include "engine/static_equilibrium.hpp"
 #include "engine/step_failure.hpp"
 #include "foundation/law_host.hpp"
 #include "integrator/stability.hpp"
+#include "vehicle/static_state.hpp"
 
 #include <algorithm>
 #include <array>
@@ -18,7 +20,7 @@ namespace trackdyn::engine {
 
 namespace {
 
-constexpr std::size_t ground = std::numeric_limits<std::size_t>::max();
+constexpr std::size_t ground = ground_dof;
 
 std::string fmt(const char* f, double a) { return failure::number(f, a); }
 
@@ -92,6 +94,10 @@ struct GeneralSimulation::Impl {
   std::vector<char> on_rail, on_rail_n;
   std::vector<std::vector<double>> Y;
   std::vector<double> contact_force, contact_position, contact_rail_w, irr;
+  // point forces: position and magnitude now, and the rail points of t_n and t_{n+1}
+  std::vector<double> force_position, force_value, force_value_n;
+  std::vector<RailPoint> force_point, force_point_n;
+  std::vector<double> winkler_k, winkler_c;  // a varying continuous foundation at the nodes (recorders)
   // recorder extras
   std::vector<double> node_force, sleeper_position, sleeper_w, ballast_w, pad_force, ballast_force,
       subgrade_force;
@@ -147,6 +153,130 @@ struct GeneralSimulation::Impl {
         shape[j][q] = (on_rail[j] && !constrained[bidx[j][q]]) ? sh.n[q] : 0.0;
       }
     }
+  }
+  /// r <- M^-1 r with the constrained DOFs held (r = 0 there).
+  void solve_mass(std::vector<double>& r) const {
+    auto Mf = M;
+    for (const auto d : constrained_list) {
+      Mf.set_identity_row(d);
+      r[d] = 0.0;
+    }
+    auto mass_solver = solver::make_spd_solver(solver::SolverKind::banded);
+    mass_solver->factor(Mf);
+    mass_solver->solve_in_place(r);
+  }
+  /// The state at t = 0 other than rest (engine/static_equilibrium.hpp); the links' reference
+  /// tangent then belongs to that state. s0: the vehicle's load factor at t = 0.
+  void initial_state(const SimulationSetup& su, double s0) {
+    const auto kind = su.initial.kind;
+    if (kind == InitialKind::rest) {
+      // At rest; point forces already on at t = 0 accelerate the rail: M a(0) = F(0).
+      bool loaded = false;
+      for (const double f : force_value) loaded = loaded || f != 0.0;
+      if (!loaded) return;
+      std::vector<double> r(n, 0.0);
+      for (std::size_t k = 0; k < force_point.size(); ++k)
+        for (std::size_t q = 0; q < 4; ++q)
+          r[force_point[k].dof[q]] += force_point[k].shape[q] * force_value[k];
+      solve_mass(r);
+      a = r;
+      a_prev = a;
+      return;
+    }
+    const auto& tm = su.track;
+    std::vector<StaticLinks> links;
+    for (auto& g : groups) {
+      StaticLinks l;
+      l.host = &g.host;
+      l.p = g.p;
+      l.q = g.q;
+      l.gap = g.gap;
+      l.where = g.where;
+      links.push_back(std::move(l));
+    }
+    std::vector<RailPoint> wheels;
+    for (std::size_t j = 0; j < nc; ++j)
+      wheels.push_back(rail_point(tm, points[j].start_position, constrained, gdof));
+    std::vector<double> r0(nc, 0.0);
+    for (std::size_t j = 0; j < nc; ++j)
+      r0[j] = su.contact_irregularity.empty() ? 0.0 : su.contact_irregularity[j][0];
+    if (kind == InitialKind::static_equilibrium) {
+      StaticProblem p;
+      p.stiffness = &K;
+      p.constrained = constrained_list;
+      p.links = links;
+      p.vehicle = su.vehicle.get();
+      p.load_factor = s0;
+      p.contacts = wheels;
+      p.irregularity = r0;
+      p.forces = force_point;
+      p.force = force_value;
+      p.contact = su.contact;
+      p.relax_dt = su.initial.relax_dt;
+      const StaticSolution sol = solve_static(p);
+      u = sol.q;
+      z = sol.z;
+      contact_force = sol.contact_force;
+    } else {
+      if (su.initial.u.size() != nr || su.initial.v.size() != nr)
+        throw std::invalid_argument("simulation: the given initial fields need one value per rail DOF");
+      if (!sleeper_dof.empty())
+        throw std::invalid_argument("simulation: given initial fields on a discretely supported track");
+      for (std::size_t k = 0; k < nr; ++k) {
+        const std::size_t g = gdof[k];
+        u[g] = constrained[g] ? 0.0 : su.initial.u[k];
+        v[g] = constrained[g] ? 0.0 : su.initial.v[k];
+      }
+      relax_links(links, u, su.initial.relax_dt, 10);
+      std::vector<double> zw(nc);
+      for (std::size_t j = 0; j < nc; ++j) {
+        double wr = 0.0;
+        for (std::size_t q = 0; q < 4; ++q) wr += wheels[j].shape[q] * u[wheels[j].dof[q]];
+        zw[j] = wr + r0[j];
+      }
+      if (nv) z = vehicle::suspension_equilibrium(Kv, s0 * Q, contact_dof, zw);
+    }
+    const auto nvi = static_cast<Eigen::Index>(nv);
+    zd = Eigen::VectorXd::Zero(nvi);
+    if (nv) {
+      Eigen::VectorXd r = s0 * Q - Kv * z;
+      for (std::size_t j = 0; j < nc; ++j) r[static_cast<Eigen::Index>(contact_dof[j])] -= contact_force[j];
+      zdd = Mv_inv * r;
+    }
+    zdd_prev = zdd;
+    for (std::size_t j = 0; j < nc; ++j) {
+      double wr = 0.0;
+      for (std::size_t q = 0; q < 4; ++q) wr += wheels[j].shape[q] * u[wheels[j].dof[q]];
+      contact_rail_w[j] = wr;
+      lambda_n[static_cast<Eigen::Index>(j)] = contact_force[j];
+    }
+    // The links at the initial state: their forces (f_n, the step-0 view) and tangents.
+    LinkGroup* failed = nullptr;
+    if (evaluate(u, &v, su.dt, failed) != TD_OK)
+      throw NumericalFailure(failed->where + "law '" + failed->host.law().law().name() +
+                                 "' failed at the initial state (t = 0): " + failed->host.message(),
+                             0.0, 0);
+    for (auto& g : groups)
+      for (std::size_t k = 0; k < g.p.size(); ++k)
+        g.kref[k] = std::max(0.0, g.host.dfdu()[k] + (explicit_scheme ? 0.0 : a1) * g.host.dfdv()[k]);
+    std::fill(fn.begin(), fn.end(), 0.0);
+    add_link_forces(nullptr, fn);
+    for (auto& x : fn) x = -x;
+    std::fill(a.begin(), a.end(), 0.0);
+    if (kind == InitialKind::given) {
+      // Consistent initial acceleration: M a(0) = F(0) - K u - C v - f(u, v).
+      std::vector<double> r(n, 0.0), t(n);
+      for (std::size_t k = 0; k < force_point.size(); ++k)
+        for (std::size_t q = 0; q < 4; ++q)
+          r[force_point[k].dof[q]] += force_point[k].shape[q] * force_value[k];
+      K.multiply(u, t);
+      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i] + fn[i];
+      C.multiply(v, t);
+      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+      solve_mass(r);
+      a = r;
+    }
+    a_prev = a;
   }
   void gather_rail() {
     for (std::size_t k = 0; k < nr; ++k) {
@@ -215,7 +345,7 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.nodes = mesh.nodes();
   s.nr = mesh.dofs();
   const DiscreteSupports* ds = tm.discrete ? &*tm.discrete : nullptr;
-  if (ds && tm.nodal_law)
+  if (ds && (tm.nodal_law || !tm.nodal_segments.empty()))
     throw std::invalid_argument("simulation: a nodal law and discrete supports together");
   std::vector<long> sleeper_at(s.nodes, -1);
   if (ds) {
@@ -280,12 +410,13 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     for (const auto& g : ds->ballast) add_group(g, static_cast<int>(SupportLayerKind::ballast));
     for (const auto& g : ds->subgrade) add_group(g, static_cast<int>(SupportLayerKind::subgrade));
   }
-  if (tm.nodal_law) {
-    std::vector<double> lengths(s.nodes);
-    for (std::size_t i = 0; i < s.nodes; ++i) lengths[i] = mesh.tributary_length(i);
-    auto& g = s.groups.emplace_back(tm.nodal_law, lengths);
+  for (const auto& segment : nodal_partition(tm)) {
+    std::vector<double> lengths(segment.count);
+    for (std::size_t k = 0; k < segment.count; ++k) lengths[k] = mesh.tributary_length(segment.first + k);
+    auto& g = s.groups.emplace_back(segment.law, lengths);
     g.host.set_unilateral(tm.unilateral_supports);
-    for (std::size_t i = 0; i < s.nodes; ++i) {
+    for (std::size_t k = 0; k < segment.count; ++k) {
+      const std::size_t i = segment.first + k;
       g.p.push_back(s.gdof[2 * i]);
       g.q.push_back(ground);
       g.gap.push_back(0.0);
@@ -378,12 +509,17 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.Q = veh.external_force();
   s.z = veh.initial_displacement();
   s.zd = Eigen::VectorXd::Zero(nvi);
-  s.Mv_inv = s.Mv.inverse();
-  s.zdd = s.Mv_inv * (s.Q - s.Kv * s.z);
+  if (!setup_.load_factor.empty() && setup_.load_factor.size() != setup_.steps + 1)
+    throw std::invalid_argument("simulation: load_factor needs steps + 1 samples");
+  const double s0 = setup_.load_factor.empty() ? 1.0 : setup_.load_factor[0];
+  if (!setup_.load_factor.empty()) s.z *= s0;  // the suspension's equilibrium under s(0) Q
+  s.Mv_inv = s.nv ? Eigen::MatrixXd(s.Mv.inverse()) : Eigen::MatrixXd(0, 0);
+  s.zdd = s.Mv_inv * (s0 * s.Q - s.Kv * s.z);
   s.zdd_prev = s.zdd;
   for (auto* vec : {&s.zk, &s.z_new, &s.zfree, &s.rv, &s.tmp_v, &s.hmv, &s.hcv})
     *vec = Eigen::VectorXd::Zero(nvi);
-  s.Avv_inv = (s.Kv + s.mu * s.a0 * s.Mv + s.a1 * s.Cv).inverse();
+  s.Avv_inv =
+      s.nv ? Eigen::MatrixXd((s.Kv + s.mu * s.a0 * s.Mv + s.a1 * s.Cv).inverse()) : Eigen::MatrixXd(0, 0);
 
   s.points = veh.contact_points();
   s.nc = s.points.size();
@@ -427,6 +563,16 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
       vec->assign(ds->sleepers(), 0.0);
     for (std::size_t k = 0; k < ds->sleepers(); ++k) s.sleeper_position[k] = mesh.node_position(ds->node[k]);
   }
+
+  check_forces(setup_);
+  for (const auto& f : setup_.forces) {
+    s.force_position.push_back(f.start_position);
+    s.force_value.push_back(f.force[0]);
+    s.force_point.push_back(rail_point(tm, f.start_position, s.constrained, s.gdof));
+  }
+  s.force_value_n = s.force_value;
+  s.force_point_n = s.force_point;
+  s.initial_state(setup_, s0);
 
   s.solver = solver::make_spd_solver(solver::SolverKind::banded);
   if (s.explicit_scheme) {
@@ -533,6 +679,9 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
   view.a = s.ar;
   view.winkler_stiffness = setup_.track.winkler_stiffness;
   view.winkler_damping = setup_.track.winkler_damping;
+  foundation_at_nodes(setup_.track, s.winkler_k, s.winkler_c);
+  view.winkler_node_stiffness = s.winkler_k;
+  view.winkler_node_damping = s.winkler_c;
   if (!s.groups.empty()) view.support_force = s.node_force;
   view.sleeper_position = s.sleeper_position;
   view.sleeper_displacement = s.sleeper_w;
@@ -540,6 +689,8 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
   view.pad_force = s.pad_force;
   view.ballast_force = s.ballast_force;
   view.subgrade_force = s.subgrade_force;
+  view.load_position = s.force_position;
+  view.load_force = s.force_value;
   for (std::size_t j = 0; j < s.nc; ++j) s.irr[j] = irregularity(j, 0);
   if (!setup_.contact_irregularity.empty()) view.contact_irregularity = s.irr;
   s.gather_rail();
@@ -566,6 +717,17 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
     s.on_rail_n = s.on_rail;
     s.locate_contacts(mesh, rail, speed, t1);
     for (std::size_t j = 0; j < s.nc; ++j) s.irr[j] = irregularity(j, step);
+    // The point forces of t_n, then of t_{n+1}.
+    for (std::size_t k = 0; k < s.force_value.size(); ++k) {
+      const auto& f = setup_.forces[k];
+      s.force_value_n[k] = s.force_value[k];
+      s.force_point_n[k] = s.force_point[k];
+      s.force_position[k] = f.start_position + f.speed * t1;
+      s.force_value[k] = f.force[step];
+      s.force_point[k] = rail_point(setup_.track, s.force_position[k], s.constrained, s.gdof);
+    }
+    const double factor = setup_.load_factor.empty() ? 1.0 : setup_.load_factor[step];
+    const double factor_n = setup_.load_factor.empty() ? 1.0 : setup_.load_factor[step - 1];
     int it = 1;
 
     if (s.explicit_scheme) {
@@ -587,7 +749,7 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       solver::BandOperator::multiply2(s.Kop, s.u, s.Cop, s.v, s.rhs);
       for (auto& x : s.rhs) x = -x;
       s.add_link_forces(nullptr, s.rhs);
-      s.tmp_v = s.Q;
+      s.tmp_v = factor * s.Q;
       s.tmp_v.noalias() -= s.Kv * s.z;
       s.tmp_v.noalias() -= s.Cv * s.zd;
       for (std::size_t j = 0; j < s.nc; ++j) {
@@ -600,6 +762,9 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
         for (std::size_t q = 0; q < 4; ++q) s.rhs[s.bidx[j][q]] += s.shape[j][q] * f;
         s.tmp_v[static_cast<Eigen::Index>(s.contact_dof[j])] -= f;
       }
+      for (std::size_t k = 0; k < s.force_value.size(); ++k)
+        for (std::size_t q = 0; q < 4; ++q)
+          s.rhs[s.force_point[k].dof[q]] += s.force_point[k].shape[q] * s.force_value[k];
       for (auto d : s.constrained_list) s.rhs[d] = 0.0;
       s.a_prev.swap(s.a);
       s.solver->solve_in_place(s.rhs);
@@ -626,9 +791,15 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       } else {
         solver::BandOperator::multiply2(s.Mop, s.hm, s.Cop, s.hc, s.rhs);
       }
+      // Point forces: F_{n+1} + c_f F_n (the weighted equilibrium divided by 1 - alpha_f).
+      for (std::size_t k = 0; k < s.force_value.size(); ++k)
+        for (std::size_t q = 0; q < 4; ++q) {
+          s.rhs[s.force_point[k].dof[q]] += s.force_point[k].shape[q] * s.force_value[k];
+          s.rhs[s.force_point_n[k].dof[q]] += s.cf * s.force_point_n[k].shape[q] * s.force_value_n[k];
+        }
       s.hmv = s.mu * (s.a0 * s.z + s.a2 * s.zd + s.a3 * s.zdd) - s.cma * s.zdd;
       s.hcv = s.a1 * s.z + (s.a4 - s.cf) * s.zd + s.a5 * s.zdd;
-      s.rv = (1.0 + s.cf) * s.Q;
+      s.rv = (factor + s.cf * factor_n) * s.Q;
       s.rv.noalias() += s.Mv * s.hmv;
       s.rv.noalias() += s.Cv * s.hcv;
       if (s.cf != 0.0) {

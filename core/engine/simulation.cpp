@@ -3,8 +3,10 @@
 #include "engine/flush_denormals.hpp"
 #include "engine/general_simulation.hpp"
 #include "engine/rail_system.hpp"
+#include "engine/static_equilibrium.hpp"
 #include "engine/step_failure.hpp"
 #include "foundation/law_host.hpp"
+#include "vehicle/static_state.hpp"
 
 #include <algorithm>
 #include <array>
@@ -58,9 +60,18 @@ struct Simulation::Impl {
   std::vector<std::size_t> constrained_list;
   std::unique_ptr<solver::SpdSolver> solver;
   integrator::Newmark newmark{1.0};
-  // nodal supports
-  std::optional<foundation::LawHost> host;
-  std::vector<double> kref;  // tangent used in A (per node)
+  // Nodal supports: one law host per stretch of nodes with one law (engine/rail_system.hpp's
+  // nodal_partition; a single segment for a uniform foundation), in node order.
+  struct Segment {
+    foundation::LawHost host;
+    std::size_t first = 0, count = 0;
+    Segment(std::shared_ptr<const plugin::LawInstance> law, std::vector<double> lengths, std::size_t at)
+        : host(std::move(law), std::move(lengths)), first(at), count(host.size()) {}
+  };
+  std::vector<Segment> seg;
+  std::vector<double> force_all;  // every node's support force for the recorders (several segments)
+  std::vector<std::pair<std::size_t, std::size_t>> constrained_slot;  // (segment, point) of fixed w DOFs
+  std::vector<double> kref;                                           // tangent used in A (per node)
   // rail state and work vectors
   // The eight O(n) state and work vectors, carved from one arena (see the constructor).
   std::vector<double> arena;
@@ -79,6 +90,8 @@ struct Simulation::Impl {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S (several contacts), preallocated
   Eigen::VectorXd lambda, cvec, bvec, w0, delta, kt, fc;
   std::vector<double> contact_force, contact_position, contact_rail_w;
+  std::vector<double> force_position, force_value;  // the point forces (SimulationSetup::forces) now
+  std::vector<double> winkler_k, winkler_c;  // a varying continuous foundation at the nodes (recorders)
   // Irregularity r_j of this step (m, > 0 opens the gap; all zero when the setup has none):
   // every compression below is z_j - B_j d - r_j.
   std::vector<double> rough;
@@ -106,25 +119,39 @@ struct Simulation::Impl {
   /// Returns max(|u|) over the rail, NaN if any u is not finite.
   template <bool Commit>
   double commit_and_prepare(double a1) {
-    return host ? commit_and_prepare<Commit, true>(a1) : commit_and_prepare<Commit, false>(a1);
+    if (seg.empty()) return prepare_range<Commit, false>(0, n, nullptr, nullptr, 0, a1);
+    double m = 0.0;
+    bool finite = true;
+    for (auto& sg : seg) {
+      const double r = prepare_range<Commit, true>(2 * sg.first, 2 * (sg.first + sg.count),
+                                                   sg.host.u().data(), sg.host.v().data(), sg.first, a1);
+      finite = finite && !std::isnan(r);
+      m = std::max(m, r);
+    }
+    // Constrained DOFs stay at rest: the supports there see no deflection.
+    for (const auto& [g, k] : constrained_slot) {
+      seg[g].host.u()[k] = 0.0;
+      seg[g].host.v()[k] = vbase[seg[g].first + k];
+    }
+    return finite ? m : std::numeric_limits<double>::quiet_NaN();
   }
+  /// The pass over DOFs [begin, end) (whole nodes); `hu`, `hv` the supports' inputs of the nodes
+  /// from `first` on (Supports only).
   template <bool Commit, bool Supports>
-  double commit_and_prepare(double a1) {
+  double prepare_range(std::size_t begin, std::size_t end, double* __restrict hu, double* __restrict hv,
+                       std::size_t first, double a1) {
     double* __restrict U = u.data();
     double* __restrict V = v.data();
     double* __restrict Acc = a.data();
     double* __restrict UK = uk.data();
     double* __restrict HM = hm.data();
     double* __restrict HC = hc.data();
-    double* __restrict hu = Supports ? host->u().data() : nullptr;
-    double* __restrict hv = Supports ? host->v().data() : nullptr;
     double* __restrict vb = Supports ? vbase.data() : nullptr;
     // Coefficients in locals: read through `this`, GCC reloads them after every store.
     const double fa0 = fa[0], fa1 = fa[1], fa2 = fa[2], fa3 = fa[3];
     const double fv0 = fv[0], fv1 = fv[1], fv2 = fv[2], fv3 = fv[3];
     const double hm0 = hm_c[0], hm1 = hm_c[1], hm2 = hm_c[2], hc0 = hc_c[0], hc1 = hc_c[1], hc2 = hc_c[2];
     const double pc0 = pc[0], pc1 = pc[1], pc2 = pc[2], vb0 = vb_c[0], vb1 = vb_c[1], vb2 = vb_c[2];
-    const std::size_t size = n;
     v4 m = {0.0, 0.0, 0.0, 0.0}, poison = m;
     // DOFs k (and, for a w DOF, its node k / 2) one at a time; the loop below does four DOFs
     // (two nodes: lanes 0 and 2 are w DOFs) per iteration with the same arithmetic.
@@ -147,15 +174,15 @@ struct Simulation::Impl {
       if (Supports && k % 2 == 0) {
         const double base_velocity = vb0 * un + vb1 * vn + vb2 * an;
         vb[k / 2] = base_velocity;
-        hu[k / 2] = pred;
-        hv[k / 2] = a1 * pred + base_velocity;
+        hu[k / 2 - first] = pred;
+        hv[k / 2 - first] = a1 * pred + base_velocity;
       }
       const double au = std::abs(un);
       poison[0] += au * 0.0;
       m[0] = au > m[0] ? au : m[0];
     };
-    std::size_t i = 0;
-    for (; i + 4 <= size; i += 4) {
+    std::size_t i = begin;
+    for (; i + 4 <= end; i += 4) {
       v4 un = load4(U + i), vn = load4(V + i), an = load4(Acc + i);
       if constexpr (Commit) {
         const v4 u_new = load4(UK + i);
@@ -174,27 +201,22 @@ struct Simulation::Impl {
       if constexpr (Supports) {
         const v4 base_velocity = vb0 * un + vb1 * vn + vb2 * an;
         const v4 velocity = a1 * pred + base_velocity;
-        const std::size_t node = i / 2;
+        const std::size_t node = i / 2, local = node - first;
         vb[node] = base_velocity[0];
         vb[node + 1] = base_velocity[2];
-        hu[node] = pred[0];
-        hu[node + 1] = pred[2];
-        hv[node] = velocity[0];
-        hv[node + 1] = velocity[2];
+        hu[local] = pred[0];
+        hu[local + 1] = pred[2];
+        hv[local] = velocity[0];
+        hv[local + 1] = velocity[2];
       }
       const v4 au = abs4(un);
       poison += au * 0.0;
       m = max4(m, au);
     }
-    for (; i < size; ++i) dof(i);
+    for (; i < end; ++i) dof(i);
     // Constrained DOFs stay at rest (u = v = a = 0 there already; this only guards rounding).
-    for (const auto d : constrained_list) {
-      UK[d] = 0.0;
-      if (Supports && d % 2 == 0) {
-        hu[d / 2] = 0.0;
-        hv[d / 2] = vb[d / 2];
-      }
-    }
+    for (const auto d : constrained_list)
+      if (d >= begin && d < end) UK[d] = 0.0;
     return reduce_max(m, poison);
   }
 
@@ -204,13 +226,14 @@ struct Simulation::Impl {
     const double* __restrict R = rhs_hist.data();
     double* __restrict D = d0.data();
     if (!d0_is_r_hat) std::copy(rhs_hist.begin(), rhs_hist.end(), d0.begin());
-    if (host) {
-      const double* __restrict f = host->force().data();
-      const double* __restrict kr = kref.data();
-      const double* __restrict UK = uk.data();
-      const std::size_t count = nodes;
-      for (std::size_t node = 0; node < count; ++node)
-        D[2 * node] = R[2 * node] + (kr[node] * UK[2 * node] - f[node]);
+    for (const auto& sg : seg) {
+      const double* __restrict f = sg.host.force().data();
+      const double* __restrict kr = kref.data() + sg.first;
+      const double* __restrict UK = uk.data() + 2 * sg.first;
+      const double* __restrict Rs = R + 2 * sg.first;
+      double* __restrict Ds = D + 2 * sg.first;
+      const std::size_t count = sg.count;
+      for (std::size_t k = 0; k < count; ++k) Ds[2 * k] = Rs[2 * k] + (kr[k] * UK[2 * k] - f[k]);
     }
     for (auto d : constrained_list) D[d] = 0.0;
   }
@@ -220,7 +243,7 @@ struct Simulation::Impl {
   double after_solve(double a1) {
     const double* __restrict D = d0.data();
     const double* __restrict UK = uk.data();
-    const std::size_t size = n, count = nodes;
+    const std::size_t size = n;
     // Two accumulators of each kind: one would chain every iteration on its add's latency.
     v4 m = {0.0, 0.0, 0.0, 0.0}, poison = m, m2 = m, poison2 = m;
     std::size_t i = 0;
@@ -243,25 +266,178 @@ struct Simulation::Impl {
       poison[0] += e * 0.0;
       m[0] = e > m[0] ? e : m[0];
     }
-    if (host) {
-      const double* __restrict f = host->force().data();
-      const double* __restrict vb = vbase.data();
-      double* __restrict hu = host->u().data();
-      double* __restrict hv = host->v().data();
+    for (auto& sg : seg) {
+      const double* __restrict f = sg.host.force().data();
+      const double* __restrict vb = vbase.data() + sg.first;
+      const double* __restrict Ds = D + 2 * sg.first;
+      const double* __restrict UKs = UK + 2 * sg.first;
+      double* __restrict hu = sg.host.u().data();
+      double* __restrict hv = sg.host.v().data();
+      const std::size_t count = sg.count;
       if (bound_test) {
-        double* __restrict fp = f_prev.data();
-        double* __restrict up = u_prev_w.data();
-        for (std::size_t node = 0; node < count; ++node) {
-          fp[node] = f[node];
-          up[node] = UK[2 * node];
+        double* __restrict fp = f_prev.data() + sg.first;
+        double* __restrict up = u_prev_w.data() + sg.first;
+        for (std::size_t k = 0; k < count; ++k) {
+          fp[k] = f[k];
+          up[k] = UKs[2 * k];
         }
       }
-      for (std::size_t node = 0; node < count; ++node) {
-        hu[node] = D[2 * node];
-        hv[node] = a1 * D[2 * node] + vb[node];
+      for (std::size_t k = 0; k < count; ++k) {
+        hu[k] = Ds[2 * k];
+        hv[k] = a1 * Ds[2 * k] + vb[k];
       }
     }
     return reduce_max(m, poison);
+  }
+
+  /// kref = max(0, dF/du + a1 dF/dv) of the supports' last evaluation, per node.
+  void set_reference_tangent() {
+    for (const auto& sg : seg)
+      for (std::size_t k = 0; k < sg.count; ++k)
+        kref[sg.first + k] = std::max(0.0, sg.host.dfdu()[k] + newmark.damping_factor() * sg.host.dfdv()[k]);
+  }
+  /// Every segment's law at its trial point: the failing segment, or -1.
+  long evaluate_supports(double dt) {
+    for (std::size_t g = 0; g < seg.size(); ++g)
+      if (seg[g].host.evaluate(dt) != TD_OK) return static_cast<long>(g);
+    return -1;
+  }
+  /// The accepted support forces of every node, for the recorders (several segments).
+  void gather_support_forces() {
+    if (seg.size() < 2) return;
+    for (const auto& sg : seg)
+      std::copy(sg.host.force().begin(), sg.host.force().end(),
+                force_all.begin() + static_cast<std::ptrdiff_t>(sg.first));
+  }
+  /// The supports as links to the ground (the static solve's view of them).
+  std::vector<StaticLinks> support_links() {
+    std::vector<StaticLinks> links;
+    for (auto& sg : seg) {
+      StaticLinks l;
+      l.host = &sg.host;
+      for (std::size_t k = 0; k < sg.count; ++k) {
+        l.p.push_back(2 * (sg.first + k));
+        l.q.push_back(ground_dof);
+      }
+      l.where = "nodal foundation: ";
+      links.push_back(std::move(l));
+    }
+    return links;
+  }
+  /// r <- M^-1 r with the constrained DOFs held (r = 0 there).
+  void solve_mass(std::vector<double>& r) const {
+    auto Mf = M;
+    for (const auto d : constrained_list) {
+      Mf.set_identity_row(d);
+      r[d] = 0.0;
+    }
+    auto mass_solver = solver::make_spd_solver(solver::SolverKind::banded);
+    mass_solver->factor(Mf);
+    mass_solver->solve_in_place(r);
+  }
+  /// The state at t = 0 other than rest (engine/static_equilibrium.hpp), with the supports' tangent
+  /// at that state in kref. s0: the vehicle's load factor at t = 0.
+  void initial_state(const SimulationSetup& su, double s0) {
+    const auto kind = su.initial.kind;
+    if (kind == InitialKind::rest) {
+      // At rest; point forces already on at t = 0 accelerate the rail: M a(0) = F(0).
+      bool loaded = false;
+      for (const auto& f : su.forces) loaded = loaded || f.force[0] != 0.0;
+      if (!loaded) return;
+      std::vector<double> r(n, 0.0);
+      for (const auto& f : su.forces) {
+        const RailPoint pt = rail_point(su.track, f.start_position, constrained, {});
+        for (std::size_t q = 0; q < 4; ++q) r[pt.dof[q]] += pt.shape[q] * f.force[0];
+      }
+      solve_mass(r);
+      std::copy(r.begin(), r.end(), a.begin());
+      return;
+    }
+    const auto& tm = su.track;
+    std::vector<StaticLinks> links = support_links();
+    std::vector<RailPoint> wheels, points_f;
+    std::vector<double> forces_0;
+    for (std::size_t j = 0; j < nc; ++j)
+      wheels.push_back(rail_point(tm, points[j].start_position, constrained, {}));
+    for (const auto& f : su.forces) {
+      points_f.push_back(rail_point(tm, f.start_position, constrained, {}));
+      forces_0.push_back(f.force[0]);
+    }
+    const auto nvi = static_cast<Eigen::Index>(nv);
+    std::vector<std::size_t> wheel_dofs(contact_dof);
+    if (kind == InitialKind::static_equilibrium) {
+      StaticProblem p;
+      p.stiffness = &K;
+      p.constrained = constrained_list;
+      p.links = links;
+      p.vehicle = su.vehicle.get();
+      p.load_factor = s0;
+      p.contacts = wheels;
+      p.irregularity = rough;
+      p.forces = points_f;
+      p.force = forces_0;
+      p.contact = su.contact;
+      p.relax_dt = su.initial.relax_dt;
+      const StaticSolution sol = solve_static(p);
+      std::copy(sol.q.begin(), sol.q.end(), u.begin());
+      z = sol.z;
+      contact_force = sol.contact_force;
+    } else {
+      if (su.initial.u.size() != n || su.initial.v.size() != n)
+        throw std::invalid_argument("simulation: the given initial fields need one value per rail DOF");
+      for (std::size_t i = 0; i < n; ++i) {
+        u[i] = constrained[i] ? 0.0 : su.initial.u[i];
+        v[i] = constrained[i] ? 0.0 : su.initial.v[i];
+      }
+      relax_links(links, u, su.initial.relax_dt, 10);
+      std::vector<double> zw(nc);
+      for (std::size_t j = 0; j < nc; ++j) {
+        double w = 0.0;
+        for (std::size_t q = 0; q < 4; ++q) w += wheels[j].shape[q] * u[wheels[j].dof[q]];
+        zw[j] = w + rough[j];
+      }
+      if (nv) z = vehicle::suspension_equilibrium(Kv, s0 * Q, wheel_dofs, zw);
+    }
+    zd = Eigen::VectorXd::Zero(nvi);
+    if (nv) {
+      Eigen::VectorXd r = s0 * Q - Kv * z;
+      for (std::size_t j = 0; j < nc; ++j) r[static_cast<Eigen::Index>(contact_dof[j])] -= contact_force[j];
+      zdd = Mv.ldlt().solve(r);
+    }
+    zk = rv = z_new = zfree = z;
+    for (std::size_t j = 0; j < nc; ++j) {
+      double w = 0.0;
+      for (std::size_t q = 0; q < 4; ++q) w += wheels[j].shape[q] * u[wheels[j].dof[q]];
+      contact_rail_w[j] = w;
+    }
+    // The supports at the initial state: their force (the step-0 view), their tangent (for A).
+    for (auto& sg : seg) {
+      for (std::size_t k = 0; k < sg.count; ++k) {
+        sg.host.u()[k] = u[2 * (sg.first + k)];
+        sg.host.v()[k] = v[2 * (sg.first + k)];
+      }
+      if (sg.host.evaluate(su.dt) != TD_OK)
+        throw NumericalFailure("law '" + sg.host.law().law().name() +
+                                   "' failed at the initial state (t = 0): " + sg.host.message(),
+                               0.0, 0);
+    }
+    set_reference_tangent();
+    gather_support_forces();
+    std::fill(a.begin(), a.end(), 0.0);
+    if (kind == InitialKind::given) {
+      // Consistent initial acceleration: M a(0) = F(0) - K u - C v - f(u, v).
+      std::vector<double> r(n, 0.0), t(n);
+      for (std::size_t k = 0; k < points_f.size(); ++k)
+        for (std::size_t q = 0; q < 4; ++q) r[points_f[k].dof[q]] += points_f[k].shape[q] * forces_0[k];
+      K.multiply(u, t);
+      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+      C.multiply(v, t);
+      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+      for (const auto& sg : seg)
+        for (std::size_t k = 0; k < sg.count; ++k) r[2 * (sg.first + k)] -= sg.host.force()[k];
+      solve_mass(r);
+      std::copy(r.begin(), r.end(), a.begin());
+    }
   }
 
   double dot_B(std::size_t j, std::span<const double> x) const {
@@ -376,26 +552,34 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.Khat.add_scaled(s.newmark.damping_factor(), s.C);
 
   s.kref.assign(s.nodes, 0.0);
-  if (tm.nodal_law) {
-    std::vector<double> lengths(s.nodes);
-    for (std::size_t i = 0; i < s.nodes; ++i) lengths[i] = mesh.tributary_length(i);
-    s.host.emplace(tm.nodal_law, lengths);
-    s.host->set_unilateral(tm.unilateral_supports);
-    // Reference tangent: the law at rest from its virgin state.
-    std::fill(s.host->u().begin(), s.host->u().end(), 0.0);
-    std::fill(s.host->v().begin(), s.host->v().end(), 0.0);
-    if (s.host->evaluate(setup_.dt) != TD_OK)
-      throw NumericalFailure(
-          "law '" + tm.nodal_law->law().name() + "' failed at rest (t = 0): " + s.host->message(), 0.0, 0);
-    for (std::size_t i = 0; i < s.nodes; ++i)
-      s.kref[i] = std::max(0.0, s.host->dfdu()[i] + s.newmark.damping_factor() * s.host->dfdv()[i]);
-    s.vbase.assign(s.nodes, 0.0);
+  for (const auto& g : nodal_partition(tm)) {
+    std::vector<double> lengths(g.count);
+    for (std::size_t k = 0; k < g.count; ++k) lengths[k] = mesh.tributary_length(g.first + k);
+    auto& sg = s.seg.emplace_back(g.law, std::move(lengths), g.first);
+    sg.host.set_unilateral(tm.unilateral_supports);
   }
-  s.A = s.Khat;
-  for (std::size_t i = 0; i < s.nodes; ++i) s.A.add(2 * i, 2 * i, s.kref[i]);
-  for (auto d : s.constrained_list) s.A.set_identity_row(d);
-  s.solver = solver::make_spd_solver(setup_.solver.linear_solver);
-  s.solver->factor(s.A);
+  if (!s.seg.empty()) {
+    // Reference tangent: the law at rest from its virgin state.
+    for (auto& sg : s.seg) {
+      std::fill(sg.host.u().begin(), sg.host.u().end(), 0.0);
+      std::fill(sg.host.v().begin(), sg.host.v().end(), 0.0);
+      if (sg.host.evaluate(setup_.dt) != TD_OK)
+        throw NumericalFailure(
+            "law '" + sg.host.law().law().name() + "' failed at rest (t = 0): " + sg.host.message(), 0.0, 0);
+    }
+    s.set_reference_tangent();
+    s.vbase.assign(s.nodes, 0.0);
+    if (s.seg.size() > 1) {
+      s.force_all.assign(s.nodes, 0.0);
+      s.gather_support_forces();
+    }
+    for (const auto d : s.constrained_list) {
+      if (d % 2 != 0) continue;
+      for (std::size_t g = 0; g < s.seg.size(); ++g)
+        if (d / 2 >= s.seg[g].first && d / 2 < s.seg[g].first + s.seg[g].count)
+          s.constrained_slot.emplace_back(g, d / 2 - s.seg[g].first);
+    }
+  }
 
   {
     // The step's passes stream these eight vectors side by side. Each starts on its own 64-byte
@@ -418,14 +602,18 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.Kv = veh.stiffness();
   s.Q = veh.external_force();
   s.Avv = s.Kv + s.newmark.mass_factor() * s.Mv + s.newmark.damping_factor() * s.Cv;
-  s.Avv_inv = s.Avv.inverse();
+  s.Avv_inv = s.nv ? Eigen::MatrixXd(s.Avv.inverse()) : Eigen::MatrixXd(0, 0);
+  if (!setup_.load_factor.empty() && setup_.load_factor.size() != setup_.steps + 1)
+    throw std::invalid_argument("simulation: load_factor needs steps + 1 samples");
+  const double s0 = setup_.load_factor.empty() ? 1.0 : setup_.load_factor[0];
   // At rest with the suspension in static equilibrium and the wheels at z = 0 (no contact
   // compression yet): z(0) = initial_displacement(), Mv z''(0) = Q - Kv z(0).
   s.z = veh.initial_displacement();
   if (static_cast<std::size_t>(s.z.size()) != s.nv)
     throw std::invalid_argument("simulation: the vehicle's initial displacement has the wrong size");
+  if (!setup_.load_factor.empty()) s.z *= s0;  // the suspension's equilibrium under s(0) Q
   s.zd = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.nv));
-  s.zdd = s.Mv.ldlt().solve(s.Q - s.Kv * s.z);
+  s.zdd = s.nv ? Eigen::VectorXd(s.Mv.ldlt().solve(s0 * s.Q - s.Kv * s.z)) : Eigen::VectorXd(0);
   s.zk = s.z;
   s.rv = s.z;
   s.z_new = s.z;
@@ -465,6 +653,20 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     for (std::size_t j = 0; j < s.nc; ++j) s.rough[j] = setup_.contact_irregularity[j][0];
   }
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
+  check_forces(setup_);
+  s.force_position.assign(setup_.forces.size(), 0.0);
+  s.force_value.assign(setup_.forces.size(), 0.0);
+  for (std::size_t k = 0; k < setup_.forces.size(); ++k) {
+    s.force_position[k] = setup_.forces[k].start_position;
+    s.force_value[k] = setup_.forces[k].force[0];
+  }
+  s.initial_state(setup_, s0);
+
+  s.A = s.Khat;
+  for (std::size_t i = 0; i < s.nodes; ++i) s.A.add(2 * i, 2 * i, s.kref[i]);
+  for (auto d : s.constrained_list) s.A.set_identity_row(d);
+  s.solver = solver::make_spd_solver(setup_.solver.linear_solver);
+  s.solver->factor(s.A);
   s.y_lo.assign(s.nc, 0);
   s.y_hi.assign(s.nc, s.n);
 
@@ -504,7 +706,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
                        x.begin() + static_cast<std::ptrdiff_t>(hi));
     }
     s.y_hi.assign(s.nc, s.local_columns ? 0 : s.n);
-    if (tm.nodal_law && setup_.contact.kind == contact::ContactKind::linear) {
+    if (!s.seg.empty() && setup_.contact.kind == contact::ContactKind::linear) {
       s.bound_test = true;
       // |B_j . x| <= (|N1| + |N3| + |N2| + |N4|) ||x||_inf <= (1 + h/4) ||x||_inf per wheel.
       s.contact_factor = 1.0 + static_cast<double>(s.nc) * (1.0 + 0.25 * mesh.h);
@@ -524,7 +726,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   const double dt = setup_.dt;
   const double speed = setup_.vehicle->speed();
   const auto& opt = setup_.solver;
-  const bool nonlinear_supports = s.host.has_value();
+  const bool nonlinear_supports = !s.seg.empty();
   const auto& nw = s.newmark;
   const double a1 = nw.damping_factor();
   RunStatistics stats;
@@ -547,16 +749,23 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   if (!setup_.contact_irregularity.empty()) view.contact_irregularity = s.rough;
   // The supports' forces of the accepted evaluation (the law's output buffer, valid until the next
   // step's first evaluation; at step 0 the evaluation at rest).
-  view.support_force = s.host ? s.host->force() : std::span<const double>{};
+  view.support_force = s.seg.empty()       ? std::span<const double>{}
+                       : s.seg.size() == 1 ? s.seg[0].host.force()
+                                           : std::span<const double>(s.force_all);
+  view.load_position = s.force_position;
+  view.load_force = s.force_value;
   view.winkler_stiffness = setup_.track.winkler_stiffness;
   view.winkler_damping = setup_.track.winkler_damping;
+  foundation_at_nodes(setup_.track, s.winkler_k, s.winkler_c);
+  view.winkler_node_stiffness = s.winkler_k;
+  view.winkler_node_damping = s.winkler_c;
   for (auto* r : recorders) r->record(view);
   s.commit_and_prepare<false>(a1);
 
   std::vector<double> zvec(s.nv), zdvec(s.nv), zddvec(s.nv), zhm(s.nv), zhc(s.nv);
   const std::size_t progress_every = std::max<std::size_t>(1, setup_.steps / 100);
-  const std::string law_name = nonlinear_supports ? setup_.track.nodal_law->law().name() : "";
   const bool has_rough = !setup_.contact_irregularity.empty();
+  const bool has_factor = !setup_.load_factor.empty();
 
   for (std::size_t step = 1; step <= setup_.steps; ++step) {
     const double t1 = static_cast<double>(step) * dt;
@@ -581,6 +790,19 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     // History terms.
     // (d0 receives a copy in the same pass: the first iteration's right-hand side starts from it)
     solver::BandOperator::multiply2(s.Mop, s.hm, s.Cop, s.hc, s.rhs_hist, s.d0);
+    // Point forces at t_{n+1} on the right-hand side (both copies).
+    for (std::size_t k = 0; k < setup_.forces.size(); ++k) {
+      const auto& f = setup_.forces[k];
+      const double x = f.start_position + f.speed * t1, P = f.force[step];
+      s.force_position[k] = x;
+      s.force_value[k] = P;
+      if (P == 0.0) continue;
+      const RailPoint pt = rail_point(setup_.track, x, s.constrained, {});
+      for (std::size_t q = 0; q < 4; ++q) {
+        s.rhs_hist[pt.dof[q]] += pt.shape[q] * P;
+        s.d0[pt.dof[q]] += pt.shape[q] * P;
+      }
+    }
     for (std::size_t i = 0; i < s.nv; ++i) {
       zvec[i] = s.z[static_cast<Eigen::Index>(i)];
       zdvec[i] = s.zd[static_cast<Eigen::Index>(i)];
@@ -590,7 +812,10 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     {
       const Eigen::Map<const Eigen::VectorXd> mh(zhm.data(), static_cast<Eigen::Index>(s.nv));
       const Eigen::Map<const Eigen::VectorXd> ch(zhc.data(), static_cast<Eigen::Index>(s.nv));
-      s.rv = s.Q;  // (noalias products: no temporaries, no allocation in the step loop)
+      if (has_factor)
+        s.rv = setup_.load_factor[step] * s.Q;
+      else
+        s.rv = s.Q;  // (noalias products: no temporaries, no allocation in the step loop)
       s.rv.noalias() += s.Mv * mh;
       s.rv.noalias() += s.Cv * ch;
     }
@@ -617,33 +842,36 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       // Supports: evaluate the law at the iterate.
       if (nonlinear_supports) {
         ++stats.law_evaluations;
-        if (s.host->evaluate(dt) != TD_OK) {
-          const long long idx = s.host->failed_index();
-          std::string msg = "numerical failure " + where() + ": law '" + law_name + "' (plugin " +
-                            setup_.track.nodal_law->law().plugin().id + " " +
-                            setup_.track.nodal_law->law().plugin().version + ")";
-          if (idx >= 0)
-            msg += " failed at node " + std::to_string(idx) +
-                   " (x = " + fmt("%.4g", mesh.node_position(static_cast<std::size_t>(idx))) + " m)";
-          throw NumericalFailure(msg + ": " + s.host->message(), t1, step);
+        if (const long g = s.evaluate_supports(dt); g >= 0) {
+          const auto& sg = s.seg[static_cast<std::size_t>(g)];
+          const long long idx = sg.host.failed_index();
+          const auto& law = sg.host.law().law();
+          std::string msg = "numerical failure " + where() + ": law '" + law.name() + "' (plugin " +
+                            law.plugin().id + " " + law.plugin().version + ")";
+          if (idx >= 0) {
+            const std::size_t node = sg.first + static_cast<std::size_t>(idx);
+            msg += " failed at node " + std::to_string(node) +
+                   " (x = " + fmt("%.4g", mesh.node_position(node)) + " m)";
+          }
+          throw NumericalFailure(msg + ": " + sg.host.message(), t1, step);
         }
-        const auto f = s.host->force();
         // A-posteriori test without a solve (modified Newton, linear contact): uk solved the step
         // with the forces f_prev of the previous iterate, so its residual lives on the support
         // DOFs only, R_i = f_prev_i - f_i + k_ref_i (uk_i - u_prev_i), and the correction it would
         // cause is bounded by ||dU||_inf <= c_B ||A^{-1}||_{inf,w} ||R||_inf (see header).
         if (it > 1 && s.bound_test && set_consistent) {
           double rmax = 0.0;
-          {
-            const double* __restrict fp = s.f_prev.data();
-            const double* __restrict fk = f.data();
-            const double* __restrict kr = s.kref.data();
-            const double* __restrict uk = s.uk.data();
-            const double* __restrict up = s.u_prev_w.data();
-            const char* __restrict fixed = s.constrained.data();
+          for (const auto& sg : s.seg) {
+            const double* __restrict fp = s.f_prev.data() + sg.first;
+            const double* __restrict fk = sg.host.force().data();
+            const double* __restrict kr = s.kref.data() + sg.first;
+            const double* __restrict uk = s.uk.data() + 2 * sg.first;
+            const double* __restrict up = s.u_prev_w.data() + sg.first;
+            const char* __restrict fixed = s.constrained.data() + 2 * sg.first;
+            const std::size_t count = sg.count;
             double r0 = 0.0, r1 = 0.0;
             std::size_t i = 0;
-            for (; i + 2 <= s.nodes; i += 2) {
+            for (; i + 2 <= count; i += 2) {
               const double e0 = fixed[2 * i] ? 0.0 : std::abs(fp[i] - fk[i] + kr[i] * (uk[2 * i] - up[i]));
               const double e1 =
                   fixed[2 * i + 2]
@@ -652,11 +880,11 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
               r0 = e0 > r0 ? e0 : r0;
               r1 = e1 > r1 ? e1 : r1;
             }
-            for (; i < s.nodes; ++i) {
+            for (; i < count; ++i) {
               const double e0 = fixed[2 * i] ? 0.0 : std::abs(fp[i] - fk[i] + kr[i] * (uk[2 * i] - up[i]));
               r0 = e0 > r0 ? e0 : r0;
             }
-            rmax = std::max(r0, r1);
+            rmax = std::max(rmax, std::max(r0, r1));
           }
           const double bound = s.contact_factor * s.inv_norm_w * rmax;
           last_correction = bound;
@@ -674,10 +902,12 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         }
         if (opt.full_newton) {
           s.A = s.Khat;
-          for (std::size_t i = 0; i < s.nodes; ++i) {
-            s.kref[i] = s.host->dfdu()[i] + a1 * s.host->dfdv()[i];
-            s.A.add(2 * i, 2 * i, s.kref[i]);
-          }
+          for (const auto& sg : s.seg)
+            for (std::size_t k = 0; k < sg.count; ++k) {
+              const std::size_t i = sg.first + k;
+              s.kref[i] = sg.host.dfdu()[k] + a1 * sg.host.dfdv()[k];
+              s.A.add(2 * i, 2 * i, s.kref[i]);
+            }
           for (auto d : s.constrained_list) s.A.set_identity_row(d);
           s.solver->factor(s.A);
           ++stats.factorisations;
@@ -793,9 +1023,13 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       s.zd[ii] = zdvec[i];
       s.zdd[ii] = zddvec[i];
     }
-    if (nonlinear_supports) s.host->commit();  // (the view reads the accepted forces in place)
+    if (nonlinear_supports) {
+      for (auto& sg : s.seg) sg.host.commit();  // (the view reads the accepted forces in place)
+      s.gather_support_forces();
+    }
     for (std::size_t j = 0; j < s.nc; ++j) s.contact_rail_w[j] = s.on_rail[j] ? s.dot_B(j, s.u) : 0.0;
-    const double umax = std::isnan(umax_rail) ? umax_rail : std::max(umax_rail, s.z.cwiseAbs().maxCoeff());
+    const double umax =
+        std::isnan(umax_rail) || s.nv == 0 ? umax_rail : std::max(umax_rail, s.z.cwiseAbs().maxCoeff());
     s.umax_committed = umax;
     if (!(umax <= opt.max_deflection)) throw failure::diverging(where(), umax, opt.max_deflection, t1, step);
 

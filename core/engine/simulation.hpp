@@ -2,11 +2,14 @@
 // with an implicit scheme and a nonlinear iteration.
 //
 // Equations (rail DOFs d, vehicle DOFs z; w and z positive downward):
-//   M d'' + C d' + K d + f_s(d, d') = sum_j B_j lambda_j
-//   Mv z'' + Cv z' + Kv z            = Q - sum_j e_j lambda_j
+//   M d'' + C d' + K d + f_s(d, d') = sum_j B_j lambda_j + sum_k B_k P_k(t)
+//   Mv z'' + Cv z' + Kv z            = s(t) Q - sum_j e_j lambda_j
 //   lambda_j = F_c(z_{dof j} - B_j^T d)                      (contact law, >= 0)
-// with C = alpha M + beta K_rail (+ Winkler damping), f_s the nodal supports' law forces and
-// B_j the Hermite shape vector at the wheel's position.
+// with C = alpha M + beta K_rail (+ Winkler damping), f_s the nodal supports' law forces, B_j the
+// Hermite shape vector at the wheel's position, P_k(t) the massless point forces (PointForce,
+// each at its own moving or standing position) and s(t) the vehicle's load factor (a ramp).
+// The state at t = 0 is SimulationSetup::initial (at rest, the static equilibrium, or given
+// fields; engine/static_equilibrium.hpp).
 //
 // Nonlinear solve at each step (modified Newton, DESIGN §4):
 //   A = K_hat + diag(k_ref), with k_ref the supports' tangent at rest, factorised once;
@@ -50,8 +53,18 @@ struct TrackModel {
   double winkler_damping = 0.0;    ///< N s/m^2
   /// Nodal supports: one law point per node, length = tributary length (null: none).
   std::shared_ptr<const plugin::LawInstance> nodal_law;
+  /// Where the nodal law differs along the track (zones, tapers): node stretches with their own
+  /// law instance, increasing and disjoint; the other nodes use nodal_law.
+  struct NodalSegment {
+    std::size_t first = 0, count = 0;  ///< nodes [first, first + count)
+    std::shared_ptr<const plugin::LawInstance> law;
+  };
+  std::vector<NodalSegment> nodal_segments;
   /// Nodal supports carry no tension (lift off); see foundation/law_host.hpp.
   bool unilateral_supports = false;
+  /// Where the continuous foundation differs along the track (zones, tapers; empty: uniform
+  /// winkler_stiffness / winkler_damping); see track::FoundationProfile.
+  std::vector<track::FoundationZone> winkler_zones;
   /// Non-reflecting ends: viscous layers at the rail ends (length 0: none); see track/beam.hpp.
   track::AbsorbingLayer left_absorber, right_absorber;
   /// Sleepers, pads, ballast (instead of a continuous or nodal foundation); run by the general
@@ -72,6 +85,29 @@ struct SolverOptions {
   bool general_engine = false;
 };
 
+/// A massless point force on the rail: at x(t) = start_position + speed t, magnitude force[n] at
+/// t = n dt (N, downward positive); it acts while 0 <= x <= L (a force may enter or leave).
+struct PointForce {
+  std::string name;             ///< e.g. "force_0"
+  double start_position = 0.0;  ///< m
+  double speed = 0.0;           ///< m/s along +x (0: standing)
+  std::vector<double> force;    ///< N at every step 0 .. steps
+};
+
+/// The state at t = 0.
+enum class InitialKind {
+  rest,                ///< everything at rest and undeformed, the vehicle's suspension in equilibrium
+                       ///< on wheels at z = 0 (no contact compression): the loads act suddenly
+  static_equilibrium,  ///< the static solution of the whole system under the loads at t = 0
+  given                ///< given rail fields (u, v); laws relaxed at u, wheels on the rail
+};
+struct InitialState {
+  InitialKind kind = InitialKind::rest;
+  /// given: rail DOFs in mesh order (w m, theta rad per node) and their rates (m/s, rad/s).
+  std::vector<double> u, v;
+  double relax_dt = 1e6;  ///< s: the laws' time step when they are brought to static equilibrium
+};
+
 struct SimulationSetup {
   TrackModel track;
   std::shared_ptr<const vehicle::Vehicle> vehicle;
@@ -86,6 +122,11 @@ struct SimulationSetup {
   /// (rail surface lower / wheel radius smaller), so the compression is z_j - w(x_j) - r_j.
   /// Empty: smooth wheels and rail.
   std::vector<std::vector<double>> contact_irregularity;
+  /// Massless point forces (a moving_force vehicle, standing and impulsive loads).
+  std::vector<PointForce> forces;
+  /// s(t) at every step 0 .. steps on the vehicle's loads Q (a load ramp); empty: 1.
+  std::vector<double> load_factor;
+  InitialState initial;
   SolverOptions solver;
 };
 

@@ -2,7 +2,10 @@
 
 #include "io/interrupt.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+#include <cerrno>
+#include <charconv>
 #include <fstream>
 #include <mutex>
 #include <random>
@@ -20,7 +23,52 @@ std::set<std::string>& live() {
   static std::set<std::string> s;
   return s;
 }
+
+std::string host() {
+  char b[256] = {0};
+  if (::gethostname(b, sizeof b - 1) != 0) return "unknown";
+  std::string h = b;
+  for (auto& c : h)
+    if (c == '/') c = '_';
+  return h;
+}
+
+/// ".NAME.KIND-PID@HOST" of this process.
+std::string sibling(const fs::path& target, const char* kind) {
+  return "." + target.filename().string() + "." + kind + "-" + std::to_string(::getpid()) + "@" + host();
+}
 }  // namespace
+
+std::size_t AtomicDirectory::remove_stale(const fs::path& target) noexcept {
+  std::size_t removed = 0;
+  try {
+    std::error_code ec;
+    const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+    const std::string me = host();
+    for (const auto& entry : fs::directory_iterator(parent, ec)) {
+      const std::string name = entry.path().filename().string();
+      for (const char* kind : {".tmp-", ".old-"}) {
+        const std::string prefix = "." + target.filename().string() + kind;
+        if (name.rfind(prefix, 0) != 0) continue;
+        // PID, then "@HOST" (names from before the host was added have none: this host's).
+        const std::string rest = name.substr(prefix.size());
+        const auto at = rest.find('@');
+        const std::string pid_text = rest.substr(0, at);
+        if (at != std::string::npos && rest.substr(at + 1) != me) continue;
+        long pid = 0;
+        const auto [end, err] = std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), pid);
+        if (err != std::errc() || end != pid_text.data() + pid_text.size() || pid <= 0) continue;
+        if (pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+        std::error_code rm;
+        fs::remove_all(entry.path(), rm);
+        if (!rm) ++removed;
+      }
+    }
+  } catch (...) {
+    // (best effort: a folder we cannot list or remove stays)
+  }
+  return removed;
+}
 
 AtomicDirectory::AtomicDirectory(fs::path target) : target_(fs::absolute(target).lexically_normal()) {
   if (!target_.has_filename()) target_ = target_.parent_path();  // "out/" names "out"
@@ -38,7 +86,8 @@ AtomicDirectory::AtomicDirectory(fs::path target) : target_(fs::absolute(target)
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());
-  temporary_ = parent / ("." + target_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  remove_stale(target_);
+  temporary_ = parent / sibling(target_, "tmp");
   fs::remove_all(temporary_, ec);
   fs::create_directory(temporary_, ec);
   if (ec)
@@ -60,7 +109,7 @@ void AtomicDirectory::commit() {
   std::error_code ec;
   fs::path old;
   if (fs::exists(target_, ec)) {
-    old = target_.parent_path() / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+    old = target_.parent_path() / sibling(target_, "old");
     fs::remove_all(old, ec);
     fs::rename(target_, old, ec);
     if (ec) throw std::runtime_error("cannot replace " + target_.string() + ": " + ec.message());

@@ -3,6 +3,11 @@
 // destroyed without commit() (error, exception), the temporary is removed and the target is
 // untouched. A target that exists is replaced only if it looks like a trackdyn result
 // (contains run.json or study.json) or is empty; anything else is refused.
+//
+// The temporary is ".NAME.tmp-PID@HOST" beside the target (".NAME.old-PID@HOST" while an old
+// target is replaced). A process that dies without unwinding (SIGKILL, a crash: what no signal
+// handler catches, io/interrupt.hpp) leaves its temporary behind; the next AtomicDirectory for
+// the same target removes every such folder of this host whose process no longer exists.
 #pragma once
 
 #include <filesystem>
@@ -29,6 +34,9 @@ class AtomicDirectory {
 
   /// Paths of all live temporaries (for signal handlers that must clean up).
   static void remove_all_live() noexcept;
+  /// Removes the temporaries of `target` left by processes of this host that no longer exist;
+  /// returns how many (the constructor calls it).
+  static std::size_t remove_stale(const std::filesystem::path& target) noexcept;
 
  private:
   std::filesystem::path target_;

@@ -14,6 +14,8 @@ double StepView::rail_field(std::span<const double> dofs, double x) const {
 double StepView::foundation_force(std::size_t node) const {
   if (!support_force.empty()) return support_force[node];
   const double l = mesh->tributary_length(node);
+  if (!winkler_node_stiffness.empty())
+    return l * (winkler_node_stiffness[node] * u[2 * node] + winkler_node_damping[node] * v[2 * node]);
   return l * (winkler_stiffness * u[2 * node] + winkler_damping * v[2 * node]);
 }
 

@@ -35,6 +35,12 @@ struct StepView {
   /// Irregularity r_j at each contact, m; > 0 opens the wheel-rail gap (empty: smooth).
   std::span<const double> contact_irregularity;
 
+  /// Massless point forces (engine::PointForce): position (m) and magnitude (N, downward) now.
+  std::span<const double> load_position, load_force;
+  /// A continuous foundation that varies along the track: k and c at every node (N/m^2,
+  /// N s/m^2; empty: uniform winkler_stiffness, winkler_damping).
+  std::span<const double> winkler_node_stiffness, winkler_node_damping;
+
   /// Rail deflection, velocity and acceleration at x (the rail element's interpolation, track::rail_shape).
   [[nodiscard]] double rail_field(std::span<const double> dofs, double x) const;
   /// Foundation force on the tributary length of node i, N (nodal or continuous).

@@ -49,6 +49,21 @@ void WheelsetRecorder::record(const StepView& v) {
   csv_.row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_], r});
 }
 
+ForceRecorder::ForceRecorder(const fs::path& dir, std::size_t force, std::size_t every)
+    : force_(force),
+      every_(every),
+      csv_(dir / ("force_" + std::to_string(force) + ".csv"),
+           {"time_s", "position_m", "force_N", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"}) {
+}
+
+void ForceRecorder::record(const StepView& v) {
+  if (v.step % every_ != 0) return;
+  const double x = v.load_position[force_];
+  const bool on_rail = x >= 0.0 && x <= v.mesh->length;
+  csv_.row({v.time, x, v.load_force[force_], on_rail ? v.rail_field(v.u, x) : 0.0,
+            on_rail ? v.rail_field(v.v, x) : 0.0, on_rail ? v.rail_field(v.a, x) : 0.0});
+}
+
 namespace {
 std::vector<std::string> dof_columns(const std::vector<std::string>& names) {
   std::vector<std::string> cols{"time_s"};
@@ -123,21 +138,26 @@ void SummaryRecorder::record(const StepView& v) {
     sum_a2_exit_ += acc * acc;
     ++n_exit_;
   }
-  if (!v.contact_position.empty()) {
-    const double xw = v.contact_position[0];
+  const bool wheel = !v.contact_position.empty();
+  if (wheel || !v.load_position.empty()) {
+    // Wheel 0, or force 0 (a massless force rides on the rail: its "wheel" is the rail under it).
+    const double xw = wheel ? v.contact_position[0] : v.load_position[0];
+    const bool on_rail = xw >= 0.0 && xw <= v.mesh->length;
+    const double w_under = wheel ? v.contact_rail_deflection[0] : (on_rail ? v.rail_field(v.u, xw) : 0.0);
     if (std::abs(xw - xm_) <= 14.0) {
-      sum_contact_w_ += v.contact_rail_deflection[0];
+      sum_contact_w_ += w_under;
       ++n_contact_;
     }
     if (std::abs(xw - xm_) <= 5.6) max_a_passage_ = std::max(max_a_passage_, std::abs(acc));
-    const double z = v.z[v.contact_dof[0]];
+    const double z = wheel ? v.z[v.contact_dof[0]] : w_under;
     if (v.time >= 0.05 - 0.5 * dt_ && v.time <= t_entry - 0.01 + 0.5 * dt_) {
       if (wheel_t0_ < 0.0) wheel_t0_ = v.time;
       wheel_z_.push_back(z);
     }
-    if (v.step > 0) {
-      max_fc_ = std::max(max_fc_, v.contact_force[0]);
-      min_fc_ = std::min(min_fc_, v.contact_force[0]);
+    const double force = wheel ? v.contact_force[0] : v.load_force[0];
+    if (v.step > 0 && on_rail) {
+      max_fc_ = std::max(max_fc_, force);
+      min_fc_ = std::min(min_fc_, force);
     }
     max_z_ = std::max(max_z_, z);
   }
@@ -164,9 +184,10 @@ nlohmann::json SummaryRecorder::metrics() const {
   j["max_midspan_acceleration_entry_m_per_s2"] = finite_or_null(max_a_entry_);
   j["rms_midspan_acceleration_exit_m_per_s2"] =
       n_exit_ ? finite_or_null(std::sqrt(sum_a2_exit_ / static_cast<double>(n_exit_))) : nullptr;
-  j["max_contact_force_N"] = finite_or_null(max_fc_);
+  // (null when there is no wheel and no force: a free vibration)
+  j["max_contact_force_N"] = finite_or_null(min_fc_ < 1e299 ? max_fc_ : nan);
   j["min_contact_force_N"] = finite_or_null(min_fc_ < 1e299 ? min_fc_ : nan);
-  j["max_wheelset_displacement_m"] = finite_or_null(max_z_);
+  j["max_wheelset_displacement_m"] = finite_or_null(max_z_ > -1e299 ? max_z_ : nan);
   return j;
 }
 

@@ -5,6 +5,8 @@
 //   WheelsetRecorder   wheelset_<i>.csv: time_s, position_m, displacement_m, velocity_m_per_s,
 //                      contact_force_N (+ irregularity_m, r at the contact, > 0 opens the gap,
 //                      when the run has an [irregularity])
+//   ForceRecorder      force_<i>.csv: time_s, position_m, force_N, deflection_m, velocity_m_per_s,
+//                      acceleration_m_per_s2 (the rail under a massless point force; 0 off the rail)
 //   VehicleRecorder    vehicle.csv: time_s, then displacement, velocity, acceleration of every
 //                      vehicle DOF by name (see below)
 //   FoundationRecorder foundation_forces.csv: time_s, then one column per node x_<position>_N
@@ -48,6 +50,17 @@ class WheelsetRecorder final : public Recorder {
   io::CsvWriter csv_;
 };
 
+class ForceRecorder final : public Recorder {
+ public:
+  ForceRecorder(const std::filesystem::path& dir, std::size_t force, std::size_t every);
+  void record(const StepView& view) override;
+  void finish() override { csv_.close(); }
+
+ private:
+  std::size_t force_, every_;
+  io::CsvWriter csv_;
+};
+
 /// vehicle.csv: time_s, then for every vehicle DOF (Vehicle::dof_names()) its displacement,
 /// velocity and acceleration: "<name>_m", "<name>_velocity_m_per_s", "<name>_acceleration_m_per_s2"
 /// (a DOF whose name ends in "_pitch" is a rotation: "_rad", "_rad_per_s", "_rad_per_s2").
@@ -88,7 +101,10 @@ class FoundationRecorder final : public Recorder {
 ///                                              displacement in [0.05 s, T/3 - 0.01 s]
 ///   max_midspan_acceleration_entry_m_per_s2    max |a(x_m)| in [0, T/3] (entry transient)
 ///   rms_midspan_acceleration_exit_m_per_s2     rms of a(x_m) in [2T/3, T] (what is left of it)
-/// plus max/min contact force and max wheel displacement.
+/// plus max/min contact force (over the samples with the wheel on the rail [0, L]: a wheel that has
+/// left it carries nothing) and max wheel displacement. Without wheels (point forces only) the
+/// wheel metrics are those of force 0: the rail deflection under it (mean_contact_deflection_m,
+/// max_wheelset_displacement_m) and its magnitude (max/min contact force).
 class SummaryRecorder final : public Recorder {
  public:
   SummaryRecorder(double rail_length, double duration, double dt);

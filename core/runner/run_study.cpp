@@ -94,9 +94,11 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
   for (std::size_t j = 0; j < wheels; ++j)
     owned.push_back(
         std::make_unique<recorder::WheelsetRecorder>(dir, j, s.record_every, s.irregularity != nullptr));
-  if (s.vehicle_type != vehicle::VehicleType::wheelset)
+  if (s.vehicle_type != vehicle::VehicleType::wheelset && setup.vehicle->dofs() > 0)
     owned.push_back(
         std::make_unique<recorder::VehicleRecorder>(dir, setup.vehicle->dof_names(), s.record_every));
+  for (std::size_t k = 0; k < setup.forces.size(); ++k)  // force_<k>.csv per massless point force
+    owned.push_back(std::make_unique<recorder::ForceRecorder>(dir, k, s.record_every));
   if (s.foundation_forces)
     owned.push_back(std::make_unique<recorder::FoundationRecorder>(dir, mesh, s.foundation_every));
   std::vector<recorder::SleeperRecorder*> sleepers;  // discrete track: per probe, and the extremes

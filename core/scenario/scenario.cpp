@@ -2,6 +2,7 @@
 
 #include "integrator/schemes.hpp"
 #include "io/fnv1a.hpp"
+#include "io/numeric_csv.hpp"
 #include "io/text.hpp"
 
 #include "scenario/reader.hpp"
@@ -116,9 +117,11 @@ void read_track(Reader& root, Scenario& s) {
 
 }  // namespace
 
-LawChoice read_law(Reader& table, const plugin::Registry& registry) {
+LawChoice read_law(Reader& table, const plugin::Registry& registry, const LawChoice* inherit) {
   LawChoice out;
-  out.name = table.text("law", "foundation law plugin name (see `trackdyn plugins`)", std::nullopt, true);
+  out.name = table.text("law", "foundation law plugin name (see `trackdyn plugins`)",
+                        inherit ? std::optional<std::string>(inherit->name) : std::nullopt, true);
+  const bool same = inherit && inherit->name == out.name;
   out.where = table.where("law") + "key '" + table.path("law") + "': ";
   const plugin::Law* law = nullptr;
   try {
@@ -140,16 +143,18 @@ LawChoice read_law(Reader& table, const plugin::Registry& registry) {
   std::vector<std::string> names;
   for (const auto& spec : schema) names.emplace_back(spec.name);
   params.expect(names);
-  for (const auto& spec : schema) {
+  for (std::size_t i = 0; i < schema.size(); ++i) {
+    const auto& spec = schema[i];
     if (spec.kind == TD_PARAM_CHOICE) {
       const auto words = io::split(spec.choices ? spec.choices : "", '|');
-      const std::string w =
-          params.word(spec.name, spec.doc, words, words[static_cast<std::size_t>(spec.default_value)]);
+      const double index = same ? inherit->values[i] : spec.default_value;
+      const std::string w = params.word(spec.name, spec.doc, words, words[static_cast<std::size_t>(index)]);
       out.values.push_back(static_cast<double>(std::find(words.begin(), words.end(), w) - words.begin()));
     } else {
-      const std::optional<double> def =
-          spec.required ? std::nullopt : std::optional<double>(spec.default_value);
-      if (spec.required && !params.has(spec.name))
+      const std::optional<double> def = same            ? std::optional<double>(inherit->values[i])
+                                        : spec.required ? std::nullopt
+                                                        : std::optional<double>(spec.default_value);
+      if (!def && !params.has(spec.name))
         params.report_missing(spec.name, std::string(spec.doc) + ", " + spec.unit, "law parameter",
                               " of law '" + out.name + "'");
       out.values.push_back(params.real(spec.name, spec.unit, spec.doc, def, spec.lower, spec.upper));
@@ -268,6 +273,126 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   s.discrete = d;
 }
 
+/// from, to and taper of a zone of a continuous or nodal foundation (the taper fits in the zone).
+void read_zone_extent(Reader& z, const Scenario& s, double& from, double& to, double& taper) {
+  from = z.real("from", "m", "start of the zone", std::nullopt, 0.0, s.length);
+  to = z.real("to", "m", "end of the zone", std::nullopt, from, s.length);
+  if (!(to > from))
+    throw InputError(z.where("to") + "key '" + z.path("to") + "': the zone [" + num(from) + ", " + num(to) +
+                     "] m is empty; allowed: to > from");
+  taper = z.real("taper", "m",
+                 "length over which the values change linearly at each zone edge inside the zone (0: a jump)",
+                 0.0, 0.0, s.length);
+  const bool both = from > 0.0 && to < s.length;
+  if (taper * (both ? 2.0 : 1.0) > to - from + 1e-9 * s.length)
+    throw InputError(z.where("taper") + "key '" + z.path("taper") + "': " + num(taper) +
+                     " m does not fit in the zone [" + num(from) + ", " + num(to) + "] m; allowed: at most " +
+                     num((to - from) / (both ? 2.0 : 1.0)) +
+                     " m (the taper lies inside the zone, at each edge that is not a rail end)");
+}
+
+/// [[foundation.zones]] of a continuous foundation: other stiffness and damping in [from, to].
+void read_continuous_zones(Reader& f, Scenario& s) {
+  nlohmann::json zones = nlohmann::json::array();
+  for (auto& z : f.tables("zones")) {
+    track::FoundationZone zone;
+    read_zone_extent(z, s, zone.from, zone.to, zone.taper);
+    zone.stiffness =
+        z.real("stiffness", "N/m^2", "foundation stiffness in the zone", s.winkler_stiffness, 0.0, inf);
+    zone.damping =
+        z.real("damping", "N s/m^2", "foundation damping in the zone", s.winkler_damping, 0.0, inf);
+    z.finish({"from", "to", "taper", "stiffness", "damping"});
+    zones.push_back(z.resolved);
+    s.winkler_zones.push_back(zone);
+  }
+  if (!zones.empty()) f.resolved["zones"] = zones;
+}
+
+/// [[foundation.zones]] of a nodal foundation: another law or other parameters in [from, to] (a
+/// zone naming the foundation's law inherits the parameters it does not give); a taper blends
+/// the parameters linearly node by node, so it needs the same law on both sides.
+void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, const LawChoice& base) {
+  struct Zone {
+    double from, to, taper;
+    LawChoice law;
+    std::string where;
+  };
+  std::vector<Zone> zones;
+  nlohmann::json resolved = nlohmann::json::array();
+  for (auto& z : f.tables("zones")) {
+    Zone zone;
+    read_zone_extent(z, s, zone.from, zone.to, zone.taper);
+    zone.law = read_law(z, registry, &base);
+    zone.where = zone.law.where;
+    z.finish({"from", "to", "taper", "law", "parameters"});
+    resolved.push_back(z.resolved);
+    zones.push_back(std::move(zone));
+  }
+  if (zones.empty()) return;
+  f.resolved["zones"] = resolved;
+  const auto mesh = track::Mesh::uniform(s.length, s.element_size);
+  // Every node's law and values: the base, then each zone in order blended by its weight.
+  struct NodeLaw {
+    const LawChoice* law;
+    std::vector<double> values;
+    std::size_t zone;  // 0: the base, z + 1: zone z (what names the law in errors)
+  };
+  std::vector<NodeLaw> at(mesh.nodes(), NodeLaw{&base, base.values, 0});
+  for (std::size_t zi = 0; zi < zones.size(); ++zi) {
+    const auto& z = zones[zi];
+    std::size_t covered = 0;
+    for (std::size_t i = 0; i < mesh.nodes(); ++i) {
+      const double w = track::zone_weight(z.from, z.to, z.taper, s.length, mesh.node_position(i));
+      if (w == 0.0) continue;
+      ++covered;
+      auto& node = at[i];
+      if (w == 1.0) {
+        node = {&z.law, z.law.values, zi + 1};
+        continue;
+      }
+      const auto schema = z.law.instance->law().schema();
+      bool blendable = node.law->name == z.law.name;
+      for (std::size_t k = 0; blendable && k < schema.size(); ++k)
+        if (schema[k].kind == TD_PARAM_CHOICE && node.values[k] != z.law.values[k]) blendable = false;
+      if (!blendable)
+        throw InputError(z.where + "the taper at x = " + num(mesh.node_position(i)) + " m blends law '" +
+                         node.law->name + "' into law '" + z.law.name +
+                         "': a taper interpolates the parameters of one law (with the same choices); use the "
+                         "same law on both sides or taper = 0");
+      for (std::size_t k = 0; k < schema.size(); ++k)
+        if (schema[k].kind != TD_PARAM_CHOICE)
+          node.values[k] = (1.0 - w) * node.values[k] + w * z.law.values[k];
+      node.zone = zi + 1;
+      node.law = &z.law;
+    }
+    if (covered == 0)
+      throw InputError(z.where + "the zone [" + num(z.from) + ", " + num(z.to) +
+                       "] m holds no mesh node (element length " + num(mesh.h) + " m); widen it");
+  }
+  // Stretches of equal law and values; the base's own instance where nothing changed.
+  for (std::size_t i = 0; i < mesh.nodes();) {
+    std::size_t j = i + 1;
+    while (j < mesh.nodes() && at[j].law->name == at[i].law->name && at[j].values == at[i].values) ++j;
+    NodalStretch st;
+    st.first = i;
+    st.count = j - i;
+    const auto& node = at[i];
+    st.where = node.zone == 0 ? base.where : zones[node.zone - 1].where;
+    if (node.law->values == node.values) {
+      st.law = node.law->instance;
+    } else {
+      try {
+        st.law = node.law->instance->law().create(node.values);
+      } catch (const plugin::PluginError& e) {
+        throw InputError(st.where + "the taper's parameters at x = " + num(mesh.node_position(i)) +
+                         " m: " + e.what());
+      }
+    }
+    s.nodal_stretches.push_back(std::move(st));
+    i = j;
+  }
+}
+
 void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
   auto f = root.table("foundation", true,
                       "the rail support: continuous Kelvin-Voigt, nodal law or discrete sleepers");
@@ -288,7 +413,8 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     s.winkler_stiffness =
         f->real("stiffness", "N/m^2", "foundation stiffness per unit length", std::nullopt, 0.0, inf);
     s.winkler_damping = f->real("damping", "N s/m^2", "foundation damping per unit length", 0.0, 0.0, inf);
-    f->finish({"type", "stiffness", "damping"});
+    read_continuous_zones(*f, s);
+    f->finish({"type", "stiffness", "damping", "zones"});
   } else {
     s.foundation = FoundationType::nodal;
     LawChoice choice = read_law(*f, registry);
@@ -297,7 +423,8 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     s.law_instance = choice.instance;
     s.law_where = choice.where;
     s.unilateral = f->flag("unilateral", "supports carry no tension: they lift off the rail", false);
-    f->finish({"type", "law", "parameters", "unilateral"});
+    read_nodal_zones(*f, s, registry, choice);
+    f->finish({"type", "law", "parameters", "unilateral", "zones"});
   }
   root.resolved["foundation"] = f->resolved;
 }
@@ -416,25 +543,127 @@ void read_sprung_mass(Reader& v, Scenario& s) {
   s.static_load = (p.mass + p.wheel_mass) * vehicle::gravity;
 }
 
+/// [vehicle] ramp (s): only read (and recorded) when given, so scenarios without it keep their hash.
+void read_ramp(Reader& v, Scenario& s) {
+  if (v.has("ramp"))
+    s.ramp = v.real("ramp", "s", "every load rises smoothly from 0 over this time ((1 - cos(pi t / T)) / 2)",
+                    0.0, 0.0, 1e6);
+}
+
+/// [[vehicle.forces]] of a moving_force vehicle, each with its time function (vehicle/force_signal.hpp).
+void read_forces(Reader& v, Scenario& s) {
+  nlohmann::json resolved = nlohmann::json::array();
+  const std::vector<std::pair<std::string, std::vector<std::string>>> own = {
+      {"constant", {}},
+      {"harmonic", {"amplitude", "frequency", "phase"}},
+      {"step", {"start"}},
+      {"half_sine", {"start", "duration"}},
+      {"file", {"file", "scale"}}};
+  for (auto& f : v.tables("forces")) {
+    ForceChoice c;
+    c.offset = f.real("offset", "m", "distance behind the vehicle's position (start_position at t = 0)", 0.0,
+                      -inf, inf);
+    const std::string kind = f.word("signal", "time function of the force",
+                                    {"constant", "harmonic", "step", "half_sine", "file"}, "constant");
+    auto& sig = c.signal;
+    auto refuse_others = [&](const std::vector<std::string>& mine) {
+      for (const auto& [name, keys] : own)
+        for (const auto& k : keys)
+          if (f.has(k) && std::find(mine.begin(), mine.end(), k) == mine.end())
+            throw InputError(f.where(k) + "key '" + f.path(k) + "' belongs to signal = \"" + name +
+                             "\", not to signal = \"" + kind + "\"; remove it or change the signal");
+    };
+    if (kind == "file") {
+      refuse_others({"file", "scale"});
+      sig.kind = vehicle::ForceSignal::Kind::samples;
+      const std::string name =
+          f.text("file", "measured force signal CSV (time_s,force_N), relative to the scenario file",
+                 std::nullopt, false);
+      const auto path = s.file.parent_path() / name;
+      if (!std::filesystem::is_regular_file(path))
+        throw InputError(f.where("file") + "key '" + f.path("file") + "': cannot read '" + path.string() +
+                         "' (no such file; the path is relative to the scenario file)");
+      auto cols = io::read_numeric_csv(path, {"time_s", "force_N"}, {}, "force signal");
+      sig.time = cols["time_s"];
+      sig.force = cols["force_N"];
+      sig.scale = f.real("scale", "-", "factor on the measured force", 1.0, -inf, inf);
+      f.resolved["file_hash"] = io::fnv1a64_file_hex(path);
+    } else {
+      sig.magnitude = f.real("magnitude", "N", "force P (downward)",
+                             kind == "harmonic" ? std::optional<double>(0.0) : std::nullopt, -inf, inf);
+      if (kind == "constant") {
+        refuse_others({});
+        sig.kind = vehicle::ForceSignal::Kind::constant;
+      } else if (kind == "harmonic") {
+        refuse_others({"amplitude", "frequency", "phase"});
+        sig.kind = vehicle::ForceSignal::Kind::harmonic;
+        sig.amplitude = f.real("amplitude", "N", "harmonic amplitude dP of P + dP sin(2 pi f t + phase)",
+                               std::nullopt, -inf, inf);
+        sig.frequency = f.real("frequency", "Hz", "frequency f of the harmonic part", std::nullopt, 0.0, 1e6);
+        sig.phase = f.real("phase", "rad", "phase of the harmonic part", 0.0, -inf, inf);
+      } else if (kind == "step") {
+        refuse_others({"start"});
+        sig.kind = vehicle::ForceSignal::Kind::step;
+        sig.start = f.real("start", "s", "time the force is applied (0 before)", 0.0, 0.0, inf);
+      } else {
+        refuse_others({"start", "duration"});
+        sig.kind = vehicle::ForceSignal::Kind::half_sine;
+        sig.start = f.real("start", "s", "time the blow begins", 0.0, 0.0, inf);
+        sig.duration = f.real("duration", "s", "duration of the half sine", std::nullopt, 1e-9, inf);
+      }
+    }
+    f.finish({"offset", "signal", "magnitude", "amplitude", "frequency", "phase", "start", "duration", "file",
+              "scale"});
+    resolved.push_back(f.resolved);
+    s.forces.push_back(std::move(c));
+  }
+  if (s.forces.empty())
+    throw InputError(
+        v.where_table() +
+        "key 'vehicle.forces': a moving_force vehicle needs at least one [[vehicle.forces]] table "
+        "(magnitude, and offset, signal as needed)");
+  v.resolved["forces"] = resolved;
+}
+
 void read_vehicle(Reader& root, Scenario& s) {
+  if (!root.has("vehicle")) {
+    s.vehicle_type = vehicle::VehicleType::none;  // a free vibration ([initial] must give the state)
+    return;
+  }
   auto v = root.table("vehicle", true, "the moving wheelset");
   const std::string type =
-      v->word("type", "vehicle model", {"wheelset", "wheelsets", "half_car", "sprung_mass"}, "wheelset");
+      v->word("type", "vehicle model", {"wheelset", "wheelsets", "half_car", "sprung_mass", "moving_force"},
+              "wheelset");
   if (type == "wheelset") {
     // The seed's wheelset: keys and their order unchanged (the resolved scenario and its hash too).
-    v->expect({"type", "mass", "static_load", "speed", "start_position"});
+    v->expect({"type", "mass", "static_load", "speed", "start_position", "ramp"});
     s.vehicle_type = vehicle::VehicleType::wheelset;
     s.vehicle_mass = v->real("mass", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, inf);
     s.static_load =
         v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
-    s.speed = v->real("speed", "m/s", "constant speed along +x", std::nullopt, 1e-6, 300.0);
+    s.speed = v->real("speed", "m/s", "constant speed along +x (0: standing)", std::nullopt, 0.0, 300.0);
     s.start_position = v->real("start_position", "m", "wheel position at t = 0", 0.0, -inf, inf);
     check_start_position(*v, s);
-    v->finish({"type", "mass", "static_load", "speed", "start_position"});
+    read_ramp(*v, s);
+    v->finish({"type", "mass", "static_load", "speed", "start_position", "ramp"});
     root.resolved["vehicle"] = v->resolved;
     return;
   }
-  std::vector<std::string> keys{"type", "speed", "start_position"};
+  if (type == "moving_force") {
+    v->expect({"type", "speed", "start_position", "ramp", "forces"});
+    s.vehicle_type = vehicle::VehicleType::moving_force;
+    s.speed = v->real("speed", "m/s", "constant speed of the forces along +x (0: standing)", std::nullopt,
+                      0.0, 300.0);
+    s.start_position =
+        v->real("start_position", "m",
+                "position of the forces' reference at t = 0 (each force offset behind it)", 0.0, -inf, inf);
+    read_ramp(*v, s);
+    read_forces(*v, s);
+    v->finish({"type", "speed", "start_position", "ramp", "forces"});
+    root.resolved["vehicle"] = v->resolved;
+    return;
+  }
+  std::vector<std::string> keys{"type", "speed", "start_position", "ramp"};
   if (type == "wheelsets") {
     s.vehicle_type = vehicle::VehicleType::wheelsets;
     keys.insert(keys.end(), {"spacings", "mass", "masses", "static_load", "static_loads", "gravity"});
@@ -448,9 +677,10 @@ void read_vehicle(Reader& root, Scenario& s) {
     keys.insert(keys.end(), {"mass", "stiffness", "damping", "wheel_mass"});
   }
   v->expect(keys);
-  s.speed = v->real("speed", "m/s", "constant speed along +x", std::nullopt, 1e-6, 300.0);
+  s.speed = v->real("speed", "m/s", "constant speed along +x (0: standing)", std::nullopt, 0.0, 300.0);
   s.start_position = v->real("start_position", "m", "position of the leading wheel at t = 0", 0.0, -inf, inf);
   check_start_position(*v, s);
+  read_ramp(*v, s);
   if (s.vehicle_type == vehicle::VehicleType::wheelsets)
     read_wheelsets(*v, s);
   else if (s.vehicle_type == vehicle::VehicleType::half_car)
@@ -531,9 +761,16 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
   read_scheme(r, s);
   s.dt = r.real("time_step", "s", "time step", 2e-5, 1e-9, 1.0);
   s.time_step_where = r.where("time_step") + "key 'integrator.time_step': ";
-  const double travel = (s.length - s.start_position) / s.speed;
-  s.duration = r.real("duration", "s", "simulated time (default: until the wheel reaches the rail end)",
-                      travel, 1e-9, 1e6);
+  // Wheels stay on the rail (the run ends when the leading one reaches the end); point forces may
+  // leave it. Standing loads and free vibrations have no travel time: their duration is required.
+  const bool wheels = has_wheels(s);
+  const bool travels = s.speed > 0.0 && s.start_position < s.length;
+  const double travel = travels ? (s.length - s.start_position) / s.speed : inf;
+  s.duration =
+      r.real("duration", "s",
+             travels ? "simulated time (default: until the leading wheel or force reaches the rail end)"
+                     : "simulated time (required: the loads do not travel to the rail end)",
+             travels ? std::optional<double>(travel) : std::nullopt, 1e-9, 1e6);
   s.rtol =
       r.real("tolerance", "-", "relative tolerance of the nonlinear iteration on the displacement correction",
              1e-9, 1e-15, 1e-2);
@@ -547,14 +784,14 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
                             "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
   r.finish({"scheme", "time_step", "duration", "beta", "gamma", "alpha", "rho_inf", "zhai_psi", "zhai_phi",
             "tolerance", "max_iterations", "newton", "linear_solver", "max_deflection"});
-  if (s.duration > travel * (1.0 + 1e-9))
+  if (wheels && s.duration > travel * (1.0 + 1e-9))
     throw InputError(r.where("duration") + "key 'integrator.duration': " + num(s.duration) +
                      " s would run the wheel past the rail end (it arrives at " + num(travel) + " s)");
   // Accuracy limits the integrator can state (see time_step_limits in scenario.hpp).
   const std::vector<TimeStepLimit> limits = time_step_limits(s, cut_on);
   const auto tightest = std::min_element(limits.begin(), limits.end(),
                                          [](const auto& a, const auto& b) { return a.dt_max < b.dt_max; });
-  if (s.dt > tightest->dt_max)
+  if (tightest != limits.end() && s.dt > tightest->dt_max)
     throw InputError(r.where("time_step") + "key 'integrator.time_step': " + num(s.dt) +
                      " s is larger than the accuracy limit " + num(tightest->dt_max) + " s (" +
                      tightest->reason + "); use time_step <= " + num(tightest->dt_max));
@@ -599,6 +836,11 @@ void read_output(Reader& root, Scenario& s) {
 void read_irregularity(Reader& root, Scenario& s) {
   auto t = root.table("irregularity", false, "wheel and rail irregularities");
   if (!t) return;
+  if (!has_wheels(s))
+    throw InputError(
+        t->where_table() +
+        "key 'irregularity': an irregularity acts at the wheels' contacts, and this vehicle has no "
+        "wheels (moving forces ride on the rail); remove [irregularity] or use a wheeled vehicle");
   const std::vector<std::string> keys{"spectrum", "seed", "wavelength_min", "wavelength_max", "harmonics",
                                       "scale",    "file", "taper_length",   "defects"};
   t->expect(keys);
@@ -731,18 +973,136 @@ void read_irregularity(Reader& root, Scenario& s) {
 }
 
 /// The track's cut-on frequency; a failing K* is a plugin error placed at the law's key.
-double cut_on_frequency_at(const Scenario& s) {
+/// [initial]: the state at t = 0 (rest, static equilibrium, or given rail fields). Without the
+/// table: rest for the wheeled vehicles (today's start: nothing changes in their resolved scenario),
+/// the static equilibrium for point forces that act at t = 0 (else rest), and a scenario without a
+/// vehicle must give its fields (a free vibration).
+void read_initial(Reader& root, Scenario& s) {
+  bool loaded = false;
+  for (const auto& f : s.forces)
+    loaded = loaded || vehicle::ramp_factor(s.ramp, 0.0) * f.signal.at(0.0) != 0.0;
+  const bool none = s.vehicle_type == vehicle::VehicleType::none;
+  const std::string fallback =
+      s.vehicle_type == vehicle::VehicleType::moving_force && loaded ? "static" : "rest";
+  auto state_of = [](const std::string& w) {
+    return w == "static"  ? InitialChoice::State::static_equilibrium
+           : w == "given" ? InitialChoice::State::given
+                          : InitialChoice::State::rest;
+  };
+  auto t = root.table("initial", false, "the state at t = 0");
+  if (!t) {
+    if (none)
+      throw InputError(
+          root.where_table() +
+          "a scenario without [vehicle] is a free vibration: give its state at t = 0 in [initial] "
+          "(state = \"given\" with shape = \"sine\" or a file), or add a [vehicle]");
+    s.initial.state = state_of(fallback);
+    if (s.vehicle_type == vehicle::VehicleType::moving_force)
+      root.resolved["initial"] = {{"state", fallback}};
+    return;
+  }
+  const std::string state = t->word(
+      "state",
+      "rest (undeformed, loads applied at t = 0), static (the static equilibrium under the loads at t = 0) "
+      "or given (rail fields)",
+      {"rest", "static", "given"}, none ? std::optional<std::string>("given") : fallback);
+  s.initial.state = state_of(state);
+  if (state != "given") {
+    for (const char* k : {"shape", "amplitude", "half_waves", "velocity_amplitude", "file"})
+      if (t->has(k))
+        throw InputError(t->where(k) + "key 'initial." + k +
+                         "' gives initial fields; it needs state = \"given\"");
+    t->finish({"state"});
+    root.resolved["initial"] = t->resolved;
+    return;
+  }
+  if (s.foundation == FoundationType::discrete)
+    throw InputError(
+        t->where("state") +
+        "key 'initial.state': given initial fields are for a continuous or nodal foundation (the "
+        "sleepers' and blocks' state of a discrete track would be undefined); use state = \"static\"");
+  if (t->has("shape") == t->has("file"))
+    throw InputError(
+        t->where_table() +
+        "keys 'initial.shape', 'initial.file': state = \"given\" needs exactly one of shape = "
+        "\"sine\" (w = amplitude sin(n pi x / L)) or file = \"FIELDS.csv\" (x_m,deflection_m[,slope_rad]"
+        "[,velocity_m_per_s])");
+  if (t->has("shape")) {
+    t->word(
+        "shape",
+        "initial rail deflection w = amplitude sin(n pi x / L), velocity velocity_amplitude sin(n pi x / L)",
+        {"sine"}, std::nullopt);
+    s.initial.sine = true;
+    s.initial.amplitude =
+        t->real("amplitude", "m", "deflection amplitude of the sine shape", std::nullopt, -1.0, 1.0);
+    s.initial.half_waves =
+        static_cast<int>(t->integer("half_waves", "number n of half waves over the rail", 1, 1, 100000));
+    s.initial.velocity_amplitude =
+        t->real("velocity_amplitude", "m/s", "velocity amplitude of the sine shape", 0.0, -1e3, 1e3);
+    t->finish({"state", "shape", "amplitude", "half_waves", "velocity_amplitude"});
+  } else {
+    const std::string name = t->text(
+        "file",
+        "initial rail fields CSV x_m,deflection_m[,slope_rad][,velocity_m_per_s], relative to the scenario",
+        std::nullopt, false);
+    const auto path = s.file.parent_path() / name;
+    if (!std::filesystem::is_regular_file(path))
+      throw InputError(t->where("file") + "key 'initial.file': cannot read '" + path.string() +
+                       "' (no such file; the path is relative to the scenario file)");
+    auto cols = io::read_numeric_csv(path, {"x_m", "deflection_m"}, {"slope_rad", "velocity_m_per_s"},
+                                     "initial fields", 3);
+    s.initial.x = cols["x_m"];
+    s.initial.deflection = cols["deflection_m"];
+    if (cols.count("slope_rad")) s.initial.slope = cols["slope_rad"];
+    if (cols.count("velocity_m_per_s")) s.initial.velocity = cols["velocity_m_per_s"];
+    const double eps = 1e-9 * std::max(1.0, s.length);
+    if (s.initial.x.front() > eps || s.initial.x.back() < s.length - eps)
+      throw InputError(t->where("file") + "key 'initial.file': '" + name +
+                       "' covers x = " + num(s.initial.x.front()) + " ... " + num(s.initial.x.back()) +
+                       " m; the initial fields must cover the whole rail [0, " + num(s.length) + "] m");
+    t->resolved["file_hash"] = io::fnv1a64_file_hex(path);
+    t->finish({"state", "file"});
+  }
+  root.resolved["initial"] = t->resolved;
+}
+
+/// The cut-on frequencies along the track (Hz, the distinct ones: the base foundation, its zones
+/// and the nodes of its tapers); a failing K* is a plugin error placed at the law's key.
+std::vector<double> cut_on_frequencies_at(const Scenario& s) {
+  std::vector<double> out;
+  auto add = [&](double f) {
+    if (f > 0.0 && std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+  };
   try {
-    return cut_on_frequency(s);
+    add(cut_on_frequency(s));
   } catch (const plugin::PluginError& e) {
     throw plugin::PluginError(s.law_where + e.what());
   }
+  if (!s.winkler_zones.empty()) {
+    const track::FoundationProfile profile{s.winkler_stiffness, s.winkler_damping, s.winkler_zones, s.length};
+    const auto mesh = track::Mesh::uniform(s.length, s.element_size);
+    for (std::size_t i = 0; i < mesh.nodes(); ++i) {
+      double k = 0.0, c = 0.0;
+      profile.at(mesh.node_position(i), k, c);
+      if (k > 0.0 && s.mass_per_length > 0.0) add(std::sqrt(k / s.mass_per_length) / (2.0 * M_PI));
+    }
+  }
+  for (const auto& st : s.nodal_stretches) {
+    if (st.law == s.law_instance) continue;
+    try {
+      add(cut_on_frequency(*st.law, s.mass_per_length));
+    } catch (const plugin::PluginError& e) {
+      throw plugin::PluginError(st.where + e.what());
+    }
+  }
+  return out;
 }
 
 /// The moving contact excites the track at the mesh-passing frequency v/h (the load moves from
 /// node to node); near the cut-on frequency the track's resonance amplifies that mesh artefact
-/// more than twice, so the scenario is refused (see mesh_passing_band in scenario.hpp).
-void check_mesh_passing(Reader& root, const Scenario& s, double cut_on) {
+/// more than twice, so the scenario is refused (see mesh_passing_band in scenario.hpp). Every
+/// foundation along the track (zones) is checked.
+void check_mesh_passing_at(Reader& root, const Scenario& s, double cut_on) {
   if (!(cut_on > 0.0)) return;
   const double h = element_length(s);
   const double fp = s.speed / h;
@@ -759,6 +1119,10 @@ void check_mesh_passing(Reader& root, const Scenario& s, double cut_on) {
       num(s.speed / (mesh_passing_band.upper * cut_on)) + " m");
 }
 
+void check_mesh_passing(Reader& root, const Scenario& s, const std::vector<double>& cut_ons) {
+  for (const double cut_on : cut_ons) check_mesh_passing_at(root, s, cut_on);
+}
+
 Scenario read_scenario(Reader& root, const std::filesystem::path& file, const plugin::Registry& registry,
                        const std::string& variant) {
   Scenario s;
@@ -771,14 +1135,15 @@ Scenario read_scenario(Reader& root, const std::filesystem::path& file, const pl
   read_track(root, s);
   read_foundation(root, s, registry);
   read_vehicle(root, s);
-  const double cut_on = cut_on_frequency_at(s);
-  check_mesh_passing(root, s, cut_on);
+  const auto cut_ons = cut_on_frequencies_at(s);
+  check_mesh_passing(root, s, cut_ons);
   read_contact(root, s);
-  read_integrator(root, s, cut_on);
+  read_integrator(root, s, cut_ons.empty() ? 0.0 : *std::max_element(cut_ons.begin(), cut_ons.end()));
   read_irregularity(root, s);
+  read_initial(root, s);
   read_output(root, s);
   root.finish({"description", "track", "foundation", "vehicle", "contact", "integrator", "irregularity",
-               "output", "variants", "sweep"});
+               "initial", "output", "variants", "sweep"});
   s.resolved = root.resolved;
   s.units = root.units();
   return s;
@@ -801,16 +1166,23 @@ std::size_t Scenario::DiscreteTrack::sleepers(double rail_length) const {
 
 double cut_on_frequency(const Scenario& s) {
   if (!(s.mass_per_length > 0.0)) return 0.0;
+  if (s.foundation == FoundationType::continuous)
+    return s.winkler_stiffness > 0.0 ? std::sqrt(s.winkler_stiffness / s.mass_per_length) / (2.0 * M_PI)
+                                     : 0.0;
+  if (!s.law_instance) return 0.0;
+  return cut_on_frequency(*s.law_instance, s.mass_per_length);
+}
+
+double cut_on_frequency(const plugin::LawInstance& law, double mass_per_length) {
+  if (!(mass_per_length > 0.0) || !law.law().has_complex_stiffness()) return 0.0;
   const auto frequency = [&](double k) {
-    return k > 0.0 ? std::sqrt(k / s.mass_per_length) / (2.0 * M_PI) : 0.0;
+    return k > 0.0 ? std::sqrt(k / mass_per_length) / (2.0 * M_PI) : 0.0;
   };
-  if (s.foundation == FoundationType::continuous) return frequency(s.winkler_stiffness);
-  if (!s.law_instance || !s.law_instance->law().has_complex_stiffness()) return 0.0;
   // Fixed point f = sqrt(Re K*(2 pi f) / m) / 2 pi, from the static stiffness: a viscoelastic
   // stiffness rises slowly with frequency, so this converges in a few iterations.
-  double f = frequency(s.law_instance->complex_stiffness(0.0, 0.0, 1.0)->real());
+  double f = frequency(law.complex_stiffness(0.0, 0.0, 1.0)->real());
   for (int i = 0; i < 50 && f > 0.0; ++i) {
-    const double next = frequency(s.law_instance->complex_stiffness(2.0 * M_PI * f, 0.0, 1.0)->real());
+    const double next = frequency(law.complex_stiffness(2.0 * M_PI * f, 0.0, 1.0)->real());
     const bool converged = std::abs(next - f) <= 1e-9 * f;
     f = next;
     if (converged) break;
@@ -818,10 +1190,22 @@ double cut_on_frequency(const Scenario& s) {
   return f;
 }
 
+bool has_wheels(const Scenario& s) {
+  return s.vehicle_type != vehicle::VehicleType::moving_force && s.vehicle_type != vehicle::VehicleType::none;
+}
+
 std::vector<TimeStepLimit> time_step_limits(const Scenario& s, double cut_on) {
   std::vector<TimeStepLimit> out;
   const double h = element_length(s);
-  out.push_back({h / (4.0 * s.speed), "the wheel must cross at most h/4 = " + num(h / 4) + " m per step"});
+  if (s.speed > 0.0)
+    out.push_back({h / (4.0 * s.speed), std::string(has_wheels(s) ? "the wheel" : "a moving force") +
+                                            " must cross at most h/4 = " + num(h / 4) + " m per step"});
+  if (!has_wheels(s)) {
+    if (cut_on > 0.0)
+      out.push_back({1.0 / (20.0 * cut_on),
+                     "20 steps per period of the track's cut-on frequency " + num(cut_on) + " Hz"});
+    return out;
+  }
   // Linearised contact stiffness: the spring itself, or Hertz dF/d(delta) at the static load,
   // 1.5 C^(2/3) P^(1/3).
   double k_contact = 0.0;
@@ -925,8 +1309,14 @@ std::string describe_keys() {
               length (m, 10), damping (N s/m^2, 5e5), power (2, [0, 10]), ends ("both" | "left" | "right")
 [foundation]  type ("continuous" | "nodal" | "discrete", required)
               continuous: stiffness (N/m^2, required), damping (N s/m^2, 0)
+                [[foundation.zones]] from, to (m, required), stiffness (N/m^2), damping (N s/m^2) (default:
+                  the base values), taper (m, 0: a jump; > 0: linear from the outside value to the zone's
+                  over taper m inside each edge that is not a rail end); a later zone wins
               nodal: law (plugin name, required), [foundation.parameters] (see `trackdyn plugins describe LAW`)
                      unilateral (true | false, false: supports lift off instead of carrying tension)
+                [[foundation.zones]] from, to (m, required), law (default: the foundation's),
+                  [parameters] (a zone of the same law inherits the values it does not give), taper
+                  (m, 0; > 0: the parameters blend linearly node by node, the same law on both sides)
               discrete (sleepers on mesh nodes; the general engine): sleeper_spacing (m, 0.6),
                 first_sleeper (m, spacing / 2), sleeper_mass (kg, 125.5), ballast_mass (kg, 0: two
                 layers; > 0: Zhai's three layers with a subgrade), ballast_shear_stiffness (N/m, 0),
@@ -936,8 +1326,11 @@ std::string describe_keys() {
                 (m, 0, with unilateral: a void under the sleeper)
               [[foundation.zones]] from, to (m, required): sleepers there use the zone's sleeper_mass,
                 ballast_mass, [pad], [ballast], [subgrade] where given (a later zone wins)
-[vehicle]     type ("wheelset" | "wheelsets" | "half_car" | "sprung_mass", "wheelset"), speed (m/s, required),
-              start_position (m, 0: the leading wheel; every wheel must start on the rail)
+[vehicle]     type ("wheelset" | "wheelsets" | "half_car" | "sprung_mass" | "moving_force", "wheelset"),
+              speed (m/s, required, [0, 300]; 0: standing, [integrator] duration then required),
+              start_position (m, 0: the leading wheel; every wheel must start on the rail),
+              ramp (s, 0: every load rises from 0 as (1 - cos(pi t / ramp)) / 2; the vehicle starts
+                unloaded); without [vehicle]: no vehicle (a free vibration: [initial] state = "given")
               wheelset: mass (kg, required), static_load (N, required)
               wheelsets: spacings (m, required: each further wheel's distance behind wheel 0,
                 increasing), mass (kg) or masses (one per wheel), static_load (N) or static_loads,
@@ -951,6 +1344,13 @@ std::string describe_keys() {
                 half_wheelbase (m, l_t 1.25), body_cg_offset (m, 0, forward)
               sprung_mass (Biggs; gravity): mass (kg, required), stiffness (N/m, required),
                 damping (N s/m, 0), wheel_mass (kg, mass / 100)
+              moving_force (massless forces, no contact; a force acts while it is on the rail):
+                [[vehicle.forces]] (at least one) offset (m, 0: behind start_position), signal
+                ("constant" | "harmonic" | "step" | "half_sine" | "file", "constant"), magnitude (N,
+                P, required but for harmonic: 0); harmonic: P + amplitude sin(2 pi frequency t + phase)
+                (amplitude N, frequency Hz, required; phase rad, 0); step: P from start (s, 0);
+                half_sine (a hammer): P sin(pi (t - start) / duration) over duration (s, required),
+                start (s, 0); file: time_s,force_N CSV relative to the scenario (0 outside), scale (1)
 [contact]     law ("linear" | "hertz", "linear"); linear: stiffness (N/m, 1e9); hertz: coefficient (N/m^1.5, required)
 [integrator]  scheme ("newmark" | "hht" | "generalized_alpha" | "zhai", "newmark"), time_step (s, 2e-5),
               duration (s, until the wheel reaches the end), and the scheme's own parameters:
@@ -970,8 +1370,15 @@ std::string describe_keys() {
                 type = "dipped_joint": depth (m), half_length (m), position (m, the joint)
                 type = "wheel_flat": length (m), wheel_radius (m, 0.46), first_contact (m of wheel
                 travel, pi R), wheel (0); depth L^2/(16 R), repeated every 2 pi R of travel
+[initial]     (optional) state ("rest" | "static" | "given"; default "rest", for a moving_force loaded
+              at t = 0 "static"): rest = undeformed, the loads act at t = 0 (wheels uncompressed);
+              static = the static equilibrium of the whole system under the loads at t = 0 (contacts
+              compressed, laws relaxed, zero acceleration); given = rail fields (laws relaxed at them,
+              wheels on the rail, consistent acceleration): shape = "sine" with amplitude (m),
+              half_waves (1), velocity_amplitude (m/s, 0), or file (CSV x_m,deflection_m[,slope_rad]
+              [,velocity_m_per_s] covering [0, length]; continuous or nodal foundations)
 [output]      [[output.probes]] name, position (m); record_every (1); foundation_forces (false);
-              foundation_every (100)
+              foundation_every (100); point forces write force_<i>.csv
 [[variants]]  name (required) + any keys above, overriding the base scenario
 [sweep]       (`trackdyn sweep FILE --out DIR`; `trackdyn run` refuses a file with [sweep])
               mode ("grid" | "zip" | "random", "grid"); random: draws (required), seed (1)

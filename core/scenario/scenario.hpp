@@ -11,6 +11,7 @@
 #include "plugin/registry.hpp"
 #include "scenario/input_error.hpp"
 #include "track/beam.hpp"
+#include "vehicle/force_signal.hpp"
 #include "vehicle/half_car.hpp"
 #include "vehicle/sprung_mass.hpp"
 #include "vehicle/types.hpp"
@@ -33,6 +34,33 @@ struct Probe {
 };
 
 enum class FoundationType { continuous, nodal, discrete };
+
+/// [[vehicle.forces]] of a moving_force vehicle: a massless force `offset` m behind the vehicle's
+/// position (at start_position - offset at t = 0), with its time function.
+struct ForceChoice {
+  double offset = 0.0;  ///< m
+  vehicle::ForceSignal signal;
+};
+
+/// [initial]: the state at t = 0.
+struct InitialChoice {
+  enum class State { rest, static_equilibrium, given };
+  State state = State::rest;
+  // given: a sine shape w = amplitude sin(n pi x / L), v = velocity_amplitude sin(n pi x / L) ...
+  bool sine = false;
+  double amplitude = 0.0, velocity_amplitude = 0.0;  ///< m, m/s
+  int half_waves = 1;
+  // ... or the fields of a file: x (m, increasing), deflection (m), slope (rad, empty: from the
+  // deflection), velocity (m/s, empty: 0)
+  std::vector<double> x, deflection, slope, velocity;
+};
+
+/// A stretch of consecutive nodes of a nodal foundation with one law instance (zones, tapers).
+struct NodalStretch {
+  std::size_t first = 0, count = 0;  ///< nodes
+  std::shared_ptr<const plugin::LawInstance> law;
+  std::string where;  ///< the zone's "file:line:column: key '...': " (errors raised later)
+};
 
 struct Scenario {
   std::string name;  ///< variant name ("" for a single scenario)
@@ -60,6 +88,10 @@ struct Scenario {
   std::shared_ptr<const plugin::LawInstance> law_instance;
   std::string law_where;    ///< "file:line:column: key 'foundation.law': ", prefix of later plugin errors
   bool unilateral = false;  ///< nodal supports carry no tension (lift off)
+  /// [[foundation.zones]] of a continuous foundation (other k, c along the track; none: uniform).
+  std::vector<track::FoundationZone> winkler_zones;
+  /// A nodal foundation with zones: every node's law as stretches (empty: law_instance everywhere).
+  std::vector<NodalStretch> nodal_stretches;
   struct DiscreteTrack;
   /// type = "discrete": sleepers, pads, ballast (engine/discrete_supports.hpp); null otherwise.
   std::shared_ptr<const DiscreteTrack> discrete;
@@ -75,6 +107,11 @@ struct Scenario {
   std::vector<double> wheel_offsets, wheel_masses, wheel_loads;
   vehicle::HalfCarParameters half_car;        ///< type "half_car"
   vehicle::SprungMassParameters sprung_mass;  ///< type "sprung_mass"
+  std::vector<ForceChoice> forces;            ///< type "moving_force"
+  double ramp = 0.0;                          ///< s: every load rises smoothly over ramp (0: at once)
+
+  // [initial]
+  InitialChoice initial;
 
   // [contact]
   contact::ContactLaw contact;
@@ -150,7 +187,10 @@ struct LawChoice {
   std::shared_ptr<const plugin::LawInstance> instance;
   std::string where;  ///< "file:line:column: key 'T.law': ": prefix of errors the law raises later
 };
-[[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry);
+/// With `inherit`: the law key may be absent (the inherited law), and a parameter the table does
+/// not name takes the inherited law's value when the law is the same (a zone of a foundation).
+[[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry,
+                                 const LawChoice* inherit = nullptr);
 
 /// Parse and validate a scenario file. Laws are looked up in `registry` and instantiated, so
 /// every error — syntax, key, type, range, unknown law, bad plugin — is raised here. A file
@@ -182,6 +222,8 @@ struct LawChoice {
 /// law is taken at f0 itself, unloaded). 0 when there is no stiffness or the law states no K*.
 /// Throws plugin::PluginError when the law's K* fails. Seed track: 80 MN/m^2, 60.21 kg/m: 183.5 Hz.
 [[nodiscard]] double cut_on_frequency(const Scenario& s);
+/// The same fixed point for one law instance on a rail of mass m (kg/m), Hz (0: no K*).
+[[nodiscard]] double cut_on_frequency(const plugin::LawInstance& law, double mass_per_length);
 
 /// The moving contact goes from node to node at the mesh-passing frequency v/h (h the element
 /// length), a ripple of the load that the track's cut-on resonance f0 amplifies by
@@ -193,6 +235,9 @@ struct MeshPassingBand {
   double lower = 0.70710678118654752, upper = 1.2247448713915890;
 };
 inline constexpr MeshPassingBand mesh_passing_band{};
+
+/// The scenario's vehicle has wheels (contact points): every type but moving_force and none.
+[[nodiscard]] bool has_wheels(const Scenario& s);
 
 /// One accuracy limit on the time step: time_step <= dt_max, s.
 struct TimeStepLimit {

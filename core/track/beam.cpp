@@ -217,6 +217,74 @@ void add_winkler_foundation(const Mesh& mesh, const RailProperties& rail, double
   }
 }
 
+double zone_weight(double from, double to, double taper, double length, double x) {
+  const double eps = 1e-9 * std::max(1.0, length);
+  if (x < from - eps || x > to + eps) return 0.0;
+  if (!(taper > 0.0)) return 1.0;
+  double d = HUGE_VAL;  // distance to the nearer edge that is not a rail end
+  if (from > eps) d = std::min(d, x - from);
+  if (to < length - eps) d = std::min(d, to - x);
+  return std::clamp(d / taper, 0.0, 1.0);
+}
+
+void FoundationProfile::at(double x, double& k, double& c) const {
+  k = stiffness;
+  c = damping;
+  for (const auto& z : zones) {
+    const double s = zone_weight(z.from, z.to, z.taper, length, x);
+    if (s == 0.0) continue;
+    k = (1.0 - s) * k + s * z.stiffness;
+    c = (1.0 - s) * c + s * z.damping;
+  }
+}
+
+std::vector<double> FoundationProfile::breakpoints() const {
+  std::vector<double> b;
+  for (const auto& z : zones)
+    for (const double x : {z.from, z.to, z.from + z.taper, z.to - z.taper}) b.push_back(x);
+  std::sort(b.begin(), b.end());
+  return b;
+}
+
+void add_winkler_foundation(const Mesh& mesh, const RailProperties& rail, const FoundationProfile& profile,
+                            solver::SymmetricBandMatrix& stiffness, solver::SymmetricBandMatrix& damping) {
+  if (profile.zones.empty()) {
+    add_winkler_foundation(mesh, rail, profile.stiffness, profile.damping, stiffness, damping);
+    return;
+  }
+  const auto breaks = profile.breakpoints();
+  const double h = mesh.h;
+  for (std::size_t e = 0; e < mesh.elements; ++e) {
+    const double x0 = mesh.node_position(e);
+    // The element's pieces between breakpoints; on each piece k and c are linear, so 6-point
+    // Gauss integrates k N^T N (degree 7) exactly. A jump at a breakpoint is split from both sides.
+    std::vector<double> cuts{0.0};
+    for (const double b : breaks)
+      if (b > x0 + 1e-12 * h && b < x0 + h - 1e-12 * h) cuts.push_back(b - x0);
+    cuts.push_back(h);
+    Matrix4 ke{}, ce{};
+    for (std::size_t p = 0; p + 1 < cuts.size(); ++p) {
+      const double a = cuts[p], b = cuts[p + 1];
+      // (the Gauss points lie inside the piece, never on a jump)
+      const auto piece = [&](bool stiff) {
+        return weighted_w_pattern(rail, h, a, b, [&](double x) {
+          double k = 0.0, c = 0.0;
+          profile.at(x0 + x, k, c);
+          return stiff ? k : c;
+        });
+      };
+      const Matrix4 pk = piece(true), pc = piece(false);
+      for (std::size_t r = 0; r < 4; ++r)
+        for (std::size_t c = 0; c < 4; ++c) {
+          ke[r][c] += pk[r][c];
+          ce[r][c] += pc[r][c];
+        }
+    }
+    scatter(ke, e, 1.0, stiffness);
+    scatter(ce, e, 1.0, damping);
+  }
+}
+
 double absorbing_damping(const AbsorbingLayer& layer, double from_end) {
   if (!(layer.length > 0.0) || from_end < 0.0 || from_end > layer.length) return 0.0;
   return layer.damping * std::pow((layer.length - from_end) / layer.length, layer.power);

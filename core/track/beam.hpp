@@ -124,6 +124,36 @@ void add_winkler_foundation(const Mesh& mesh, double k_f, double c_f, solver::Sy
 void add_winkler_foundation(const Mesh& mesh, const RailProperties& rail, double k_f, double c_f,
                             solver::SymmetricBandMatrix& stiffness, solver::SymmetricBandMatrix& damping);
 
+/// Weight of a zone [from, to] of the track at x (rail [0, length], m): 1 inside, 0 outside; with
+/// taper > 0 it rises linearly from 0 at each zone edge to 1 at `taper` m inside it, except at an
+/// edge on a rail end (where the zone starts at once). Zone values then blend as
+/// value(x) = (1 - weight) outside value + weight zone value.
+[[nodiscard]] double zone_weight(double from, double to, double taper, double length, double x);
+
+/// A stretch of a continuous foundation with other values (zones apply in order: a later one wins).
+struct FoundationZone {
+  double from = 0.0, to = 0.0;  ///< m
+  double stiffness = 0.0;       ///< N/m^2
+  double damping = 0.0;         ///< N s/m^2
+  double taper = 0.0;           ///< m (zone_weight)
+};
+
+/// k(x) and c(x) of a continuous foundation: the base values with the zones applied in order.
+struct FoundationProfile {
+  double stiffness = 0.0, damping = 0.0;  ///< base values, N/m^2 and N s/m^2
+  std::vector<FoundationZone> zones;
+  double length = 0.0;  ///< rail length, m
+  void at(double x, double& k, double& c) const;
+  /// Positions where k or c has a kink or a jump (zone edges, taper ends), m.
+  [[nodiscard]] std::vector<double> breakpoints() const;
+};
+
+/// Adds a continuous foundation whose k, c vary along the track: per element the consistent
+/// int k(x) N_w^T N_w dx (and c), integrated exactly for the piecewise-linear profile (6-point
+/// Gauss on each piece between breakpoints). Without zones it is add_winkler_foundation() above.
+void add_winkler_foundation(const Mesh& mesh, const RailProperties& rail, const FoundationProfile& profile,
+                            solver::SymmetricBandMatrix& stiffness, solver::SymmetricBandMatrix& damping);
+
 /// Damping coefficient of an absorbing layer at distance `from_end` (m) from its rail end:
 /// c = damping * (s / length)^power with s = length - from_end in [0, length]; 0 outside. N s/m^2.
 [[nodiscard]] double absorbing_damping(const AbsorbingLayer& layer, double from_end);

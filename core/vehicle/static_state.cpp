@@ -6,6 +6,14 @@ namespace trackdyn::vehicle {
 
 Eigen::VectorXd suspension_equilibrium(const Eigen::MatrixXd& K, const Eigen::VectorXd& Q,
                                        const std::vector<std::size_t>& wheel_dofs) {
+  return suspension_equilibrium(K, Q, wheel_dofs, std::vector<double>(wheel_dofs.size(), 0.0));
+}
+
+Eigen::VectorXd suspension_equilibrium(const Eigen::MatrixXd& K, const Eigen::VectorXd& Q,
+                                       const std::vector<std::size_t>& wheel_dofs,
+                                       const std::vector<double>& wheel_z) {
+  if (wheel_z.size() != wheel_dofs.size())
+    throw std::invalid_argument("vehicle: one displacement per wheel DOF needed");
   const auto n = K.rows();
   std::vector<char> is_wheel(static_cast<std::size_t>(n), 0);
   for (auto d : wheel_dofs) is_wheel[d] = 1;
@@ -13,12 +21,15 @@ Eigen::VectorXd suspension_equilibrium(const Eigen::MatrixXd& K, const Eigen::Ve
   for (Eigen::Index i = 0; i < n; ++i)
     if (!is_wheel[static_cast<std::size_t>(i)]) other.push_back(i);
   Eigen::VectorXd z = Eigen::VectorXd::Zero(n);
+  for (std::size_t j = 0; j < wheel_dofs.size(); ++j)
+    z[static_cast<Eigen::Index>(wheel_dofs[j])] = wheel_z[j];
   if (other.empty()) return z;
   const auto m = static_cast<Eigen::Index>(other.size());
   Eigen::MatrixXd koo(m, m);
   Eigen::VectorXd qo(m);
+  const Eigen::VectorXd q_net = Q - K * z;  // the wheels' displacements load the other DOFs
   for (Eigen::Index i = 0; i < m; ++i) {
-    qo[i] = Q[other[static_cast<std::size_t>(i)]];
+    qo[i] = q_net[other[static_cast<std::size_t>(i)]];
     for (Eigen::Index j = 0; j < m; ++j)
       koo(i, j) = K(other[static_cast<std::size_t>(i)], other[static_cast<std::size_t>(j)]);
   }

@@ -22,6 +22,12 @@ namespace trackdyn::vehicle {
 [[nodiscard]] Eigen::VectorXd suspension_equilibrium(const Eigen::MatrixXd& K, const Eigen::VectorXd& Q,
                                                      const std::vector<std::size_t>& wheel_dofs);
 
+/// The same with the wheel DOFs at given displacements z_W (wheel_dofs order, m): K_OO z_O =
+/// Q_O - K_OW z_W (the suspension settled on wheels at those heights).
+[[nodiscard]] Eigen::VectorXd suspension_equilibrium(const Eigen::MatrixXd& K, const Eigen::VectorXd& Q,
+                                                     const std::vector<std::size_t>& wheel_dofs,
+                                                     const std::vector<double>& wheel_z);
+
 /// The static load on each contact point (contact_points() order), N: the reactions R_W above.
 [[nodiscard]] std::vector<double> static_wheel_loads(const Vehicle& v);
 

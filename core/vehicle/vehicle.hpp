@@ -63,4 +63,20 @@ class Wheelset final : public Vehicle {
   double mass_, load_, speed_, start_;
 };
 
+/// No vehicle: no DOFs, no contact points (a run of point forces only, or a free vibration).
+class NoVehicle final : public Vehicle {
+ public:
+  explicit NoVehicle(double speed = 0.0) : speed_(speed) {}
+  [[nodiscard]] std::size_t dofs() const override { return 0; }
+  [[nodiscard]] Eigen::MatrixXd mass() const override { return Eigen::MatrixXd(0, 0); }
+  [[nodiscard]] Eigen::MatrixXd damping() const override { return Eigen::MatrixXd(0, 0); }
+  [[nodiscard]] Eigen::MatrixXd stiffness() const override { return Eigen::MatrixXd(0, 0); }
+  [[nodiscard]] Eigen::VectorXd external_force() const override { return Eigen::VectorXd(0); }
+  [[nodiscard]] std::vector<ContactPoint> contact_points() const override { return {}; }
+  [[nodiscard]] double speed() const override { return speed_; }
+
+ private:
+  double speed_;
+};
+
 }  // namespace trackdyn::vehicle

@@ -10,6 +10,7 @@
 #include "vehicle/half_car.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -119,6 +120,38 @@ TEST_CASE("general engine: no heap allocation in the step loop (HHT-alpha, discr
     CHECK(allocations_in_window(nonlinear, false, General::zhai) == 0);
   }
   CHECK(allocations_in_window(false, true, General::discrete) == 0);
+}
+
+TEST_CASE("engine: no heap allocation in the step loop with point forces, a load ramp and nodal zones") {
+  // A moving harmonic force and a standing one on the non-linear track with a stiffer zone (two
+  // law segments), a wheelset on a load ramp, a static start; on both engines.
+  using namespace trackdyn;
+  for (bool general : {false, true}) {
+    CAPTURE(general);
+    auto setup = testing::seed_setup(40.0, 0.1, 2e-5, true, 0.03);
+    setup.vehicle = std::make_shared<vehicle::Wheelset>(750.0, 55e3, 55.0, 5.0);
+    setup.forces = {{"f0", 10.0, 55.0, std::vector<double>(setup.steps + 1, 30e3)},
+                    {"f1", 30.0, 0.0, std::vector<double>(setup.steps + 1, 10e3)}};
+    for (std::size_t n = 0; n <= setup.steps; ++n)
+      setup.forces[0].force[n] += 5e3 * std::sin(0.01 * static_cast<double>(n));
+    setup.load_factor.assign(setup.steps + 1, 1.0);
+    const std::vector<double> stiffer{124e6, 9.6e6, 0.7e6, 64e3, 0.21, 0.0, 1.0, 0.0};
+    setup.track.nodal_segments = {
+        {200, 201, testing::builtin_registry().find("zener_preload").create(stiffer)}};
+    setup.initial.kind = engine::InitialKind::static_equilibrium;
+    setup.solver.general_engine = general;
+    engine::Simulation sim(setup);
+    const auto dir = std::filesystem::temp_directory_path() / "trackdyn_alloc_forces";
+    std::filesystem::create_directories(dir);
+    recorder::ProbeRecorder probe(dir, "midspan", 20.0, 1);
+    recorder::ForceRecorder force(dir, 0, 1);
+    recorder::SummaryRecorder summary(40.0, 0.03, 2e-5);
+    Window window;
+    recorder::Recorder* recs[] = {&probe, &force, &summary, &window};
+    sim.run(recs);
+    std::filesystem::remove_all(dir);
+    CHECK(window.at_1100 - window.at_100 == 0);
+  }
 }
 
 TEST_CASE("engine: no heap allocation in the step loop with a half car (four contacts)") {

@@ -4,13 +4,14 @@
   test_faults.py TRACKDYN SOURCE_DIR TEST_PLUGIN_DIR      (ctest: faults)
 
 For every command that writes a results folder (run, lab, frf, fit, extract, campaign, diagnose):
-  - SIGINT and SIGTERM while it runs: exit code 128 + signal, one "error: interrupted by SIG..."
+  - SIGINT and SIGTERM while it runs (and for `run` SIGHUP, SIGQUIT, SIGUSR1, and SIGPIPE when the
+    reader of its output goes away, as with `| head`): exit code 128 + signal, one "error: interrupted by SIG..."
     line, and nothing that looks like a result (no OUT, no hidden .OUT.tmp-*); `run --keep-partial`
     keeps OUT.partial with a PARTIAL marker naming the signal, and no OUT;
   - a full disk (a file size limit with SIGXFSZ ignored: writes fail with EFBIG, as on a full
     disk): exit code != 0, one "error: ... write failed ..." line naming the file, nothing left;
   - an output path under a regular file (ENOTDIR): one clear error line, nothing left.
-Also: a law whose destructor throws does not bring trackdyn down (the SDK drops the exception, the
+Also: a temporary left by a killed process is removed by the next run into the same output; a law whose destructor throws does not bring trackdyn down (the SDK drops the exception, the
 ABI's destroy has no status); and `trackdyn run OUT/scenario.toml` (the copy run.json points to)
 reproduces every result file byte for byte.
 """
@@ -176,6 +177,49 @@ def signal_test(name, args, sig, keep_partial=False):
     check(not left, f"{label}: nothing left that looks like results {[str(x) for x in left]}")
 
 
+def pipe_closed_test(args):
+    """`trackdyn run ... | head -1`: the reader goes away, the next progress line raises SIGPIPE; the
+    run stops like an interrupted one (exit 141, one error line) and leaves nothing behind."""
+    out = WORK / "sig_pipe" / "out"
+    out.parent.mkdir()
+    p = subprocess.Popen([BIN] + args + ["--out", str(out)], env=ENV, stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    first = p.stdout.readline()
+    p.stdout.close()  # what head does after its line
+    try:
+        err = p.stderr.read()
+        p.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        check(False, "run | head -1: still running 60 s after the pipe closed")
+        return
+    check(bool(first), f"run | head -1: a first line was read ({first.strip()!r})")
+    check(p.returncode == 128 + signal.SIGPIPE.value, f"run | head -1: exit code {p.returncode} == 141")
+    check(err.strip().startswith("error: interrupted by SIGPIPE"), f"run | head -1: 'error: interrupted by SIGPIPE': {err.strip()!r}")
+    left = leftovers(out)
+    check(not left, f"run | head -1: nothing left that looks like results {[str(x) for x in left]}")
+
+
+def stale_temporary_test(args):
+    """A temporary left by a process that died without unwinding (SIGKILL) is removed by the next
+    run into the same output; one of a live process is not."""
+    d = WORK / "stale"
+    out = d / "out"
+    d.mkdir()
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    host = os.uname().nodename.replace("/", "_")
+    stale = [d / f".out.tmp-{dead.pid}@{host}", d / f".out.tmp-{dead.pid}", d / f".out.old-{dead.pid}@{host}"]
+    live = d / f".out.tmp-{os.getpid()}@{host}"
+    for folder in stale + [live]:
+        write(folder / "probe_midspan.csv", "time_s\n")
+    p = subprocess.run([BIN] + args + ["--out", str(out), "--quiet"], env=ENV, capture_output=True, text=True)
+    check(p.returncode == 0 and (out / "run.json").is_file(), f"stale temporaries: the run completes ({p.stderr.strip()!r})")
+    check(not any(f.exists() for f in stale), "stale temporaries of dead processes are removed")
+    check(live.is_dir(), "the temporary of a live process is kept")
+    shutil.rmtree(live, ignore_errors=True)
+
+
 def full_disk_test(name, args, limit):
     out = WORK / f"full_{name}" / "out"
     out.parent.mkdir()
@@ -254,6 +298,9 @@ def main():
                 signal_test(name, args, sig)
         signal_test("run", cmds["run"], signal.SIGTERM, keep_partial=True)
         signal_test("run", cmds["run"], signal.SIGINT, keep_partial=True)
+        for sig in (signal.SIGHUP, signal.SIGQUIT, signal.SIGUSR1):  # every signal that ends a process
+            signal_test("run", cmds["run"], sig)
+        pipe_closed_test(cmds["run"])
         small = {
             "run": ["run", str(write(WORK / "small.toml", SCENARIO.format(length=20.0, type="continuous", foundation=CONTINUOUS, dt="2e-5", duration="0.02")))],
             "lab": ["lab", str(write(WORK / "lab_one.toml", LAB.format(frequencies=[5.0])))],
@@ -267,6 +314,7 @@ def main():
             not_a_directory_test(name, small[name])
         destroy_throws_test()
         rerun_test()
+        stale_temporary_test(small["run"])
     finally:
         shutil.rmtree(WORK, ignore_errors=True)
     print(f"{len(FAILURES)} failure(s)" if FAILURES else "all fault checks passed", f"({time.monotonic() - t0:.1f} s)")

@@ -275,7 +275,7 @@ TEST_CASE("scenario: a negative speed is outside the allowed range with unit and
   const std::string msg = load_error(file);
   CHECK_STARTS_WITH(
       msg, at(file, text, "-5.0") + "key 'vehicle.speed': value -5 m/s is outside the allowed range");
-  CHECK_CONTAINS(msg, "[1e-06, 300] m/s");
+  CHECK_CONTAINS(msg, "[0, 300] m/s");
 }
 
 TEST_CASE("scenario: x = 3 for zener_preload is outside the allowed range of its schema") {

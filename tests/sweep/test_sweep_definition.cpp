@@ -204,8 +204,7 @@ values = [20.0, 400.0]
   const auto& bad = d.cases[1];
   CHECK(!bad.scenario);
   CHECK_STARTS_WITH(bad.error, f.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": ");
-  CHECK_CONTAINS(bad.error,
-                 "key 'vehicle.speed': value 400 m/s is outside the allowed range [1e-06, 300] m/s");
+  CHECK_CONTAINS(bad.error, "key 'vehicle.speed': value 400 m/s is outside the allowed range [0, 300] m/s");
   CHECK(bad.id.rfind("input-", 0) == 0);
   CHECK(d.cases[0].error.empty());
 }
