@@ -264,12 +264,14 @@ struct Comparison {
 };
 
 /// The row's main comparison (peak and NRMS against their tolerances) and, in Mode::convergence,
-/// its convergence: the same scenario with twice the element length and with twice the time step
-/// (overrides of [track] element_size and [integrator] time_step), each compared in the same way.
+/// its convergence: the same scenario with twice the element length and with `step_factor` times
+/// the time step (2; 0.5 where twice the step would break the scenario's accuracy limit, h/4 per
+/// step for a moving load), overrides of [track] element_size and [integrator] time_step, each
+/// compared in the same way.
 inline void compare_and_converge(Row& row, const std::string& file, const std::string& variant,
                                  const Trace& fine, const std::function<Comparison(const Trace&)>& compare,
                                  double peak_tolerance, double nrms_tolerance, const std::string& what,
-                                 bool vary_mesh = true) {
+                                 double step_factor = 2.0) {
   const Comparison c = compare(fine);
   row.metric("peak of " + what, peak_error(c.x, c.ref), peak_tolerance, "peak error", max_abs(c.x),
              max_abs(c.ref))
@@ -277,16 +279,17 @@ inline void compare_and_converge(Row& row, const std::string& file, const std::s
   row.convergence("h, dt", fine, peak_error(c.x, c.ref), nrms(c.x, c.ref));
   if (row.mode() != Mode::convergence) return;
   char b[160];
-  if (vary_mesh) {
+  {
     std::snprintf(b, sizeof b, "[track]\nelement_size = %.17g\n", 2.0 * fine.element_length);
     const Trace coarse = run_scenario(file, variant, b);
     const Comparison cc = compare(coarse);
     row.convergence("2h, dt", coarse, peak_error(cc.x, cc.ref), nrms(cc.x, cc.ref));
   }
-  std::snprintf(b, sizeof b, "[integrator]\ntime_step = %.17g\n", 2.0 * fine.dt);
-  const Trace coarse = run_scenario(file, variant, b);
-  const Comparison cc = compare(coarse);
-  row.convergence("h, 2dt", coarse, peak_error(cc.x, cc.ref), nrms(cc.x, cc.ref));
+  std::snprintf(b, sizeof b, "[integrator]\ntime_step = %.17g\n", step_factor * fine.dt);
+  const Trace other = run_scenario(file, variant, b);
+  const Comparison cc = compare(other);
+  row.convergence(step_factor == 2.0 ? "h, 2dt" : "h, dt/2", other, peak_error(cc.x, cc.ref),
+                  nrms(cc.x, cc.ref));
 }
 
 }  // namespace trackdyn::benchmarks

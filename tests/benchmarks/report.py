@@ -79,6 +79,11 @@ def val(x):
     return str(x)
 
 
+def cell(text):
+    """Text for a table cell (a '|' would end the cell)."""
+    return str(text).replace("|", "\\|")
+
+
 def label(key):
     return key.replace("_", " ")
 
@@ -104,8 +109,9 @@ def markdown(rows):
     w("Measures: **peak error** = |max|x| − max|x_ref|| / max|x_ref| over the compared window; "
       "**NRMS** = rms(x − x_ref) / rms(x_ref) over the same samples. Tolerances: 1 % on peaks and "
       "2 % on NRMS unless a row states otherwise. **Convergence**: every row is rerun with twice the "
-      "element length (2h) and with twice the time step (2dt); the errors of those runs show how "
-      "far the stated run is from its mesh and step limits.")
+      "element length (2h) and with twice the time step (2dt; half the step, dt/2, where twice would "
+      "break the scenario's accuracy limit); the errors of those runs show how far the stated run is "
+      "from its mesh and step limits.")
     w("")
     w("Regenerate: `ctest --test-dir build -L benchmark -j 2`, then "
       "`python3 tests/benchmarks/report.py write build/tests/benchmarks/results`.")
@@ -118,7 +124,7 @@ def markdown(rows):
         for r in [r for r in rows if r.get("group") == g]:
             for m in r["metrics"]:
                 status = "pass" if m["pass"] else "**FAIL**"
-                w(f"| [{r['title']}](#{r['id']}) | {m['name']} | {m['measure']} | "
+                w(f"| [{cell(r['title'])}](#{r['id']}) | {cell(m['name'])} | {cell(m['measure'])} | "
                   f"{err(m['error'], m['measure'])} | {err(m['tolerance'], m['measure'])} | {status} |")
     w("")
     for g in GROUPS:
@@ -144,7 +150,7 @@ def markdown(rows):
                 meas = val(m.get("measured")) + (unit if "measured" in m else "")
                 ref = val(m.get("reference")) + (unit if "reference" in m else "")
                 status = "pass" if m["pass"] else "**FAIL**"
-                w(f"| {m['name']} | {m['measure']} | {meas} | {ref} | {err(m['error'], m['measure'])} | "
+                w(f"| {cell(m['name'])} | {cell(m['measure'])} | {meas} | {ref} | {err(m['error'], m['measure'])} | "
                   f"{err(m['tolerance'], m['measure'])} | {status} |")
             w("")
             if r.get("convergence_note"):
@@ -170,7 +176,7 @@ def markdown(rows):
     return "\n".join(out).rstrip() + "\n"
 
 
-GNUPLOT = """set terminal pngcairo size 900,480 font ",10"
+GNUPLOT = """set terminal pngcairo noenhanced size 900,480 font ",10"
 set output '{png}'
 set datafile separator ','
 set key outside right top

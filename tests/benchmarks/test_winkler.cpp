@@ -47,7 +47,8 @@ void steady_row(const std::string& variant, const std::string& title, double c, 
            "Loads, 3rd ed. 1999")
       .set("speed_ratio", v / vcr)
       .set("deflection_under_load_reference_m", exact.deflection(0.0));
-  compare_and_converge(row, file, variant, tr, compare, 0.01, 0.02, "deflection at the probe");
+  // (the step is within 1.5 of the h/4 limit: the step study halves it)
+  compare_and_converge(row, file, variant, tr, compare, 0.01, 0.02, "deflection at the probe", 0.5);
   std::vector<double> s, x, ref;
   for (std::size_t i = 0; i < tr.t.size(); ++i) {
     const double d = 300.0 - tr.force_x[0][i];
