@@ -154,17 +154,6 @@ struct GeneralSimulation::Impl {
       }
     }
   }
-  /// r <- M^-1 r with the constrained DOFs held (r = 0 there).
-  void solve_mass(std::vector<double>& r) const {
-    auto Mf = M;
-    for (const auto d : constrained_list) {
-      Mf.set_identity_row(d);
-      r[d] = 0.0;
-    }
-    auto mass_solver = solver::make_spd_solver(solver::SolverKind::banded);
-    mass_solver->factor(Mf);
-    mass_solver->solve_in_place(r);
-  }
   /// The state at t = 0 other than rest (engine/static_equilibrium.hpp); the links' reference
   /// tangent then belongs to that state. s0: the vehicle's load factor at t = 0.
   void initial_state(const SimulationSetup& su, double s0) {
@@ -174,12 +163,8 @@ struct GeneralSimulation::Impl {
       bool loaded = false;
       for (const double f : force_value) loaded = loaded || f != 0.0;
       if (!loaded) return;
-      std::vector<double> r(n, 0.0);
-      for (std::size_t k = 0; k < force_point.size(); ++k)
-        for (std::size_t q = 0; q < 4; ++q)
-          r[force_point[k].dof[q]] += force_point[k].shape[q] * force_value[k];
-      solve_mass(r);
-      a = r;
+      const std::vector<double> rest(n, 0.0);
+      a = initial_acceleration(M, K, C, constrained_list, force_point, force_value, rest, rest, {});
       a_prev = a;
       return;
     }
@@ -229,11 +214,7 @@ struct GeneralSimulation::Impl {
       }
       relax_links(links, u, su.initial.relax_dt, 10);
       std::vector<double> zw(nc);
-      for (std::size_t j = 0; j < nc; ++j) {
-        double wr = 0.0;
-        for (std::size_t q = 0; q < 4; ++q) wr += wheels[j].shape[q] * u[wheels[j].dof[q]];
-        zw[j] = wr + r0[j];
-      }
+      for (std::size_t j = 0; j < nc; ++j) zw[j] = rail_deflection(u, wheels[j]) + r0[j];
       if (nv) z = vehicle::suspension_equilibrium(Kv, s0 * Q, contact_dof, zw);
     }
     const auto nvi = static_cast<Eigen::Index>(nv);
@@ -245,9 +226,7 @@ struct GeneralSimulation::Impl {
     }
     zdd_prev = zdd;
     for (std::size_t j = 0; j < nc; ++j) {
-      double wr = 0.0;
-      for (std::size_t q = 0; q < 4; ++q) wr += wheels[j].shape[q] * u[wheels[j].dof[q]];
-      contact_rail_w[j] = wr;
+      contact_rail_w[j] = rail_deflection(u, wheels[j]);
       lambda_n[static_cast<Eigen::Index>(j)] = contact_force[j];
     }
     // The links at the initial state: their forces (f_n, the step-0 view) and tangents.
@@ -265,16 +244,7 @@ struct GeneralSimulation::Impl {
     std::fill(a.begin(), a.end(), 0.0);
     if (kind == InitialKind::given) {
       // Consistent initial acceleration: M a(0) = F(0) - K u - C v - f(u, v).
-      std::vector<double> r(n, 0.0), t(n);
-      for (std::size_t k = 0; k < force_point.size(); ++k)
-        for (std::size_t q = 0; q < 4; ++q)
-          r[force_point[k].dof[q]] += force_point[k].shape[q] * force_value[k];
-      K.multiply(u, t);
-      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i] + fn[i];
-      C.multiply(v, t);
-      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
-      solve_mass(r);
-      a = r;
+      a = initial_acceleration(M, K, C, constrained_list, force_point, force_value, u, v, fn);
     }
     a_prev = a;
   }

@@ -324,17 +324,6 @@ struct Simulation::Impl {
     }
     return links;
   }
-  /// r <- M^-1 r with the constrained DOFs held (r = 0 there).
-  void solve_mass(std::vector<double>& r) const {
-    auto Mf = M;
-    for (const auto d : constrained_list) {
-      Mf.set_identity_row(d);
-      r[d] = 0.0;
-    }
-    auto mass_solver = solver::make_spd_solver(solver::SolverKind::banded);
-    mass_solver->factor(Mf);
-    mass_solver->solve_in_place(r);
-  }
   /// The state at t = 0 other than rest (engine/static_equilibrium.hpp), with the supports' tangent
   /// at that state in kref. s0: the vehicle's load factor at t = 0.
   void initial_state(const SimulationSetup& su, double s0) {
@@ -342,15 +331,17 @@ struct Simulation::Impl {
     if (kind == InitialKind::rest) {
       // At rest; point forces already on at t = 0 accelerate the rail: M a(0) = F(0).
       bool loaded = false;
-      for (const auto& f : su.forces) loaded = loaded || f.force[0] != 0.0;
-      if (!loaded) return;
-      std::vector<double> r(n, 0.0);
+      std::vector<RailPoint> pts;
+      std::vector<double> f0;
       for (const auto& f : su.forces) {
-        const RailPoint pt = rail_point(su.track, f.start_position, constrained, {});
-        for (std::size_t q = 0; q < 4; ++q) r[pt.dof[q]] += pt.shape[q] * f.force[0];
+        loaded = loaded || f.force[0] != 0.0;
+        pts.push_back(rail_point(su.track, f.start_position, constrained, {}));
+        f0.push_back(f.force[0]);
       }
-      solve_mass(r);
-      std::copy(r.begin(), r.end(), a.begin());
+      if (!loaded) return;
+      const std::vector<double> rest(n, 0.0);
+      const auto acc = initial_acceleration(M, K, C, constrained_list, pts, f0, rest, rest, {});
+      std::copy(acc.begin(), acc.end(), a.begin());
       return;
     }
     const auto& tm = su.track;
@@ -391,11 +382,7 @@ struct Simulation::Impl {
       }
       relax_links(links, u, su.initial.relax_dt, 10);
       std::vector<double> zw(nc);
-      for (std::size_t j = 0; j < nc; ++j) {
-        double w = 0.0;
-        for (std::size_t q = 0; q < 4; ++q) w += wheels[j].shape[q] * u[wheels[j].dof[q]];
-        zw[j] = w + rough[j];
-      }
+      for (std::size_t j = 0; j < nc; ++j) zw[j] = rail_deflection(u, wheels[j]) + rough[j];
       if (nv) z = vehicle::suspension_equilibrium(Kv, s0 * Q, wheel_dofs, zw);
     }
     zd = Eigen::VectorXd::Zero(nvi);
@@ -405,11 +392,7 @@ struct Simulation::Impl {
       zdd = Mv.ldlt().solve(r);
     }
     zk = rv = z_new = zfree = z;
-    for (std::size_t j = 0; j < nc; ++j) {
-      double w = 0.0;
-      for (std::size_t q = 0; q < 4; ++q) w += wheels[j].shape[q] * u[wheels[j].dof[q]];
-      contact_rail_w[j] = w;
-    }
+    for (std::size_t j = 0; j < nc; ++j) contact_rail_w[j] = rail_deflection(u, wheels[j]);
     // The supports at the initial state: their force (the step-0 view), their tangent (for A).
     for (auto& sg : seg) {
       for (std::size_t k = 0; k < sg.count; ++k) {
@@ -426,17 +409,11 @@ struct Simulation::Impl {
     std::fill(a.begin(), a.end(), 0.0);
     if (kind == InitialKind::given) {
       // Consistent initial acceleration: M a(0) = F(0) - K u - C v - f(u, v).
-      std::vector<double> r(n, 0.0), t(n);
-      for (std::size_t k = 0; k < points_f.size(); ++k)
-        for (std::size_t q = 0; q < 4; ++q) r[points_f[k].dof[q]] += points_f[k].shape[q] * forces_0[k];
-      K.multiply(u, t);
-      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
-      C.multiply(v, t);
-      for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+      std::vector<double> f_links(seg.empty() ? 0 : n, 0.0);
       for (const auto& sg : seg)
-        for (std::size_t k = 0; k < sg.count; ++k) r[2 * (sg.first + k)] -= sg.host.force()[k];
-      solve_mass(r);
-      std::copy(r.begin(), r.end(), a.begin());
+        for (std::size_t k = 0; k < sg.count; ++k) f_links[2 * (sg.first + k)] = sg.host.force()[k];
+      const auto acc = initial_acceleration(M, K, C, constrained_list, points_f, forces_0, u, v, f_links);
+      std::copy(acc.begin(), acc.end(), a.begin());
     }
   }
 

@@ -108,17 +108,43 @@ int solve_track(const StaticProblem& p, std::span<const double> F, std::vector<d
                          0.0, 0);
 }
 
-void add_point(std::vector<double>& F, const RailPoint& pt, double force) {
+}  // namespace
+
+void add_point_force(std::span<double> F, const RailPoint& pt, double force) {
   for (std::size_t k = 0; k < 4; ++k) F[pt.dof[k]] += pt.shape[k] * force;
 }
 
-double at(std::span<const double> q, const RailPoint& pt) {
+double rail_deflection(std::span<const double> q, const RailPoint& pt) {
   double w = 0.0;
   for (std::size_t k = 0; k < 4; ++k) w += pt.shape[k] * q[pt.dof[k]];
   return w;
 }
 
-}  // namespace
+std::vector<double> initial_acceleration(const solver::SymmetricBandMatrix& M,
+                                         const solver::SymmetricBandMatrix& K,
+                                         const solver::SymmetricBandMatrix& C,
+                                         std::span<const std::size_t> constrained,
+                                         std::span<const RailPoint> points, std::span<const double> forces,
+                                         std::span<const double> u, std::span<const double> v,
+                                         std::span<const double> f_links) {
+  const std::size_t n = M.size();
+  std::vector<double> r(n, 0.0), t(n);
+  for (std::size_t k = 0; k < points.size(); ++k) add_point_force(r, points[k], forces[k]);
+  K.multiply(u, t);
+  for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+  C.multiply(v, t);
+  for (std::size_t i = 0; i < n; ++i) r[i] -= t[i];
+  for (std::size_t i = 0; i < f_links.size(); ++i) r[i] -= f_links[i];
+  auto Mf = M;
+  for (const auto d : constrained) {
+    Mf.set_identity_row(d);
+    r[d] = 0.0;
+  }
+  auto solver = solver::make_spd_solver(solver::SolverKind::banded);
+  solver->factor(Mf);
+  solver->solve_in_place(r);
+  return r;
+}
 
 void relax_links(std::span<const StaticLinks> links, std::span<const double> q, double relax_dt,
                  int increments) {
@@ -159,8 +185,8 @@ StaticSolution solve_static(const StaticProblem& p) {
   std::vector<double> F(n), zw(points.size());
   for (int pass = 0; pass < 50; ++pass) {
     std::fill(F.begin(), F.end(), 0.0);
-    for (std::size_t j = 0; j < points.size(); ++j) add_point(F, p.contacts[j], R[j]);
-    for (std::size_t k = 0; k < p.forces.size(); ++k) add_point(F, p.forces[k], p.force[k]);
+    for (std::size_t j = 0; j < points.size(); ++j) add_point_force(F, p.contacts[j], R[j]);
+    for (std::size_t k = 0; k < p.forces.size(); ++k) add_point_force(F, p.forces[k], p.force[k]);
     if (pass == 0 && path) {
       // Quasi-static loading from rest, then held until the laws have settled.
       const int steps = std::max(1, p.increments);
@@ -187,7 +213,7 @@ StaticSolution solve_static(const StaticProblem& p) {
     if (points.empty()) break;
     // The wheels on the deflected rail, the suspension on the wheels, and the wheel loads again.
     for (std::size_t j = 0; j < points.size(); ++j)
-      zw[j] = at(out.q, p.contacts[j]) + (p.irregularity.empty() ? 0.0 : p.irregularity[j]) +
+      zw[j] = rail_deflection(out.q, p.contacts[j]) + (p.irregularity.empty() ? 0.0 : p.irregularity[j]) +
               p.contact.static_compression(R[j]);
     out.z = vehicle::suspension_equilibrium(Kv, Q, wheel_dofs, zw);
     const Eigen::VectorXd reaction = Q - Kv * out.z;

@@ -84,6 +84,21 @@ struct StaticSolution {
 /// without support), naming the cause.
 [[nodiscard]] StaticSolution solve_static(const StaticProblem& problem);
 
+/// F += force * shape at the rail point (a point load on the track DOFs).
+void add_point_force(std::span<double> F, const RailPoint& point, double force);
+/// The rail deflection at the point, sum_k shape_k q[dof_k], m.
+[[nodiscard]] double rail_deflection(std::span<const double> q, const RailPoint& point);
+
+/// The initial acceleration of given fields u, v (m, m/s per DOF): M a = sum_k B_k P_k - K u - C v -
+/// f_links, with the DOFs `constrained` held (a = 0 there). f_links: the links' forces on every DOF
+/// at (u, v) (empty: none); points, forces: the point loads at t = 0. With u = v = 0 it is the
+/// acceleration of a start at rest under loads already on at t = 0.
+[[nodiscard]] std::vector<double> initial_acceleration(
+    const solver::SymmetricBandMatrix& M, const solver::SymmetricBandMatrix& K,
+    const solver::SymmetricBandMatrix& C, std::span<const std::size_t> constrained,
+    std::span<const RailPoint> points, std::span<const double> forces, std::span<const double> u,
+    std::span<const double> v, std::span<const double> f_links);
+
 /// Given track displacements q (initial fields): brings every link's state to the static
 /// equilibrium of its deformation at q along a straight path from rest (`increments` steps over
 /// `relax_dt` each, committed). Throws NumericalFailure when a law fails.
