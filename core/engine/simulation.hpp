@@ -62,6 +62,7 @@ struct TrackModel {
   std::vector<NodalSegment> nodal_segments;
   /// Nodal supports carry no tension (lift off); see foundation/law_host.hpp.
   bool unilateral_supports = false;
+  double nodal_shift_a = 1.0, nodal_shift_b = 1.0;  ///< time-temperature shift of nodal_law (a_T, b_T)
   /// Where the continuous foundation differs along the track (zones, tapers; empty: uniform
   /// winkler_stiffness / winkler_damping); see track::FoundationProfile.
   std::vector<track::FoundationZone> winkler_zones;

@@ -10,6 +10,7 @@
 #include "irregularity/irregularity.hpp"
 #include "plugin/registry.hpp"
 #include "scenario/input_error.hpp"
+#include "temperature/shift_keys.hpp"
 #include "track/beam.hpp"
 #include "vehicle/force_signal.hpp"
 #include "vehicle/half_car.hpp"
@@ -86,8 +87,9 @@ struct Scenario {
   std::string law;                 ///< nodal law name
   std::vector<double> law_values;  ///< schema order
   std::shared_ptr<const plugin::LawInstance> law_instance;
-  std::string law_where;    ///< "file:line:column: key 'foundation.law': ", prefix of later plugin errors
-  bool unilateral = false;  ///< nodal supports carry no tension (lift off)
+  std::string law_where;  ///< "file:line:column: key 'foundation.law': ", prefix of later plugin errors
+  std::optional<temperature::Setting> law_temperature;  ///< [foundation.temperature] (nodal)
+  bool unilateral = false;                              ///< nodal supports carry no tension (lift off)
   /// [[foundation.zones]] of a continuous foundation (other k, c along the track; none: uniform).
   std::vector<track::FoundationZone> winkler_zones;
   /// A nodal foundation with zones: every node's law as stretches (empty: law_instance everywhere).
@@ -149,8 +151,9 @@ struct SupportLayerChoice {
   std::vector<double> values;
   std::shared_ptr<const plugin::LawInstance> instance;
   bool unilateral = false;
-  double gap = 0.0;     ///< m (unilateral only)
-  double length = 1.0;  ///< m the law is evaluated on
+  double gap = 0.0;                                 ///< m (unilateral only)
+  double length = 1.0;                              ///< m the law is evaluated on
+  std::optional<temperature::Setting> temperature;  ///< the layer's temperature and shift, if given
 };
 /// [[foundation.zones]]: sleepers with from <= x <= to use these layers / masses instead.
 struct SupportZone {
@@ -186,11 +189,14 @@ struct LawChoice {
   std::vector<double> values;
   std::shared_ptr<const plugin::LawInstance> instance;
   std::string where;  ///< "file:line:column: key 'T.law': ": prefix of errors the law raises later
+  /// The law table's optional [T.temperature] (temperature/shift_keys.hpp): the law runs at that
+  /// temperature through the host's time-temperature shift. Only tables that list the key take it.
+  std::optional<temperature::Setting> temperature;
 };
 /// With `inherit`: the law key may be absent (the inherited law), and a parameter the table does
 /// not name takes the inherited law's value when the law is the same (a zone of a foundation).
 [[nodiscard]] LawChoice read_law(Reader& table, const plugin::Registry& registry,
-                                 const LawChoice* inherit = nullptr);
+                                 bool with_temperature = false, const LawChoice* inherit = nullptr);
 
 /// Parse and validate a scenario file. Laws are looked up in `registry` and instantiated, so
 /// every error — syntax, key, type, range, unknown law, bad plugin — is raised here. A file
