@@ -72,6 +72,13 @@ trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
 set_target_properties(trackdyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 file(GLOB _td_single_tests ${CMAKE_CURRENT_SOURCE_DIR}/laws/test_*.cpp)
 set_source_files_properties(${_td_single_tests} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# (the tests of loads, initial states and zones too: they keep the batches as they were, so no two
+# files' anonymous helpers of the same name meet in one batch)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/test_initial_state.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_point_forces.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/recorder/test_summary.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/scenario/test_load_keys.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 doctest_discover_tests(trackdyn_tests PROPERTIES LABELS "unit")
 # ctest cuts a test name at ';' (a CMake list separator) and then runs a filter that matches no
 # case, which passes: no test case may have one in its name.

@@ -84,7 +84,9 @@ void standing_row(const std::string& variant, const std::string& title, double c
       cmp.x.push_back(t.probe[0][i]);
       t_ref.push_back(t.t[i]);
     }
-    cmp.ref = reference::winkler_standing_force(beam, 0.0, force, dt_ref, 30.0, 60000);
+    // (at the samples compared: every stride-th step of this run, which need not be dt_ref)
+    cmp.ref =
+        reference::winkler_standing_force(beam, 0.0, force, static_cast<double>(stride) * t.dt, 30.0, 60000);
     return cmp;
   };
   Row row("standing_" + variant, title, mode);
