@@ -5,7 +5,8 @@
 # Uses build-san/ (separate from build/). Long fuzz runs: see README "Sanitizers and fuzzing".
 #
 # What is instrumented: core (engines, readers, fits), the plugins (the laws and the SDK adapters
-# compiled into them), the command line and the fuzz targets. The unit tests are not compiled
+# compiled into them) and the fuzz targets (the command line is not built here: its process tests
+# run in the Release pass). The unit tests are not compiled
 # again: the Release build's test objects (build/, scripts/test.sh; brought up to date here) are
 # linked against the instrumented core with the sanitizer runtime, and find the instrumented
 # plugins through TRACKDYN_TEST_BUILTIN_PLUGIN_DIR / TRACKDYN_TEST_PLUGIN_DIR
@@ -32,14 +33,19 @@ CC=clang CXX=clang++ cmake -S "$root" -B "$root/build-san" -G Ninja -DCMAKE_BUIL
   "-DTRACKDYN_TEST_OBJECTS_FROM=$root/build" \
   "-DTRACKDYN_READER_COVERAGE_FLAGS=-fsanitize=fuzzer-no-link" \
   "-DTRACKDYN_SANITIZE_FLAGS=$san" > /dev/null
-ninja -C "$root/build-san" -j 2
+# Only what runs here: the unit-test executable (with the plugins and test plugins it depends on)
+# and the fuzz targets; the command line's process tests run in the Release pass.
+ninja -C "$root/build-san" -j 2 trackdyn_tests fuzz_scenario fuzz_measured
 # LeakSanitizer stays on. Fast (frame-pointer) unwinding on malloc: every allocation records its
 # stack cheaply (the code keeps frame pointers); a leak in a plugin unloaded at exit is still
 # reported, with the plugin's frames as module offsets.
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# Run in the Release pass only: the passages that repeat, at several sizes, what the other engine
+# tests cover (each 40-300 s under ASan, 1-8 s in Release).
+release_only="fixed-matrix iteration matches a fully converged Newton|engine irregularity: a long smooth dip|engine irregularity: a cosine dip|passage converges in the (time step|mesh)"
 TRACKDYN_TEST_BUILTIN_PLUGIN_DIR="$root/build-san/plugins" TRACKDYN_TEST_PLUGIN_DIR="$root/build-san/tests/test_plugins" \
-  ctest --test-dir "$root/build-san" --output-on-failure -j 2 -L unit -LE "cli|sdk|format|alloc"
+  ctest --test-dir "$root/build-san" --output-on-failure -j 2 -L unit -LE "cli|sdk|format|alloc" -E "$release_only"
 for target in scenario measured; do
   bin="$root/build-san/fuzz/fuzz_$target"
   corpus="$root/fuzz/corpus/$target"

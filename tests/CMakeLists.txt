@@ -85,7 +85,11 @@ function(trackdyn_test_executable name)
     TRACKDYN_COMPILED_CLI="$<TARGET_FILE:trackdyn>"
     TRACKDYN_BUILTIN_LAWS="${TRACKDYN_BUILTIN_LAWS_SORTED}"
     TRACKDYN_BUILTIN_LAW_COUNT=${TRACKDYN_BUILTIN_LAW_COUNT})
-  add_dependencies(${name} trackdyn ${TRACKDYN_TEST_PLUGIN_TARGETS})
+  if(TRACKDYN_TEST_OBJECTS_FROM)
+    add_dependencies(${name} ${TRACKDYN_TEST_PLUGIN_TARGETS})  # the CLI tests run in the other build
+  else()
+    add_dependencies(${name} trackdyn ${TRACKDYN_TEST_PLUGIN_TARGETS})
+  endif()
   foreach(law IN LISTS TRACKDYN_BUILTIN_PLUGINS)
     add_dependencies(${name} trackdyn_plugin_${law})
   endforeach()

@@ -383,6 +383,11 @@ void write_curves(const fs::path& dir, const Diagnosis& d, const lab::MeasuredTa
         if (std::isfinite(P)) p.preload = P;
         if (std::isfinite(A)) p.amplitude = A;
         p.force_amplitude = force;
+        // A model with a temperature shift is drawn at its reference temperature (the master
+        // curve's; data.png and master_curve.png show the isotherms).
+        if (d.extended && d.extended->outcome.shift.active())
+          p.temperature = d.extended->outcome.shift.reference;
+        if (d.baseline.outcome.shift.active()) p.temperature = d.baseline.outcome.shift.reference;
         const auto mb = fit::analytic_point(*b, p, L, d.baseline.outcome.shift);
         const auto me = e ? fit::analytic_point(*e, p, L, d.extended->outcome.shift)
                           : fit::PointModel{std::nan(""), std::nan("")};

@@ -155,7 +155,7 @@ TEST_CASE("point forces: the vehicle's load ramp starts a wheelset unloaded") {
   CHECK(trace.f.back() == doctest::Approx(55e3).epsilon(0.01));
 }
 
-TEST_CASE("foundation zones: a nodal zone with the base law changes nothing; another law changes it there") {
+TEST_CASE("foundation zones: a nodal zone with the base law changes nothing, another law changes it there") {
   // Nodal segments with the base law instance itself are the uniform foundation bit for bit; a
   // stiffer zone (k1 doubled from 20 m on) lowers the deflection under a standing force there.
   auto s = forces_only(true, 0.02);

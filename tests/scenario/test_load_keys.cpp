@@ -78,7 +78,7 @@ duration = 0.01
   CHECK(s.resolved["initial"]["state"] == "static");
 }
 
-TEST_CASE("load keys: a ramped or impulsive load starts at rest; a standing load needs a duration") {
+TEST_CASE("load keys: a ramped or impulsive load starts at rest, a standing load needs a duration") {
   // A ramp makes the loads 0 at t = 0 (so the default start is rest); a half-sine blow is 0 at
   // its start. speed = 0 is a standing load: its duration has no default.
   testing::TempDir dir("trackdyn_load_keys");
@@ -211,7 +211,7 @@ duration = 0.01
   CHECK(mesh.node_position(i) == doctest::Approx(7.5));
 }
 
-TEST_CASE("load keys: the seed's wheelset keeps its keys; speed = 0 and ramp are accepted") {
+TEST_CASE("load keys: the seed's wheelset keeps its keys, speed = 0 and ramp are accepted") {
   testing::TempDir dir("trackdyn_load_keys");
   const auto s = load(dir, kTrack + R"(
 [vehicle]

@@ -6,6 +6,7 @@
 #include "fit/law_fit.hpp"
 #include "lab/harmonic_test.hpp"
 #include "plugin/registry.hpp"
+#include "support/setups.hpp"
 #include "temperature/shift.hpp"
 
 #include <cmath>
@@ -17,13 +18,8 @@ using namespace trackdyn;
 
 namespace {
 
-const plugin::Registry& registry() {
-  static const plugin::Registry r({TRACKDYN_BUILTIN_PLUGIN_DIR});
-  return r;
-}
-
 std::shared_ptr<plugin::LawInstance> zener() {
-  const auto& law = registry().find("zener_preload");
+  const auto& law = testing::builtin_registry().find("zener_preload");
   std::vector<double> v;
   for (const auto& p : law.schema()) v.push_back(p.default_value);
   v[0] = 62e6;   // k1_0
