@@ -1,4 +1,4 @@
-# trackdyn core: one library, one folder per module (see DESIGN §3).
+# trackdyn core: one library, one folder per module (README, "What is here").
 set(TRACKDYN_ANALYSIS_SOURCES "")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)

@@ -1,6 +1,6 @@
 // Diagnosis of a foundation law against measured lab data: what the baseline law gets wrong,
 // which cause explains it, which library extension removes it, and what that gains on held-out
-// data (DESIGN §10, §11). It takes data as labs produce them: full factorial campaigns with
+// data. It takes data as labs produce them: full factorial campaigns with
 // replicates, one-factor sweeps (an amplitude sweep at one frequency, a master curve at one
 // amplitude, a preload series), temperature–frequency isotherm grids, and conditions that are
 // measured values rather than factor levels.

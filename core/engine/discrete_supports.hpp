@@ -12,7 +12,7 @@
 // a layer's deformation is u = u_upper - u_lower (- gap) (> 0: compression), its force F acts
 // upward on the upper body and downward on the lower one.
 //
-// Laws are written per unit length (DESIGN §4); a layer hands each element `length` m (default
+// Laws are written per unit length (sdk/README.md); a layer hands each element `length` m (default
 // 1 m), so a law's per-length parameters read as per element: kelvin_voigt k = 6.5e7 "N/m^2" is a
 // pad of 6.5e7 N/m.
 #pragma once

@@ -11,7 +11,7 @@
 // The state at t = 0 is SimulationSetup::initial (at rest, the static equilibrium, or given
 // fields; engine/static_equilibrium.hpp).
 //
-// Nonlinear solve at each step (modified Newton, DESIGN §4):
+// Nonlinear solve at each step (modified Newton):
 //   A = K_hat + diag(k_ref), with k_ref the supports' tangent at rest, factorised once;
 //   iterate  A d0 = r_hat - f_s(d^k) + k_ref d^k,  d^{k+1} = d0 + Y lambda,  Y = A^{-1} B,
 //   lambda from the small (contacts x contacts) system of the contact law linearised at d^k
