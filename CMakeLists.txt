@@ -14,6 +14,7 @@ endif()
 option(TRACKDYN_WERROR "Treat warnings as errors" ON)
 option(TRACKDYN_BUILD_TESTS "Build the test suite" ON)
 option(TRACKDYN_BUILD_BENCH "Build the benchmark programs" ON)
+option(TRACKDYN_UNITY_BUILD "Compile core and tests in unity batches (faster full builds)" ON)
 option(TRACKDYN_BUILD_FUZZ "Build the libFuzzer targets (clang, see fuzz/CMakeLists.txt)" OFF)
 # The time loop is latency bound (banded substitutions, law updates): FMA and wider vectors of
 # x86-64-v3 (AVX2 + FMA, any x86 CPU since ~2015) help. Set to "" for a baseline build.

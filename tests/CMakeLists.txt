@@ -48,10 +48,11 @@ function(trackdyn_test_executable name)
     # That build's objects: the single files by name, the unity batches (below) by number, in
     # the order CMake forms them (consecutive runs of the batch size over the listed sources).
     set(dir ${TRACKDYN_TEST_OBJECTS_FROM}/tests/CMakeFiles/trackdyn_tests.dir)
+    load_cache(${TRACKDYN_TEST_OBJECTS_FROM} READ_WITH_PREFIX from_ TRACKDYN_UNITY_BUILD)
     set(objects "")
     set(batched 0)
     foreach(src IN LISTS sources)
-      if(src IN_LIST TRACKDYN_SINGLE_TESTS)
+      if(src IN_LIST TRACKDYN_SINGLE_TESTS OR NOT from_TRACKDYN_UNITY_BUILD)
         file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${src})
         list(APPEND objects ${dir}/${rel}.o)
       else()
@@ -75,6 +76,13 @@ function(trackdyn_test_executable name)
     set(sources ${objects})
   endif()
   add_executable(${name} ${main_object} ${sources})
+  if(NOT TRACKDYN_TEST_OBJECTS_FROM)
+    # The heavy headers every test includes, parsed once per executable (precompiled), and the
+    # test code itself at -O1: the code under test is core's, at the build's optimisation.
+    target_precompile_headers(${name} PRIVATE <doctest/doctest.h> <Eigen/Dense> <nlohmann/json.hpp>
+                              <toml++/toml.h> <spdlog/spdlog.h> <filesystem> <string> <vector>)
+    target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE trackdyn::core doctest::doctest)
   target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/build_paths.hpp)
@@ -96,7 +104,7 @@ function(trackdyn_test_executable name)
 endfunction()
 
 trackdyn_test_executable(trackdyn_tests ${TRACKDYN_UNIT_TESTS})
-if(NOT TRACKDYN_TEST_OBJECTS_FROM)
+if(NOT TRACKDYN_TEST_OBJECTS_FROM AND TRACKDYN_UNITY_BUILD)
   set_target_properties(trackdyn_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${TRACKDYN_UNITY_BATCH})
   set_source_files_properties(${TRACKDYN_SINGLE_TESTS} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 endif()
@@ -129,14 +137,16 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh)
   add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:trackdyn>
            ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
-  set_tests_properties(cli PROPERTIES LABELS "unit;cli")
+  # (COST: ctest -j starts the longest tests first, even on a fresh clone without timing data, so
+  # the 75 s of this script do not run alone at the end of the suite)
+  set_tests_properties(cli PROPERTIES LABELS "unit;cli" COST 1000)
 endif()
 
 # `trackdyn sweep`: serial, pool, mpirun -n 2 and shards give the same cases; kill and resume;
 # failing cases reported; bad input refused.
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:trackdyn>
          ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_sweep PROPERTIES LABELS "unit;cli" ENVIRONMENT "TRACKDYN_PLUGIN_PATH=")
+set_tests_properties(cli_sweep PROPERTIES LABELS "unit;cli" COST 500 ENVIRONMENT "TRACKDYN_PLUGIN_PATH=")
 
 # The catalogue of bad inputs (tests/bad_inputs/catalogue.toml): every row's exit code, one-line
 # message and no results left behind; docs/bad-inputs.md must be what the catalogue generates.
@@ -157,6 +167,9 @@ file(GLOB TRACKDYN_BENCHMARK_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 if(TRACKDYN_BENCHMARK_TESTS AND TRACKDYN_BUILD_VALIDATION)
   set(TRACKDYN_BENCHMARK_RESULTS ${CMAKE_CURRENT_BINARY_DIR}/benchmarks/results)
   trackdyn_test_executable(trackdyn_benchmarks ${TRACKDYN_BENCHMARK_TESTS})
+  if(TRACKDYN_UNITY_BUILD)  # one batch: the rows share the engine, the references and doctest
+    set_target_properties(trackdyn_benchmarks PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   doctest_discover_tests(trackdyn_benchmarks TEST_SPEC "validation_ci: benchmark: *"
                          PROPERTIES LABELS "validation_ci_benchmark" FIXTURES_SETUP benchmark_results
                          ENVIRONMENT "TRACKDYN_BENCHMARK_RESULTS=${TRACKDYN_BENCHMARK_RESULTS}"
@@ -178,7 +191,7 @@ endif()
 # plugin whose destructor throws, and a rerun from the scenario copy that run.json names.
 add_test(NAME faults COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults/test_faults.py
          $<TARGET_FILE:trackdyn> ${PROJECT_SOURCE_DIR} ${TRACKDYN_TEST_PLUGIN_DIR})
-set_tests_properties(faults PROPERTIES LABELS "unit;cli")
+set_tests_properties(faults PROPERTIES LABELS "unit;cli" COST 500)
 
 # The SDK out of tree: install, build the template (trackdyn plugins new) with find_package(trackdyn).
 add_test(NAME sdk_out_of_tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/test_out_of_tree.sh

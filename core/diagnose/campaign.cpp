@@ -35,12 +35,6 @@ namespace {
 
 std::string full(double v) { return io::round_trip_text(v); }
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 // SplitMix64 (Steele, Lea, Flood 2014): decorrelates seeds of the mt19937_64 streams.
 std::uint64_t splitmix64(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -376,8 +370,9 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
       {"preload_measure", std::string("per_support")},
       {"form", std::string("incremental")}};
   std::ostringstream d;
-  d << "ERS-like Zener (draw seed " << seed << ": k1_0 " << num(z.k1 / 1e6) << " MN/m^2, k2_0 "
-    << num(z.k2 / 1e6) << " MN/m^2, c2_0 " << num(z.c2 / 1e6) << " MN s/m^2, x " << num(z.x) << ")";
+  d << "ERS-like Zener (draw seed " << seed << ": k1_0 " << io::number_text(z.k1 / 1e6, 4) << " MN/m^2, k2_0 "
+    << io::number_text(z.k2 / 1e6, 4) << " MN/m^2, c2_0 " << io::number_text(z.c2 / 1e6, 4) << " MN s/m^2, x "
+    << io::number_text(z.x, 4) << ")";
   // The law carries the effects but temperature (the host's shift).
   std::vector<Effect> in_law = hidden;
   std::erase(in_law, Effect::temperature);
@@ -396,14 +391,15 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
     t.law = "fractional_zener";
     t.parameters = {
         {"k_0", k0}, {"c_0", c0}, {"alpha", alpha}, {"variant", std::string("zener")}, {"k_series_0", ks}};
-    d << "; frequency dependence: fractional (Cole-Cole) Zener, alpha " << num(alpha)
+    d << "; frequency dependence: fractional (Cole-Cole) Zener, alpha " << io::number_text(alpha, 4)
       << ", same relaxed/unrelaxed stiffness and relaxation time";
   } else if (!extended && in_law[0] == Effect::amplitude) {
     const Friction fr = size_friction(z, share, x2, protocol, P0);
     t.law = "friction_zener";
     t.parameters = {{"k_e", z.k1}, {"k2", z.k2}, {"c2", z.c2}, {"F_fmax", fr.F_fmax}, {"x2", fr.x2}};
-    d << "; amplitude dependence: Berg friction F_fmax " << num(fr.F_fmax) << " N/m, x2 " << num(fr.x2 * 1e6)
-      << " um, " << num(100 * share) << " % of k_eq at the smallest amplitude";
+    d << "; amplitude dependence: Berg friction F_fmax " << io::number_text(fr.F_fmax, 4) << " N/m, x2 "
+      << io::number_text(fr.x2 * 1e6, 4) << " um, " << io::number_text(100 * share, 4)
+      << " % of k_eq at the smallest amplitude";
   } else {
     t.law = "zener_extended";
     std::vector<std::pair<std::string, ParameterValue>> extra;
@@ -414,31 +410,34 @@ TruthLaw draw_truth(const std::vector<Effect>& hidden_in, unsigned long long see
       // is a spring in the band, nearly absorbed by k1_0, and needs ~tau3 of settling on the bench.)
       const double k3 = k3_ratio * z.k2, tau3 = z.tau() * std::pow(10.0, -tau_decades);
       extra.insert(extra.end(), {{"k3_0", k3}, {"c3_0", k3 * tau3}});
-      what += "; frequency dependence: second Maxwell branch k3_0 " + num(k3 / 1e6) + " MN/m^2, tau3 " +
-              num(tau3 * 1e3) + " ms (" + num(tau_decades) + " decades faster than tau2)";
+      what += "; frequency dependence: second Maxwell branch k3_0 " + io::number_text(k3 / 1e6, 4) +
+              " MN/m^2, tau3 " + io::number_text(tau3 * 1e3, 4) + " ms (" + io::number_text(tau_decades, 4) +
+              " decades faster than tau2)";
     }
     if (has(hidden, Effect::amplitude)) {
       const Friction fr = size_friction(z, share, x2, protocol, P0);
       extra.insert(extra.end(), {{"F_fmax", fr.F_fmax}, {"x2", fr.x2}});
-      what += "; amplitude dependence: Berg friction F_fmax " + num(fr.F_fmax) + " N/m, x2 " +
-              num(fr.x2 * 1e6) + " um, " + num(100 * share) + " % of k_eq at the smallest amplitude";
+      what += "; amplitude dependence: Berg friction F_fmax " + io::number_text(fr.F_fmax, 4) + " N/m, x2 " +
+              io::number_text(fr.x2 * 1e6, 4) + " um, " + io::number_text(100 * share, 4) +
+              " % of k_eq at the smallest amplitude";
     }
     if (has(hidden, Effect::preload)) {
       extra.emplace_back("dx_c", dx_c);
-      what += "; preload dependence: dashpots scale with (1 + P/P0)^(x + " + num(dx_c) + ")";
+      what += "; preload dependence: dashpots scale with (1 + P/P0)^(x + " + io::number_text(dx_c, 4) + ")";
     }
     if (has(hidden, Effect::payne)) {
       const IwanSize iw = size_iwan(z, iwan_share, iwan_slip, protocol, P0);
       extra.insert(extra.end(), {{"k_iwan", iw.k}, {"delta_iwan", iw.delta}, {"m_iwan", iwan_m}});
-      what += "; Payne softening: Iwan element k_iwan " + num(iw.k / 1e6) + " MN/m^2, median slip " +
-              num(iw.delta * 1e6) + " um, m " + num(iwan_m) + ", " + num(100 * iwan_share) +
+      what += "; Payne softening: Iwan element k_iwan " + io::number_text(iw.k / 1e6, 4) +
+              " MN/m^2, median slip " + io::number_text(iw.delta * 1e6, 4) + " um, m " +
+              io::number_text(iwan_m, 4) + ", " + io::number_text(100 * iwan_share, 4) +
               " % of k_eq at the smallest amplitude";
     }
     if (has(hidden, Effect::stiffening)) {
       const double kappa = stiffening_kappa(z, stiffening, protocol, P0);
       extra.emplace_back("kappa_u", kappa);
-      what += "; preload stiffening: k1_0 (1 + (kappa_u u)^2), kappa_u " + num(kappa) + " 1/m (+" +
-              num(100 * stiffening) + " % at the largest static deflection)";
+      what += "; preload stiffening: k1_0 (1 + (kappa_u u)^2), kappa_u " + io::number_text(kappa, 4) +
+              " 1/m (+" + io::number_text(100 * stiffening, 4) + " % at the largest static deflection)";
     }
     t.parameters = {{"k1_0", z.k1}, {"k2_0", z.k2}, {"c2_0", z.c2}};
     t.parameters.insert(t.parameters.end(), extra.begin(), extra.end());
@@ -549,10 +548,11 @@ Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol, 
         row.c_target = c_clean * (1.0 + noise.relative * zc) + noise.absolute_c * ac;
         if (row.k_target > kMinK && row.k_target < kMaxK && row.c_target >= 0.0) break;
         if (attempt == 1000)
-          throw InputError("campaign: the noise (relative " + num(noise.relative) + ", absolute " +
-                           num(noise.absolute_k) + " N/m^2, " + num(noise.absolute_c) +
+          throw InputError("campaign: the noise (relative " + io::number_text(noise.relative, 4) +
+                           ", absolute " + io::number_text(noise.absolute_k, 4) + " N/m^2, " +
+                           io::number_text(noise.absolute_c, 4) +
                            " N s/m^2) gives c_eq < 0 or an implausible k_eq in 1000 draws at " +
-                           num(c.tests[i].frequency) + " Hz: lower it");
+                           io::number_text(c.tests[i].frequency, 4) + " Hz: lower it");
       }
       row.k_eq = row.k_target;
       row.c_eq = row.c_target;
@@ -569,9 +569,9 @@ Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol, 
           c.rows.back().c_eq = q.c_eq / L;
           if (q.c_eq >= 0.0 && q.k_eq / L > kMinK) break;
           if (attempt == 1000)
-            throw InputError("campaign: noise.signal = " + num(noise.signal) +
-                             " gives c_eq < 0 in 1000 records at " + num(c.tests[i].frequency) +
-                             " Hz: lower it");
+            throw InputError("campaign: noise.signal = " + io::number_text(noise.signal, 4) +
+                             " gives c_eq < 0 in 1000 records at " +
+                             io::number_text(c.tests[i].frequency, 4) + " Hz: lower it");
         }
       }
       lab::MeasuredPoint p;

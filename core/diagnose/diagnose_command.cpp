@@ -42,7 +42,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v) { return io::number_text(v); }
 std::string exact(double v) { return io::round_trip_text(v); }
 std::string pct(double v) {
   char b[40];
@@ -63,7 +62,7 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
     if (!rq.stated_noise) return;
     if (!(*rq.stated_noise >= 1e-6 && *rq.stated_noise <= 1.0))
       throw scenario::InputError(
-          "--noise " + num(*rq.stated_noise) +
+          "--noise " + io::number_text(*rq.stated_noise) +
           ": the instrument's relative precision must lie in [1e-06, 1] (0.01 is 1 %)");
     o.noise.stated_k = o.noise.stated_c = *rq.stated_noise;
   };
@@ -311,7 +310,8 @@ void write_residuals(const fs::path& dir, const Diagnosis& d, const lab::Measure
        "log_residual_c_baseline", "log_residual_k_extended", "log_residual_c_extended", "z_k_baseline",
        "z_c_baseline", "z_k_extended", "z_c_extended"},
       {"log residual = ln(measured/model); z = log residual / noise level (sigma_k = " +
-           num(d.noise.sigma_k) + ", sigma_c = " + num(d.noise.sigma_c) + ", " + d.noise.method + ")",
+           io::number_text(d.noise.sigma_k) + ", sigma_c = " + io::number_text(d.noise.sigma_c) + ", " +
+           d.noise.method + ")",
        "amplitude: N (force control) or m (displacement control), as in the data"});
   const double nan = std::nan("");
   for (std::size_t i = 0; i < t.points.size(); ++i) {
@@ -331,8 +331,9 @@ void write_tests(const fs::path& dir, const Diagnosis& d) {
   o << "model,variable,quantity,F,p,dof_effect,dof_error,effect_rms_relative\n";
   const auto rows = [&](const std::string& name, const ModelFit& m) {
     for (const auto& t : m.tests)
-      o << name << ',' << to_string(t.variable) << ',' << quantity_name(t.quantity) << ',' << num(t.F) << ','
-        << num(t.p) << ',' << t.dof_effect << ',' << t.dof_error << ',' << num(t.effect_rms) << '\n';
+      o << name << ',' << to_string(t.variable) << ',' << quantity_name(t.quantity) << ','
+        << io::number_text(t.F) << ',' << io::number_text(t.p) << ',' << t.dof_effect << ',' << t.dof_error
+        << ',' << io::number_text(t.effect_rms) << '\n';
   };
   rows("baseline", d.baseline);
   if (d.extended) rows("extended", *d.extended);
@@ -350,9 +351,11 @@ void write_candidates(const fs::path& dir, const Diagnosis& d) {
     std::replace(verdict.begin(), verdict.end(), ',', ';');
     o << c.round << ',' << to_string(c.cause) << ',' << c.fit.spec.id << ',' << c.fit.spec.law << ','
       << c.fit.n_free - d.baseline.n_free << ',' << (c.variable_systematic ? 1 : 0) << ','
-      << num(c.before.error) << ',' << num(c.after.error) << ',' << num(c.gain) << ',' << num(c.before.rel_k)
-      << ',' << num(c.after.rel_k) << ',' << num(c.before.rel_c) << ',' << num(c.after.rel_c) << ','
-      << num(c.fit.bic) << ',' << num(c.delta_bic) << ',' << (c.named ? 1 : 0) << ",\"" << verdict << "\"\n";
+      << io::number_text(c.before.error) << ',' << io::number_text(c.after.error) << ','
+      << io::number_text(c.gain) << ',' << io::number_text(c.before.rel_k) << ','
+      << io::number_text(c.after.rel_k) << ',' << io::number_text(c.before.rel_c) << ','
+      << io::number_text(c.after.rel_c) << ',' << io::number_text(c.fit.bic) << ','
+      << io::number_text(c.delta_bic) << ',' << (c.named ? 1 : 0) << ",\"" << verdict << "\"\n";
   }
   io::write_text_file(dir / "candidates.csv", o.str());
 }
@@ -452,7 +455,8 @@ std::string curves_script(const Diagnosis& d, const lab::MeasuredTable& t) {
   };
   for (int row = 0; row < 2; ++row)
     for (double P : preloads) {
-      g << "set title '" << (std::isfinite(P) ? "preload " + num(P / 1e3) + " kN" : std::string("")) << "'\n"
+      g << "set title '"
+        << (std::isfinite(P) ? "preload " + io::number_text(P / 1e3) + " kN" : std::string("")) << "'\n"
         << "set xlabel 'frequency (Hz)'\nset ylabel '" << (row == 0 ? "k_{eq} (MN/m^2)" : "c_{eq} (MN s/m^2)")
         << "'\nplot 'residuals.csv' skip 3 using (" << sel(P, 3) << ")?$2:1/0):($" << (row == 0 ? 6 : 9)
         << "/1e6) with points pt 7 ps 0.5 lc rgb 'black' title 'measured'";
@@ -460,7 +464,7 @@ std::string curves_script(const Diagnosis& d, const lab::MeasuredTable& t) {
         const double A = amps.empty() ? std::nan("") : amps[a];
         const std::string cond = sel(P, 1) + "&&" + (std::isfinite(A) ? sel(A, 2).substr(1) : "1");
         const std::string dash = a == 0 ? "" : " dt 2";
-        const std::string lab = std::isfinite(A) ? " A=" + num(A) : "";
+        const std::string lab = std::isfinite(A) ? " A=" + io::number_text(A) : "";
         g << ", 'curves.csv' skip 1 using (" << cond << ")?$3:1/0):($" << (row == 0 ? 4 : 5)
           << "/1e6) with lines lw 2 lc rgb '#c0392b'" << dash << " title 'baseline" << lab << "'";
         if (d.extended)
@@ -605,8 +609,8 @@ std::vector<LoopShape> write_loops(const fs::path& dir, const Diagnosis& d, cons
        "left\n"
     << "set multiplot layout " << rows << "," << cols << " title 'trackdyn diagnose: loops' noenhanced\n";
   for (const auto& s : order) {
-    g << "set title 'test " << s.test << ": " << num(s.frequency) << " Hz, " << num(s.preload / 1e3)
-      << " kN, A " << num(s.amplitude)
+    g << "set title 'test " << s.test << ": " << io::number_text(s.frequency) << " Hz, "
+      << io::number_text(s.preload / 1e3) << " kN, A " << io::number_text(s.amplitude)
       << "' noenhanced\nset xlabel 'displacement (mm)'\nset ylabel 'force (kN)'\n"
       << "plot 'loops.csv' skip 2 using ($1==" << s.test
       << "&&$2==0?$3*1e3:1/0):($4/1e3) with points pt 7 ps 0.2 "
@@ -708,8 +712,8 @@ Passage run_passage(const fs::path& dir, const fs::path& scenario_file, const Di
   std::ostringstream o;
   o << "metric,baseline,extended,relative_change\n";
   for (std::size_t i = 0; i < p.metrics.size(); ++i)
-    o << p.metrics[i] << ',' << num(p.baseline[i]) << ',' << num(p.extended[i]) << ','
-      << num(p.baseline[i] != 0.0 ? p.extended[i] / p.baseline[i] - 1.0 : std::nan("")) << '\n';
+    o << p.metrics[i] << ',' << io::number_text(p.baseline[i]) << ',' << io::number_text(p.extended[i]) << ','
+      << io::number_text(p.baseline[i] != 0.0 ? p.extended[i] / p.baseline[i] - 1.0 : std::nan("")) << '\n';
   io::write_text_file(dir / "passage_comparison.csv", o.str());
   return p;
 }
@@ -729,11 +733,12 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     o << ")";
   }
   o << ".\n\n## Data\n\n" << t.points.size() << " tests from `" << rq.data.string() << "`";
-  if (t.sample_length) o << " (sample length " << num(*t.sample_length) << " m; values per unit length)";
+  if (t.sample_length)
+    o << " (sample length " << io::number_text(*t.sample_length) << " m; values per unit length)";
   o << ". Variables that vary:\n\n";
   for (const auto& v : d.variables) {
     o << "- " << to_string(v.variable) << ": " << v.values.size() << " levels (";
-    for (std::size_t i = 0; i < v.values.size(); ++i) o << (i ? ", " : "") << num(v.values[i]);
+    for (std::size_t i = 0; i < v.values.size(); ++i) o << (i ? ", " : "") << io::number_text(v.values[i]);
     o << ")\n";
   }
   // What the reader did to the data (lab/measured_table.hpp): geometry, conversions, windows, rejections.
@@ -752,7 +757,7 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     << pct(d.noise.sigma_c) << ", estimated from " << d.noise.detail
     << ". Every residual below is ln(measured/model) divided by this noise; the fits use the same weighting "
        "(log objective, damping weight "
-    << num(d.damping_weight) << ").\n\n";
+    << io::number_text(d.damping_weight) << ").\n\n";
   for (const auto& n : d.notes) o << "- Note: " << n << "\n";
   if (figures)
     for (const auto& f : data_figures) o << "\n![" << f.substr(0, f.size() - 4) << "](" << f << ")\n";
@@ -824,8 +829,9 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     const std::vector<LoopShape> order = distinct_conditions(loops);
     for (std::size_t i = 0; i < std::min<std::size_t>(6, order.size()); ++i) {
       const auto& s = order[i];
-      o << "| " << s.test << " | " << num(s.frequency) << " | " << num(s.preload / 1e3) << " | "
-        << num(s.amplitude) << " | " << pct(s.distortion[0]) << " | " << pct(s.distortion[1]) << " | "
+      o << "| " << s.test << " | " << io::number_text(s.frequency) << " | "
+        << io::number_text(s.preload / 1e3) << " | " << io::number_text(s.amplitude) << " | "
+        << pct(s.distortion[0]) << " | " << pct(s.distortion[1]) << " | "
         << (std::isfinite(s.distortion[2]) ? pct(s.distortion[2]) : std::string("-")) << " |\n";
     }
     o << "\nA linear viscoelastic law makes elliptic loops (no higher harmonics); pointed loop ends and a "

@@ -16,8 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string num(double v) { return io::number_text(v); }
-
 double value_of(const lab::MeasuredPoint& p, Variable v) {
   switch (v) {
     case Variable::frequency:
@@ -102,7 +100,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
       if (&v == x) continue;
       key.push_back(v.level[i]);
       label += (label.empty() ? "" : ", ") + std::string(to_string(v.variable)) + " " +
-               num(v.values[static_cast<std::size_t>(v.level[i])]) + " " +
+               io::number_text(v.values[static_cast<std::size_t>(v.level[i])]) + " " +
                unit_of(v.variable, d.force_amplitude);
     }
     const auto [it, fresh] = series_of.emplace(key, static_cast<int>(series_of.size()));
@@ -174,7 +172,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
   {
     io::CsvWriter csv(
         dir / "shift_factors.csv", {"temperature_C", "log10_aT_free", "log10_aT_fitted", "bT_fitted"},
-        {"free: isotherms shifted onto each other (reference " + num(free.reference) +
+        {"free: isotherms shifted onto each other (reference " + io::number_text(free.reference) +
          " C); fitted: " + (fitted.active() ? fitted.describe() : std::string("no shift adopted"))});
     for (const auto& f : free.shifts)
       csv.row(
@@ -205,7 +203,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
                       {"isotherm", "temperature_C", "reduced_frequency_Hz", "k_storage_reduced_N_per_m2",
                        "k_loss_reduced_N_per_m2"},
                       {std::string("reduced frequency a_T f and moduli / b_T at T_ref = ") +
-                       num(use_fit ? fitted.reference : free.reference) + " C, shift: " +
+                       io::number_text(use_fit ? fitted.reference : free.reference) + " C, shift: " +
                        (use_fit ? fitted.describe() : std::string("free shifts of the isotherms"))});
     for (std::size_t i = 0; i < t.points.size(); ++i) {
       const auto& p = t.points[i];
@@ -250,14 +248,15 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
      << "set grid\nset logscale xy\nset key outside right font ',7' noenhanced\nset xlabel 'reduced "
         "frequency a_T f (Hz)'\n"
      << "set ylabel \"k' and k'' reduced by b_T (N/m^2)\"\n"
-     << "set title 'trackdyn diagnose: master curve at " << num(use_fit ? fitted.reference : free.reference)
-     << " C (" << (use_fit ? fitted.describe() : std::string("free shifts")) << ")' noenhanced\nplot ";
+     << "set title 'trackdyn diagnose: master curve at "
+     << io::number_text(use_fit ? fitted.reference : free.reference) << " C ("
+     << (use_fit ? fitted.describe() : std::string("free shifts")) << ")' noenhanced\nplot ";
   for (std::size_t l = 0; l < T->values.size(); ++l) {
     const std::string c = kColours[l % kColourCount];
     const std::string sel = "($1==" + std::to_string(l) + "?$3:1/0)";
     if (l) gm << ", \\\n     ";
     gm << "'master_curve.csv' skip 2 using " << sel << ":4 with points pt 7 ps 0.6 lc rgb '" << c
-       << "' title '" << num(T->values[l]) << " C', '' skip 2 using " << sel
+       << "' title '" << io::number_text(T->values[l]) << " C', '' skip 2 using " << sel
        << ":5 with points pt 6 ps 0.6 lc rgb '" << c << "' notitle";
   }
   if (use_fit)

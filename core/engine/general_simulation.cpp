@@ -19,10 +19,11 @@
 namespace trackdyn::engine {
 
 namespace {
-
 constexpr std::size_t ground = ground_dof;
+}  // namespace
 
-std::string fmt(const char* f, double a) { return failure::number(f, a); }
+// (a named namespace, not an anonymous one: Impl, declared in the header, holds these)
+namespace general_detail {
 
 /// A group of law elements between DOF pairs (p above q, or q the ground).
 struct LinkGroup {
@@ -36,7 +37,8 @@ struct LinkGroup {
       : host(std::move(law), std::move(lengths)) {}
 };
 
-}  // namespace
+}  // namespace general_detail
+using general_detail::LinkGroup;
 
 std::string needs_general_engine(const SimulationSetup& setup) {
   if (setup.track.discrete) return "a discretely supported track";
@@ -599,10 +601,11 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     }
     if (!(dt <= s.dt_critical))
       throw UnstableTimeStep(
-          fmt("%.4g", dt) + " s is above the stability limit of Zhai's explicit scheme: the " +
-          "track's highest frequency omega_max = " + fmt("%.4g", omega_max) +
-          " rad/s (with the rail's Rayleigh damping) allows at most " + fmt("%.4g", s.dt_critical) +
-          " s; use time_step <= " + fmt("%.4g", s.dt_critical) + " or an implicit scheme");
+          failure::number("%.4g", dt) + " s is above the stability limit of Zhai's explicit scheme: the " +
+          "track's highest frequency omega_max = " + failure::number("%.4g", omega_max) +
+          " rad/s (with the rail's Rayleigh damping) allows at most " +
+          failure::number("%.4g", s.dt_critical) +
+          " s; use time_step <= " + failure::number("%.4g", s.dt_critical) + " or an implicit scheme");
     s.solver->factor(Mf);
   } else {
     s.A = s.K;
@@ -673,8 +676,8 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
   const std::size_t progress_every = std::max<std::size_t>(1, setup_.steps / 100);
   auto law_failure = [&](LinkGroup* g, double t1, std::size_t step) {
     const long long idx = g->host.failed_index();
-    std::string msg = "numerical failure at t = " + fmt("%.6g", t1) + " s (step " + std::to_string(step) +
-                      "): " + g->where + "law '" + g->host.law().law().name() + "'";
+    std::string msg = "numerical failure at t = " + failure::number("%.6g", t1) + " s (step " +
+                      std::to_string(step) + "): " + g->where + "law '" + g->host.law().law().name() + "'";
     if (idx >= 0) msg += " failed at element " + std::to_string(g->index[static_cast<std::size_t>(idx)]);
     throw NumericalFailure(msg + ": " + g->host.message(), t1, step);
   };

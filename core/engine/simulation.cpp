@@ -39,7 +39,6 @@ inline double reduce_max(v4 m, v4 poison) {
   return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
 }
 
-std::string fmt(const char* f, double a) { return failure::number(f, a); }
 }  // namespace
 
 struct Simulation::Impl {
@@ -830,7 +829,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
           if (idx >= 0) {
             const std::size_t node = sg.first + static_cast<std::size_t>(idx);
             msg += " failed at node " + std::to_string(node) +
-                   " (x = " + fmt("%.4g", mesh.node_position(node)) + " m)";
+                   " (x = " + failure::number("%.4g", mesh.node_position(node)) + " m)";
           }
           throw NumericalFailure(msg + ": " + sg.host.message(), t1, step);
         }

@@ -40,8 +40,6 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-std::string num(double v) { return io::number_text(v); }
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 1.0 : v[v.size() / 2];
@@ -201,7 +199,8 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
         if (!(fp.lower < fp.upper) || fp.initial < fp.lower || fp.initial > fp.upper)
           throw scenario::InputError(freer.where(name) + "key 'fit.free." + name +
                                      "': need lower < upper and " + "lower <= initial <= upper (got " +
-                                     num(fp.lower) + ", " + num(fp.initial) + ", " + num(fp.upper) + ")");
+                                     io::number_text(fp.lower) + ", " + io::number_text(fp.initial) + ", " +
+                                     io::number_text(fp.upper) + ")");
       } else {
         fp.initial = freer.real(name, spec.unit, spec.doc, std::nullopt, spec.lower, spec.upper);
       }
@@ -259,13 +258,14 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
 
 void write_parameters(const fs::path& dir, const FitOutcome& r, double confidence) {
   std::ostringstream o;
-  const std::string c = num(confidence);
+  const std::string c = io::number_text(confidence);
   o << "parameter,unit,status,value,std_error,ci_lower,ci_upper,confidence,initial,lower_bound,upper_bound\n";
   for (const auto& p : r.parameters) {
     const std::string status = !p.free ? "fixed" : p.at_bound ? "free_at_bound" : "free";
-    o << p.name << ',' << p.unit << ',' << status << ',' << num(p.value) << ',' << num(p.std_error) << ','
-      << num(p.ci_lower) << ',' << num(p.ci_upper) << ',' << c << ',' << num(p.initial) << ',' << num(p.lower)
-      << ',' << num(p.upper) << '\n';
+    o << p.name << ',' << p.unit << ',' << status << ',' << io::number_text(p.value) << ','
+      << io::number_text(p.std_error) << ',' << io::number_text(p.ci_lower) << ','
+      << io::number_text(p.ci_upper) << ',' << c << ',' << io::number_text(p.initial) << ','
+      << io::number_text(p.lower) << ',' << io::number_text(p.upper) << '\n';
   }
   io::write_text_file(dir / "parameters.csv", o.str());
 }
@@ -328,18 +328,20 @@ void write_figure(const fs::path& dir, const lab::MeasuredTable& t, bool curves,
     << " (points: data, lines: model)' noenhanced\n";
   for (int row = 0; row < 2; ++row) {
     for (double P : preloads) {
-      const std::string sel = "($2==" + num(P) + "?$3:1/0)";
-      g << "set title 'preload " << num(P / 1e3) << " kN'\nset xlabel 'frequency (Hz)'\n";
+      const std::string sel = "($2==" + io::number_text(P) + "?$3:1/0)";
+      g << "set title 'preload " << io::number_text(P / 1e3) << " kN'\nset xlabel 'frequency (Hz)'\n";
       if (row == 0) {
         g << "set key bottom right\nset ylabel 'k_{eq} (MN/m^2)'\n";
         g << "plot 'residuals.csv' skip 1 using " << sel << ":($6/1e6) with points pt 7 title 'data', "
-          << (curves ? "'model_curves.csv' skip 1 using ($1==" + num(P) + "?$2:1/0):($3/1e6) with lines lw 2"
+          << (curves ? "'model_curves.csv' skip 1 using ($1==" + io::number_text(P) +
+                           "?$2:1/0):($3/1e6) with lines lw 2"
                      : "'residuals.csv' skip 1 using " + sel + ":($7/1e6) with linespoints lw 2")
           << " title 'model'\n";
       } else {
         g << "set key top right\nset ylabel 'c_{eq} (MN s/m^2)'\n";
         g << "plot 'residuals.csv' skip 1 using " << sel << ":($9/1e6) with points pt 7 title 'data', "
-          << (curves ? "'model_curves.csv' skip 1 using ($1==" + num(P) + "?$2:1/0):($4/1e6) with lines lw 2"
+          << (curves ? "'model_curves.csv' skip 1 using ($1==" + io::number_text(P) +
+                           "?$2:1/0):($4/1e6) with lines lw 2"
                      : "'residuals.csv' skip 1 using " + sel + ":($10/1e6) with linespoints lw 2")
           << " title 'model'\n";
       }
@@ -353,9 +355,10 @@ void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutco
   std::ostringstream o;
   const auto schema = setup.law->schema();
   o << "# Law fitted by `trackdyn fit` to " << rq.data.filename().string() << " (objective "
-    << to_string(setup.objective) << ", damping weight " << num(setup.damping_weight) << ", model "
-    << to_string(setup.model) << ").\n"
-    << "# RMS relative error: k_eq " << num(100 * r.rms_rel_k) << " %, c_eq " << num(100 * r.rms_rel_c)
+    << to_string(setup.objective) << ", damping weight " << io::number_text(setup.damping_weight)
+    << ", model " << to_string(setup.model) << ").\n"
+    << "# RMS relative error: k_eq " << io::number_text(100 * r.rms_rel_k) << " %, c_eq "
+    << io::number_text(100 * r.rms_rel_c)
     << " %.\n# Paste into a scenario ([foundation] or [variants.foundation]); for a lab protocol rename the\n"
     << "# tables to [law] and [law.parameters].\n"
     << "[foundation]\ntype = \"nodal\"\nlaw = \"" << setup.law->name() << "\"\n[foundation.parameters]\n";
@@ -363,7 +366,7 @@ void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutco
     const auto& e = r.parameters[k];
     o << schema[k].name << " = " << plugin::value_text(schema[k], r.values[k]);
     if (e.free && std::isfinite(e.std_error))
-      o << "  # " << schema[k].unit << ", fitted, +- " << num(e.std_error) << " (1 sigma)";
+      o << "  # " << schema[k].unit << ", fitted, +- " << io::number_text(e.std_error) << " (1 sigma)";
     else if (e.free)
       o << "  # " << schema[k].unit << ", fitted" << (e.at_bound ? " (at a bound)" : "");
     else
@@ -444,8 +447,8 @@ void write_noise(const fs::path& dir, const Setup& s, const FitOutcome& clean, c
   d << '\n';
   for (std::size_t i = 0; i < ns.values.size(); ++i) {
     d << i;
-    for (double v : ns.values[i]) d << ',' << num(v);
-    for (double v : ns.std_errors[i]) d << ',' << num(v);
+    for (double v : ns.values[i]) d << ',' << io::number_text(v);
+    for (double v : ns.std_errors[i]) d << ',' << io::number_text(v);
     d << '\n';
   }
   io::write_text_file(dir / "noise_draws.csv", d.str());
@@ -465,9 +468,10 @@ void write_noise(const fs::path& dir, const Setup& s, const FitOutcome& clean, c
     }
     for (std::size_t i = 0; i < ns.values.size(); ++i) m2 += (ns.values[i][j] - m) * (ns.values[i][j] - m);
     const double sd = n > 1 ? std::sqrt(m2 / (n - 1)) : 0.0;
-    o << schema[fp.index].name << ',' << num(ref) << ',' << num(m) << ',' << num(sd) << ','
-      << num(100 * sd / std::abs(ref)) << ',' << num(100 * (m - ref) / std::abs(ref)) << ',' << num(se) << ','
-      << num(cov) << ',' << num(s.fit.confidence) << ',' << ns.values.size() << '\n';
+    o << schema[fp.index].name << ',' << io::number_text(ref) << ',' << io::number_text(m) << ','
+      << io::number_text(sd) << ',' << io::number_text(100 * sd / std::abs(ref)) << ','
+      << io::number_text(100 * (m - ref) / std::abs(ref)) << ',' << io::number_text(se) << ','
+      << io::number_text(cov) << ',' << io::number_text(s.fit.confidence) << ',' << ns.values.size() << '\n';
     summary.push_back({{"parameter", schema[fp.index].name},
                        {"reference", ref},
                        {"mean", m},
@@ -538,7 +542,7 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
     c << '\n';
     for (std::size_t i = 0; i < s.fit.free.size(); ++i) {
       c << s.fit.law->schema()[s.fit.free[i].index].name;
-      for (double v : r.correlation[i]) c << ',' << num(v);
+      for (double v : r.correlation[i]) c << ',' << io::number_text(v);
       c << '\n';
     }
     io::write_text_file(dir.path() / "correlation.csv", c.str());
@@ -587,9 +591,9 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
 
   if (!rq.quiet) {
     std::ostringstream o;
-    o << "fit: " << s.fit.law->name() << " on " << table.points.size() << " points: SSR " << num(r.ssr)
-      << ", RMS relative error k_eq " << num(100 * r.rms_rel_k) << " %, c_eq " << num(100 * r.rms_rel_c)
-      << " %\n";
+    o << "fit: " << s.fit.law->name() << " on " << table.points.size() << " points: SSR "
+      << io::number_text(r.ssr) << ", RMS relative error k_eq " << io::number_text(100 * r.rms_rel_k)
+      << " %, c_eq " << io::number_text(100 * r.rms_rel_c) << " %\n";
     const auto schema = s.fit.law->schema();
     for (std::size_t k = 0; k < r.parameters.size(); ++k) {
       const auto& p = r.parameters[k];
@@ -598,8 +602,8 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
       if (!p.free)
         o << " (fixed)";
       else if (std::isfinite(p.std_error))
-        o << "  [" << num(p.ci_lower) << ", " << num(p.ci_upper) << "] (" << num(100 * s.fit.confidence)
-          << " %)";
+        o << "  [" << io::number_text(p.ci_lower) << ", " << io::number_text(p.ci_upper) << "] ("
+          << io::number_text(100 * s.fit.confidence) << " %)";
       else if (p.at_bound)
         o << " (at a bound)";
       o << '\n';

@@ -1,4 +1,5 @@
 #include "integrator/schemes.hpp"
+#include "io/text.hpp"
 
 #include "integrator/stability.hpp"
 
@@ -10,15 +11,10 @@ namespace trackdyn::integrator {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
-
 void require_in(const char* what, double x, double lower, double upper, const char* range) {
   if (!(std::isfinite(x) && x >= lower && x <= upper))
-    throw std::invalid_argument(std::string(what) + " = " + num(x) + " is outside its range " + range);
+    throw std::invalid_argument(std::string(what) + " = " + io::number_text(x, 6) + " is outside its range " +
+                                range);
 }
 
 // A member of the generalised-alpha family from its four weights.
@@ -36,11 +32,12 @@ SchemeChoice member(SchemeKind kind, double alpha_m, double alpha_f, double gamm
 
 SchemeChoice newmark(double beta, double gamma) {
   if (!(std::isfinite(beta) && beta > 0.0 && beta <= 1.0))
-    throw std::invalid_argument("newmark: beta = " + num(beta) + " is outside its range (0, 1]");
+    throw std::invalid_argument("newmark: beta = " + io::number_text(beta, 6) +
+                                " is outside its range (0, 1]");
   require_in("newmark: gamma", gamma, 0.5, 1.5, "[0.5, 1.5]");
   if (!(2.0 * beta >= gamma))
     throw std::invalid_argument(
-        "newmark: beta = " + num(beta) + ", gamma = " + num(gamma) +
+        "newmark: beta = " + io::number_text(beta, 6) + ", gamma = " + io::number_text(gamma, 6) +
         " is only conditionally stable; unconditional stability needs 2 beta >= gamma >= 1/2");
   return member(SchemeKind::newmark, 0.0, 0.0, gamma, beta);
 }
@@ -61,7 +58,8 @@ SchemeChoice zhai(double psi, double phi) {
   require_in("zhai: psi", psi, 0.0, 1.0, "[0, 1]");
   require_in("zhai: phi", phi, 0.5, 1.0, "[0.5, 1] (phi < 1/2 grows for every time step)");
   if (!(zhai_critical_omega(psi, phi) > 0.0))
-    throw std::invalid_argument("zhai: psi = " + num(psi) + ", phi = " + num(phi) +
+    throw std::invalid_argument("zhai: psi = " + io::number_text(psi, 6) +
+                                ", phi = " + io::number_text(phi, 6) +
                                 " is unstable for every time step (psi = phi = 0.5 is the usual choice)");
   SchemeChoice s;
   s.kind = SchemeKind::zhai;
@@ -88,7 +86,8 @@ ImplicitCoefficients implicit_coefficients(const SchemeChoice& scheme, double dt
   if (scheme.kind == SchemeKind::zhai)
     throw std::invalid_argument("implicit_coefficients: zhai is an explicit scheme (use zhai_coefficients)");
   if (!(std::isfinite(dt) && dt > 0.0))
-    throw std::invalid_argument("implicit_coefficients: time step " + num(dt) + " must be > 0");
+    throw std::invalid_argument("implicit_coefficients: time step " + io::number_text(dt, 6) +
+                                " must be > 0");
   if (!(scheme.beta > 0.0)) throw std::invalid_argument("implicit_coefficients: beta must be > 0");
   if (!(scheme.alpha_f < 1.0)) throw std::invalid_argument("implicit_coefficients: alpha_f must be < 1");
   const double b = scheme.beta, g = scheme.gamma, am = scheme.alpha_m, af = scheme.alpha_f;
@@ -126,7 +125,7 @@ ZhaiCoefficients zhai_coefficients(const SchemeChoice& scheme, double dt, bool f
     throw std::invalid_argument("zhai_coefficients: the scheme is not zhai (" + scheme_name(scheme.kind) +
                                 ")");
   if (!(std::isfinite(dt) && dt > 0.0))
-    throw std::invalid_argument("zhai_coefficients: time step " + num(dt) + " must be > 0");
+    throw std::invalid_argument("zhai_coefficients: time step " + io::number_text(dt, 6) + " must be > 0");
   const double psi = first ? 0.0 : scheme.zhai_psi, phi = first ? 0.0 : scheme.zhai_phi;
   ZhaiCoefficients z;
   z.u_v = dt;

@@ -49,11 +49,11 @@ std::runtime_error write_failed(const std::filesystem::path& file) {
                             (e ? std::strerror(e) : "I/O error") + " (disk full or not writable?)");
 }
 
-std::string number_text(double v) {
+std::string number_text(double v, int significant_digits) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", significant_digits, v);
   return b;
 }
 

@@ -21,8 +21,9 @@ namespace trackdyn::io {
 [[nodiscard]] std::runtime_error write_failed(const std::filesystem::path& file);
 /// Write `text` to `file` (replacing it); throws write_failed(file) on failure.
 void write_text_file(const std::filesystem::path& file, std::string_view text);
-/// Text of a number for CSV and reports: %.10g (nan, inf, -inf).
-[[nodiscard]] std::string number_text(double v);
+/// Text of a number for CSV, reports and messages: %.<significant_digits>g (nan, inf, -inf).
+/// The one formatter of numbers in text: messages use 4 or 6 digits, files 10.
+[[nodiscard]] std::string number_text(double v, int significant_digits = 10);
 /// The shortest text that reads back to the same double (std::to_chars; valid TOML for finite v).
 [[nodiscard]] std::string round_trip_text(double v);
 

@@ -1,4 +1,5 @@
 #include "irregularity/irregularity.hpp"
+#include "io/text.hpp"
 
 #include "scenario/input_error.hpp"
 
@@ -37,12 +38,6 @@ double primitive(const Spectrum& s, double w) {
   // A Wc^2/((W^2+Wr^2)(W^2+Wc^2)) = A Wc^2/(Wc^2-Wr^2) (1/(W^2+Wr^2) - 1/(W^2+Wc^2))
   const double c = s.A * s.omega_c * s.omega_c / (s.omega_c * s.omega_c - s.omega_r * s.omega_r);
   return c * (std::atan(w / s.omega_r) / s.omega_r - std::atan(w / s.omega_c) / s.omega_c);
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
 }
 
 double raised_cosine(double depth, double length, double offset) {
@@ -169,8 +164,8 @@ Profile read_measured(const std::filesystem::path& file, double lambda_min, doub
         throw scenario::InputError(at(row) + "column '" + names[c] + "': '" + cells[c] + "' is not finite");
     }
     if (!xs.empty() && !(v[0] > xs.back()))
-      throw scenario::InputError(at(row) + "column 'x_m': " + num(v[0]) +
-                                 " m does not increase (previous row " + num(xs.back()) +
+      throw scenario::InputError(at(row) + "column 'x_m': " + io::number_text(v[0], 6) +
+                                 " m does not increase (previous row " + io::number_text(xs.back(), 6) +
                                  " m); positions must be strictly increasing");
     xs.push_back(v[0]);
     rs.push_back(v[1]);

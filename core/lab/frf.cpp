@@ -44,12 +44,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kGolden = 0.38196601125010515;  // (3 - sqrt 5) / 2
 constexpr int kMaxRefinements = 200;
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 /// Runs fn(0..n-1) on up to `jobs` threads; the first exception stops the others and is rethrown.
 /// SIGINT/SIGTERM (io/interrupt.hpp) stops at the next task.
 void parallel_for(std::size_t n, unsigned jobs, const std::function<void(std::size_t)>& fn) {
@@ -150,7 +144,7 @@ FrfPoint evaluate(const FrfCurveSpec& s, double f, const FrfNumerics& n) {
 }
 
 std::string curve_label(const FrfCurveSpec& s) {
-  return "case '" + s.case_name + "', P = " + num(s.preload) + " N, " + method_name(s.method);
+  return "case '" + s.case_name + "', P = " + io::number_text(s.preload, 6) + " N, " + method_name(s.method);
 }
 
 }  // namespace
@@ -302,7 +296,7 @@ std::vector<FrfCurve> compute_curves(const std::vector<FrfCurveSpec>& specs, con
     curve.points[t.point] = evaluate(curve.spec, curve.points[t.point].frequency, n);
     if (remaining[t.curve].fetch_sub(1) == 1)
       report("frf: " + curve_label(curve.spec) + ": " + std::to_string(curve.points.size()) +
-             " grid points done (" + num(elapsed()) + " s)");
+             " grid points done (" + io::number_text(elapsed(), 6) + " s)");
   });
 
   // Peaks of every curve, refined in parallel (each refinement is sequential).
@@ -330,9 +324,9 @@ std::vector<FrfCurve> compute_curves(const std::vector<FrfCurveSpec>& specs, con
     t.peak = refine_peak(
         curve.points, t.index, [&](double f) { return evaluate(curve.spec, f, n); }, n.peak_resolution,
         t.added);
-    report("frf: " + curve_label(curve.spec) + ": peak at " + num(t.peak.frequency) +
-           " Hz, |H| = " + num(std::abs(t.peak.H)) + " m/N (" + std::to_string(t.peak.evaluations) +
-           " refinements, " + num(elapsed()) + " s)");
+    report("frf: " + curve_label(curve.spec) + ": peak at " + io::number_text(t.peak.frequency, 6) +
+           " Hz, |H| = " + io::number_text(std::abs(t.peak.H), 6) + " m/N (" +
+           std::to_string(t.peak.evaluations) + " refinements, " + io::number_text(elapsed(), 6) + " s)");
   });
   for (auto& t : peak_tasks) {
     FrfCurve& curve = curves[t.curve];
@@ -424,14 +418,14 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
     c.frequency_step = cr.real("frequency_step", "Hz", "grid step", std::nullopt, 1e-6, 1e4);
     if (c.frequency_max < c.frequency_min)
       throw scenario::InputError(cr.where("frequency_max") + "key '" + cr.path("frequency_max") +
-                                 "': value " + num(c.frequency_max) +
-                                 " Hz is below frequency_min = " + num(c.frequency_min) + " Hz; allowed [" +
-                                 num(c.frequency_min) + ", 10000] Hz");
+                                 "': value " + io::number_text(c.frequency_max, 6) +
+                                 " Hz is below frequency_min = " + io::number_text(c.frequency_min, 6) +
+                                 " Hz; allowed [" + io::number_text(c.frequency_min, 6) + ", 10000] Hz");
     if ((c.frequency_max - c.frequency_min) / c.frequency_step > 1e5)
       throw scenario::InputError(cr.where("frequency_step") + "key '" + cr.path("frequency_step") +
-                                 "': value " + num(c.frequency_step) +
+                                 "': value " + io::number_text(c.frequency_step, 6) +
                                  " Hz gives more than 100000 grid points; allowed >= " +
-                                 num((c.frequency_max - c.frequency_min) / 1e5) + " Hz");
+                                 io::number_text((c.frequency_max - c.frequency_min) / 1e5, 6) + " Hz");
     if (cr.has("settle_time"))
       c.settle_time =
           cr.real("settle_time", "s", "harmonic forcing before measuring", std::nullopt, 0.0, 1e5);

@@ -20,13 +20,6 @@ using scenario::InputError;
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
 std::string lower(std::string s) {
   for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -63,8 +56,8 @@ double index_quantity(scenario::Reader& r, std::string_view key, Dimension dimen
   if (!unit) fail("has a unit that is not " + std::string(dimension_name(dimension)) + ": " + why);
   const double value = std::pow(unit->factor, power) * v + unit->offset;
   if (value < lower || value > upper)
-    fail("is " + num(value) + " " + si + ", outside the allowed range [" + num(lower) + ", " + num(upper) +
-         "] " + si + " (" + std::string(doc) + ")");
+    fail("is " + io::number_text(value) + " " + si + ", outside the allowed range [" +
+         io::number_text(lower) + ", " + io::number_text(upper) + "] " + si + " (" + std::string(doc) + ")");
   r.resolved[std::string(key)] = value;
   return value;
 }

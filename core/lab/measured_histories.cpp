@@ -39,12 +39,6 @@ constexpr double kNoiseFactor = 4.0;     // tolerance >= 4 standard errors of a 
 constexpr int kCycleHarmonics = 5;       // harmonics of the per-cycle fits
 constexpr double kNominalTolerance = 0.05;
 
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 std::string percent(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.2g %%", 100.0 * v);
@@ -142,8 +136,9 @@ HistoryIndex load_history_index(const fs::path& file) {
       "fit_rejection", "1",
       "fit quality (rms residual / rms first harmonic) above which a record is left out", 0.25, 1e-4, 10.0);
   if (idx.fit_rejection < idx.fit_warning)
-    throw InputError(m->where("fit_rejection") + "key 'measured.fit_rejection': " + num(idx.fit_rejection) +
-                     " is below fit_warning = " + num(idx.fit_warning) +
+    throw InputError(m->where("fit_rejection") +
+                     "key 'measured.fit_rejection': " + io::number_text(idx.fit_rejection, 6) +
+                     " is below fit_warning = " + io::number_text(idx.fit_warning, 6) +
                      ": a record is warned about before it is "
                      "left out (fit_warning <= fit_rejection)");
   m->finish(measured_keys);
@@ -364,7 +359,8 @@ History read_history(const fs::path& file) {
   if (h.t.size() < kMinSamples)
     throw InputError(at(f, h.line.empty() ? header_row : h.line.back()) + "only " +
                      std::to_string(h.t.size()) + " samples; a history needs at least " +
-                     std::to_string(kMinSamples) + " (and " + num(kMinSamplesPerCycle) + " per cycle)");
+                     std::to_string(kMinSamples) + " (and " + io::number_text(kMinSamplesPerCycle, 6) +
+                     " per cycle)");
   return h;
 }
 
@@ -537,19 +533,20 @@ HistoryWindow select_window(const History& h, const HistoryTest& test, const Win
     a = static_cast<std::size_t>(std::lower_bound(h.t.begin(), h.t.end(), t0) - h.t.begin());
     const auto e = std::upper_bound(h.t.begin(), h.t.end(), t1);
     if (a >= n || e == h.t.begin() || static_cast<std::size_t>(e - h.t.begin()) <= a + 1)
-      throw InputError(at(f, h.line.back()) + "time_window = [" + num(t0) + ", " + num(t1) +
-                       "] s holds fewer than 2 samples of the record (" + num(h.t.front()) + " .. " +
-                       num(h.t.back()) + " s; " + entry_ref(test) +
-                       "): check the window and the time unit (s)");
+      throw InputError(at(f, h.line.back()) + "time_window = [" + io::number_text(t0, 6) + ", " +
+                       io::number_text(t1, 6) + "] s holds fewer than 2 samples of the record (" +
+                       io::number_text(h.t.front(), 6) + " .. " + io::number_text(h.t.back(), 6) + " s; " +
+                       entry_ref(test) + "): check the window and the time unit (s)");
     b = static_cast<std::size_t>(e - h.t.begin()) - 1;
-    stretch_text = " in time_window = [" + num(t0) + ", " + num(t1) + "] s";
+    stretch_text = " in time_window = [" + io::number_text(t0, 6) + ", " + io::number_text(t1, 6) + "] s";
   } else {
     const double t_skip = h.t.front() + test.skip_cycles * T;
     a = static_cast<std::size_t>(std::lower_bound(h.t.begin(), h.t.end(), t_skip - 0.5 * dt) - h.t.begin());
     if (a >= n)
       throw InputError(at(f, h.line.back()) + "skip_cycles = " + std::to_string(test.skip_cycles) + " at " +
-                       num(test.frequency) + " Hz drops the whole record (" + num(h.t.front()) + " .. " +
-                       num(h.t.back()) + " s; " + entry_ref(test) +
+                       io::number_text(test.frequency, 6) + " Hz drops the whole record (" +
+                       io::number_text(h.t.front(), 6) + " .. " + io::number_text(h.t.back(), 6) + " s; " +
+                       entry_ref(test) +
                        "): lower skip_cycles, check the frequency (Hz) and the time unit (s)");
     if (test.skip_cycles > 0) stretch_text = " after skip_cycles = " + std::to_string(test.skip_cycles);
   }
@@ -558,8 +555,9 @@ HistoryWindow select_window(const History& h, const HistoryTest& test, const Win
   if (record.n < 1) {
     const double available = (h.t[b] - h.t[a] + dt) / T;
     throw InputError(last + "the " + (test.time_window ? "time window" : "record") + stretch_text +
-                     " covers " + num(available) + " cycles (" + num(h.t[a]) + " .. " + num(h.t[b]) +
-                     " s at " + num(test.frequency) + " Hz, " + entry_ref(test) +
+                     " covers " + io::number_text(available, 6) + " cycles (" + io::number_text(h.t[a], 6) +
+                     " .. " + io::number_text(h.t[b], 6) + " s at " + io::number_text(test.frequency, 6) +
+                     " Hz, " + entry_ref(test) +
                      "); at least one whole cycle is needed: check the frequency (Hz), the time unit (s)" +
                      (test.skip_cycles > 0 ? " and skip_cycles"
                       : test.time_window   ? " and the time window"
@@ -570,8 +568,9 @@ HistoryWindow select_window(const History& h, const HistoryTest& test, const Win
     const double per_cycle = span > 0.0 ? static_cast<double>(count - 1) / (span * test.frequency) : 0.0;
     if (per_cycle < kMinSamplesPerCycle)
       throw InputError(at(f, h.line[first]) + what + " (" + std::to_string(cycles) + " cycles at " +
-                       num(test.frequency) + " Hz from this line on, " + entry_ref(test) + ") has " +
-                       num(per_cycle) + " samples per cycle; at least " + num(kMinSamplesPerCycle) +
+                       io::number_text(test.frequency, 6) + " Hz from this line on, " + entry_ref(test) +
+                       ") has " + io::number_text(per_cycle, 6) + " samples per cycle; at least " +
+                       io::number_text(kMinSamplesPerCycle, 6) +
                        " are needed: sample faster, or check the frequency (Hz) and the time unit (s)");
   };
   check_sampling(a, b - a + 1, record.n, "the record");
@@ -594,7 +593,7 @@ HistoryWindow select_window(const History& h, const HistoryTest& test, const Win
           std::to_string(record.n) + " (at least " + std::to_string(need) +
           " needed); choose the window with skip_cycles, cycles or time_window, raise steady_tolerance, "
           "or check the frequency (" +
-          num(test.frequency) + " Hz)";
+          io::number_text(test.frequency, 6) + " Hz)";
       return w;
     }
     w.first_cycle = static_cast<int>(j0);
@@ -606,9 +605,10 @@ HistoryWindow select_window(const History& h, const HistoryTest& test, const Win
     w.cycles = test.cycles.value_or(record.n);
     if (w.cycles > record.n)
       throw InputError(last + "the " + (test.time_window ? "time window" : "record") + " holds " +
-                       std::to_string(record.n) + " whole cycles" + stretch_text + " (" + num(h.t[a]) +
-                       " .. " + num(h.t[b]) + " s at " + num(test.frequency) + " Hz) but cycles = " +
-                       std::to_string(w.cycles) + " (" + entry_ref(test) + "): lower cycles" +
+                       std::to_string(record.n) + " whole cycles" + stretch_text + " (" +
+                       io::number_text(h.t[a], 6) + " .. " + io::number_text(h.t[b], 6) + " s at " +
+                       io::number_text(test.frequency, 6) + " Hz) but cycles = " + std::to_string(w.cycles) +
+                       " (" + entry_ref(test) + "): lower cycles" +
                        (test.skip_cycles > 0 ? " or skip_cycles"
                         : test.time_window   ? " or widen the window"
                                              : ""));
@@ -637,8 +637,9 @@ std::string window_text(const ExtractedTest& e, const History& h) {
   const HistoryWindow& w = e.window;
   const HistoryTest& t = e.test;
   const std::size_t last = w.first + w.count - 1;
-  const std::string where = num(e.window_start) + " .. " + num(e.window_end) + " s, lines " +
-                            std::to_string(h.line[w.first]) + " .. " + std::to_string(h.line[last]);
+  const std::string where = io::number_text(e.window_start, 6) + " .. " + io::number_text(e.window_end, 6) +
+                            " s, lines " + std::to_string(h.line[w.first]) + " .. " +
+                            std::to_string(h.line[last]);
   const std::string amplitudes = "between cycles |F1|, |U1|, k_eq, c_eq within +-" + percent(w.force_spread) +
                                  ", +-" + percent(w.displacement_spread) + ", +-" +
                                  percent(w.stiffness_spread) + ", +-" + percent(w.damping_spread);
@@ -650,8 +651,8 @@ std::string window_text(const ExtractedTest& e, const History& h) {
            std::to_string(w.first_cycle) + " cycle(s) dropped at the start, " + std::to_string(after) +
            " at the end";
   }
-  std::string rule = t.time_window ? "time_window = [" + num(t.time_window->first) + ", " +
-                                         num(t.time_window->second) + "] s"
+  std::string rule = t.time_window ? "time_window = [" + io::number_text(t.time_window->first, 6) + ", " +
+                                         io::number_text(t.time_window->second, 6) + "] s"
                                    : "";
   if (t.skip_cycles > 0) rule += "skip_cycles = " + std::to_string(t.skip_cycles);
   if (t.cycles) rule += std::string(rule.empty() ? "" : ", ") + "cycles = " + std::to_string(*t.cycles);
@@ -670,11 +671,12 @@ ExtractedHistories extract_histories(const fs::path& index_file) {
   table.sample_length = out.index.sample_length;
   table.quantity = "stiffness";
   const double L = out.index.sample_length.value_or(1.0);
-  table.geometry = out.index.sample_length
-                       ? "time histories per sample, divided by the sample length " + num(L) + " m"
-                       : "time histories per metre of sample (per_unit_length = true)";
+  table.geometry = out.index.sample_length ? "time histories per sample, divided by the sample length " +
+                                                 io::number_text(L, 6) + " m"
+                                           : "time histories per metre of sample (per_unit_length = true)";
   if (out.index.sample_length)
-    add_unique(table.conversions, "per sample -> per unit length: / sample_length " + num(L) + " m");
+    add_unique(table.conversions,
+               "per sample -> per unit length: / sample_length " + io::number_text(L, 6) + " m");
   add_unique(table.conversions,
              std::string(
                  "preload and amplitude: measured in each window (the fitted mean force, and |F1| or |U1| of "
@@ -727,7 +729,8 @@ ExtractedHistories extract_histories(const fs::path& index_file) {
     const std::string window_words =
         " over " + std::to_string(e.window.cycles) + " cycles from this line (" + entry_ref(test) + ")";
     if (!(q.k_eq > 0.0))
-      throw InputError(here + "the first harmonic gives k_eq = " + num(q.k_eq) + " N/m <= 0" + window_words +
+      throw InputError(here + "the first harmonic gives k_eq = " + io::number_text(q.k_eq, 6) + " N/m <= 0" +
+                       window_words +
                        ": force and displacement are in antiphase; both must be positive in compression "
                        "(the force pushes back, the displacement shortens the sample): flip the sign of one "
                        "column");
@@ -737,10 +740,11 @@ ExtractedHistories extract_histories(const fs::path& index_file) {
       const double ratio = measured / *test.amplitude;
       if (!(ratio > 0.1 && ratio < 10.0))
         throw InputError(here + "the record's first-harmonic " +
-                         (test.force_amplitude ? "force amplitude is " + num(measured) +
-                                                     " N but amplitude = " + num(*test.amplitude) + " N"
-                                               : "displacement amplitude is " + num(measured) +
-                                                     " m but amplitude_m = " + num(*test.amplitude) + " m") +
+                         (test.force_amplitude
+                              ? "force amplitude is " + io::number_text(measured, 6) +
+                                    " N but amplitude = " + io::number_text(*test.amplitude, 6) + " N"
+                              : "displacement amplitude is " + io::number_text(measured, 6) +
+                                    " m but amplitude_m = " + io::number_text(*test.amplitude, 6) + " m") +
                          window_words + ": a unit mistake (kN for N, mm for m) in the history or the index?");
     }
     // Fit quality: what the model leaves, against the first harmonic's rms.
@@ -752,14 +756,14 @@ ExtractedHistories extract_histories(const fs::path& index_file) {
         "the harmonic fit leaves " + percent(quality) + " of the first harmonic's rms in the " +
         (force_worse ? "force" : "displacement") + " over " + std::to_string(e.window.cycles) + " cycles";
     if (quality > out.index.fit_rejection) {
-      reject(quality_text + " (fit_rejection = " + num(out.index.fit_rejection) +
-             "): not a steady harmonic record at " + num(test.frequency) +
+      reject(quality_text + " (fit_rejection = " + io::number_text(out.index.fit_rejection, 6) +
+             "): not a steady harmonic record at " + io::number_text(test.frequency, 6) +
              " Hz (a ramp or transient in the window, another frequency, or noise?)");
       continue;
     }
     if (quality > out.index.fit_warning)
-      table.warnings.push_back(test_name(test) + ": " + quality_text +
-                               " (above fit_warning = " + num(out.index.fit_warning) + "; kept)");
+      table.warnings.push_back(test_name(test) + ": " + quality_text + " (above fit_warning = " +
+                               io::number_text(out.index.fit_warning, 6) + "; kept)");
     if (!e.window.automatic && !e.window.steady)
       table.warnings.push_back(
           test_name(test) +
@@ -784,27 +788,27 @@ ExtractedHistories extract_histories(const fs::path& index_file) {
     p.source = source;
     if (p.amplitude && p.nominal_amplitude &&
         std::abs(*p.amplitude - *p.nominal_amplitude) > kNominalTolerance * *p.nominal_amplitude)
-      table.warnings.push_back(test_name(test) + ": the measured " +
-                               (p.force_amplitude ? "force" : "displacement") + " amplitude " +
-                               num(*p.amplitude) + (p.force_amplitude ? " N" : " m") + " is " +
-                               percent(*p.amplitude / *p.nominal_amplitude - 1.0) + " off the nominal " +
-                               num(*p.nominal_amplitude) + ": the measured value drives the models");
+      table.warnings.push_back(
+          test_name(test) + ": the measured " + (p.force_amplitude ? "force" : "displacement") +
+          " amplitude " + io::number_text(*p.amplitude, 6) + (p.force_amplitude ? " N" : " m") + " is " +
+          percent(*p.amplitude / *p.nominal_amplitude - 1.0) + " off the nominal " +
+          io::number_text(*p.nominal_amplitude, 6) + ": the measured value drives the models");
     if (p.nominal_preload && std::abs(*p.preload - *p.nominal_preload) >
                                  kNominalTolerance * std::max(std::abs(*p.nominal_preload), F1))
       table.warnings.push_back(
-          test_name(test) + ": the measured mean force " + num(*p.preload) +
-          " N is off the nominal preload " + num(*p.nominal_preload) +
+          test_name(test) + ": the measured mean force " + io::number_text(*p.preload, 6) +
+          " N is off the nominal preload " + io::number_text(*p.nominal_preload, 6) +
           " N by more than 5 % (of the larger of the preload and |F1|): the measured value "
           "drives the models");
     // The same plausibility as the measured-table reader (the written table must read back).
     if (!(p.k_eq > 1e5 && p.k_eq < 1e11))
       throw InputError(
-          here + "k_eq = " + num(p.k_eq) + " N/m^2 per unit length" + window_words +
+          here + "k_eq = " + io::number_text(p.k_eq, 6) + " N/m^2 per unit length" + window_words +
           " is implausible for a resilient component (1e5 .. 1e11 N/m^2): is the force in N, the "
           "displacement in m (not kN, mm) and the sample length right?");
     if (!(p.c_eq >= 0.0))
       throw InputError(
-          here + "c_eq = " + num(p.c_eq) + " N s/m^2 < 0" + window_words +
+          here + "c_eq = " + io::number_text(p.c_eq, 6) + " N s/m^2 < 0" + window_words +
           ": the force lags the displacement, but a passive component dissipates (the force "
           "leads); are both channels sampled at the same instants (no time shift between them)?");
     table.trimmed.push_back(window_text(e, h));

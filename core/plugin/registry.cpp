@@ -50,12 +50,6 @@ std::shared_ptr<const td_law> host_copy(const td_law& law) {
   return copy;
 }
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-
 // Non-empty, trimmed items of a `sep`-separated list.
 std::vector<std::string> split_list(const char* text, char sep) {
   std::vector<std::string> out;
@@ -91,16 +85,18 @@ void check_schema(const fs::path& file, const td_law& law) {
     if (p.unit == nullptr || p.doc == nullptr) fail("parameter '" + n + "' has no unit or doc");
     if (p.kind == TD_PARAM_REAL) {
       if (std::isnan(p.lower) || std::isnan(p.upper) || p.lower > p.upper)
-        fail("parameter '" + n + "' has bounds [" + num(p.lower) + ", " + num(p.upper) + "]");
+        fail("parameter '" + n + "' has bounds [" + io::number_text(p.lower, 6) + ", " +
+             io::number_text(p.upper, 6) + "]");
       if (!p.required && !(p.default_value >= p.lower && p.default_value <= p.upper))
-        fail("parameter '" + n + "' default " + num(p.default_value) + " lies outside its bounds [" +
-             num(p.lower) + ", " + num(p.upper) + "]");
+        fail("parameter '" + n + "' default " + io::number_text(p.default_value, 6) +
+             " lies outside its bounds [" + io::number_text(p.lower, 6) + ", " + io::number_text(p.upper, 6) +
+             "]");
     } else if (p.kind == TD_PARAM_CHOICE) {
       const auto words = split_choices(p.choices);
       if (words.empty()) fail("choice parameter '" + n + "' lists no choices");
       const double d = p.default_value;
       if (!(d >= 0 && d < static_cast<double>(words.size())) || d != std::floor(d))
-        fail("choice parameter '" + n + "' default index " + num(d) + " out of range");
+        fail("choice parameter '" + n + "' default index " + io::number_text(d, 6) + " out of range");
     } else {
       fail("parameter '" + n + "' has unknown kind " + std::to_string(p.kind));
     }

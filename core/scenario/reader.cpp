@@ -1,4 +1,5 @@
 #include "scenario/reader.hpp"
+#include "io/text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -39,13 +40,6 @@ std::string type_name(const toml::node& node) {
 }
 
 namespace {
-std::string num(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
 std::string render(const toml::node& n) {
   std::ostringstream s;
   if (auto* str = n.as_string())
@@ -120,7 +114,8 @@ double Reader::real(std::string_view key, std::string_view unit, std::string_vie
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   double value;
-  const std::string range = "[" + num(lower) + ", " + num(upper) + "] " + std::string(unit);
+  const std::string range =
+      "[" + io::number_text(lower) + ", " + io::number_text(upper) + "] " + std::string(unit);
   if (n == nullptr) {
     if (!fallback) missing(key, std::string(doc) + ", " + std::string(unit) + ", allowed " + range);
     value = *fallback;
@@ -131,8 +126,8 @@ double Reader::real(std::string_view key, std::string_view unit, std::string_vie
     value = n->value<double>().value_or(0.0);
     if (!std::isfinite(value)) fail(key, "value " + render(*n) + " is not finite; allowed " + range);
     if (value < lower || value > upper)
-      fail(key, "value " + num(value) + " " + std::string(unit) + " is outside the allowed range " + range +
-                    " (" + std::string(doc) + ")");
+      fail(key, "value " + io::number_text(value) + " " + std::string(unit) +
+                    " is outside the allowed range " + range + " (" + std::string(doc) + ")");
   }
   resolved[std::string(key)] = value;
   (*units_)[path(key)] = std::string(unit);
@@ -143,12 +138,14 @@ std::vector<double> Reader::reals(std::string_view key, std::string_view unit, s
                                   double lower, double upper) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
-  const std::string range = "[" + num(lower) + ", " + num(upper) + "] " + std::string(unit);
+  const std::string range =
+      "[" + io::number_text(lower) + ", " + io::number_text(upper) + "] " + std::string(unit);
   if (n == nullptr) missing(key, std::string(doc) + ", a list in " + std::string(unit));
   const toml::array* arr = n->as_array();
   if (arr == nullptr && n->is_number()) {
     const double v = n->value<double>().value_or(0.0);
-    if (!(v >= lower && v <= upper)) fail(key, "value " + num(v) + " is outside the allowed range " + range);
+    if (!(v >= lower && v <= upper))
+      fail(key, "value " + io::number_text(v) + " is outside the allowed range " + range);
     resolved[std::string(key)] = nlohmann::json::array({v});
     return {v};
   }
@@ -161,8 +158,8 @@ std::vector<double> Reader::reals(std::string_view key, std::string_view unit, s
                        type_name(item) + " " + render(item));
     const double v = item.value<double>().value_or(0.0);
     if (!std::isfinite(v) || v < lower || v > upper)
-      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': value " + num(v) + " " +
-                       std::string(unit) + " is outside the allowed range " + range);
+      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': value " + io::number_text(v) +
+                       " " + std::string(unit) + " is outside the allowed range " + range);
     out.push_back(v);
   }
   resolved[std::string(key)] = out;

@@ -29,12 +29,6 @@ track::EndCondition end_condition(const std::string& w) {
   return track::EndCondition::pinned;
 }
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-
 // UIC60 (EN 13674-1): A = 76.70 cm^2, I = 3055 cm^4, steel E = 210 GPa, G = 81 GPa, rho = m / A;
 // shear coefficient kappa = 0.4 (Grassie, Gregory, Harrison & Johnson 1982, the usual rail value).
 constexpr double uic60_shear_stiffness = 0.4 * 81e9 * 76.70e-4;      // kappa G A = 2.485e8 N
@@ -79,10 +73,11 @@ void read_absorbing(Reader& t, Scenario& s) {
   if (ends != "left") s.absorb_right = layer;
   const double total = (ends == "both" ? 2.0 : 1.0) * layer.length;
   if (total > s.length)
-    throw InputError(a->where("length") + "key 'track.absorbing.length': " + num(layer.length) + " m at " +
-                     (ends == "both" ? "both ends (" + num(total) + " m)" : std::string("one end")) +
-                     " is longer than the rail (" + num(s.length) +
-                     " m); allowed: a total of at most the rail length");
+    throw InputError(
+        a->where("length") + "key 'track.absorbing.length': " + io::number_text(layer.length, 4) + " m at " +
+        (ends == "both" ? "both ends (" + io::number_text(total, 4) + " m)" : std::string("one end")) +
+        " is longer than the rail (" + io::number_text(s.length, 4) +
+        " m); allowed: a total of at most the rail length");
   a->finish({"length", "damping", "power", "ends"});
   t.resolved["absorbing"] = a->resolved;
 }
@@ -107,8 +102,9 @@ void read_track(Reader& root, Scenario& s) {
   s.right =
       end_condition(t->word("boundary_right", "condition at x = length (overrides boundary)", ends, both));
   if (s.element_size > s.length)
-    throw InputError(t->where("element_size") + "key 'track.element_size': " + num(s.element_size) +
-                     " m is longer than the rail (" + num(s.length) + " m)");
+    throw InputError(t->where("element_size") +
+                     "key 'track.element_size': " + io::number_text(s.element_size, 4) +
+                     " m is longer than the rail (" + io::number_text(s.length, 4) + " m)");
   read_rail_theory(*t, s);
   read_absorbing(*t, s);
   t->finish();
@@ -215,8 +211,8 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   auto multiple = [&](const char* key, double x) {
     const double r = x / h;
     if (std::abs(r - std::round(r)) > 1e-6 * std::max(1.0, r))
-      throw InputError(f.where(key) + "key '" + f.path(key) + "': " + num(x) +
-                       " m is not a multiple of the element length h = " + num(h) +
+      throw InputError(f.where(key) + "key '" + f.path(key) + "': " + io::number_text(x, 4) +
+                       " m is not a multiple of the element length h = " + io::number_text(h, 4) +
                        " m (length / round(length / element_size)); sleepers must sit on mesh nodes: choose "
                        "element_size = sleeper_spacing / k and first_sleeper = j h");
   };
@@ -281,16 +277,17 @@ void read_zone_extent(Reader& z, const Scenario& s, double& from, double& to, do
   from = z.real("from", "m", "start of the zone", std::nullopt, 0.0, s.length);
   to = z.real("to", "m", "end of the zone", std::nullopt, from, s.length);
   if (!(to > from))
-    throw InputError(z.where("to") + "key '" + z.path("to") + "': the zone [" + num(from) + ", " + num(to) +
-                     "] m is empty; allowed: to > from");
+    throw InputError(z.where("to") + "key '" + z.path("to") + "': the zone [" + io::number_text(from, 4) +
+                     ", " + io::number_text(to, 4) + "] m is empty; allowed: to > from");
   taper = z.real("taper", "m",
                  "length over which the values change linearly at each zone edge inside the zone (0: a jump)",
                  0.0, 0.0, s.length);
   const bool both = from > 0.0 && to < s.length;
   if (taper * (both ? 2.0 : 1.0) > to - from + 1e-9 * s.length)
-    throw InputError(z.where("taper") + "key '" + z.path("taper") + "': " + num(taper) +
-                     " m does not fit in the zone [" + num(from) + ", " + num(to) + "] m; allowed: at most " +
-                     num((to - from) / (both ? 2.0 : 1.0)) +
+    throw InputError(z.where("taper") + "key '" + z.path("taper") + "': " + io::number_text(taper, 4) +
+                     " m does not fit in the zone [" + io::number_text(from, 4) + ", " +
+                     io::number_text(to, 4) + "] m; allowed: at most " +
+                     io::number_text((to - from) / (both ? 2.0 : 1.0), 4) +
                      " m (the taper lies inside the zone, at each edge that is not a rail end)");
 }
 
@@ -358,8 +355,8 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
       for (std::size_t k = 0; blendable && k < schema.size(); ++k)
         if (schema[k].kind == TD_PARAM_CHOICE && node.values[k] != z.law.values[k]) blendable = false;
       if (!blendable)
-        throw InputError(z.where + "the taper at x = " + num(mesh.node_position(i)) + " m blends law '" +
-                         node.law->name + "' into law '" + z.law.name +
+        throw InputError(z.where + "the taper at x = " + io::number_text(mesh.node_position(i), 4) +
+                         " m blends law '" + node.law->name + "' into law '" + z.law.name +
                          "': a taper interpolates the parameters of one law (with the same choices); use the "
                          "same law on both sides or taper = 0");
       for (std::size_t k = 0; k < schema.size(); ++k)
@@ -369,8 +366,9 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
       node.law = &z.law;
     }
     if (covered == 0)
-      throw InputError(z.where + "the zone [" + num(z.from) + ", " + num(z.to) +
-                       "] m holds no mesh node (element length " + num(mesh.h) + " m); widen it");
+      throw InputError(z.where + "the zone [" + io::number_text(z.from, 4) + ", " + io::number_text(z.to, 4) +
+                       "] m holds no mesh node (element length " + io::number_text(mesh.h, 4) +
+                       " m); widen it");
   }
   // Stretches of equal law and values; the base's own instance where nothing changed.
   for (std::size_t i = 0; i < mesh.nodes();) {
@@ -387,8 +385,8 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
       try {
         st.law = node.law->instance->law().create(node.values);
       } catch (const plugin::PluginError& e) {
-        throw InputError(st.where + "the taper's parameters at x = " + num(mesh.node_position(i)) +
-                         " m: " + e.what());
+        throw InputError(st.where + "the taper's parameters at x = " +
+                         io::number_text(mesh.node_position(i), 4) + " m: " + e.what());
       }
     }
     s.nodal_stretches.push_back(std::move(st));
@@ -436,18 +434,20 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
 /// The wheelset's position at t = 0 must be on the rail.
 void check_start_position(Reader& v, const Scenario& s) {
   if (s.start_position < 0.0 || s.start_position > s.length)
-    throw InputError(v.where("start_position") + "key 'vehicle.start_position': " + num(s.start_position) +
-                     " m is not on the rail [0, " + num(s.length) + "] m");
+    throw InputError(v.where("start_position") +
+                     "key 'vehicle.start_position': " + io::number_text(s.start_position, 4) +
+                     " m is not on the rail [0, " + io::number_text(s.length, 4) + "] m");
 }
 
 /// Every wheel of a vehicle starts on the rail: the last one runs `length` behind the first.
 void check_vehicle_fits(Reader& v, const Scenario& s, double length) {
   if (s.start_position - length < 0.0)
-    throw InputError(
-        v.where("start_position") + "key 'vehicle.start_position': " + num(s.start_position) +
-        " m puts the last wheel " + num(length) +
-        " m behind the first at x = " + num(s.start_position - length) +
-        " m, off the rail; every wheel must start on the rail: use start_position >= " + num(length) + " m");
+    throw InputError(v.where("start_position") +
+                     "key 'vehicle.start_position': " + io::number_text(s.start_position, 4) +
+                     " m puts the last wheel " + io::number_text(length, 4) +
+                     " m behind the first at x = " + io::number_text(s.start_position - length, 4) +
+                     " m, off the rail; every wheel must start on the rail: use start_position >= " +
+                     io::number_text(length, 4) + " m");
 }
 
 /// A per-wheel value: `key` for every wheel, or `list_key` with one value per wheel (not both).
@@ -474,8 +474,8 @@ void read_wheelsets(Reader& v, Scenario& s) {
       v.reals("spacings", "m", "distance of each further wheel behind the first (wheel 0)", 1e-6, inf);
   for (std::size_t i = 1; i < spacings.size(); ++i)
     if (!(spacings[i] > spacings[i - 1]))
-      throw InputError(v.where("spacings") + "key 'vehicle.spacings': " + num(spacings[i]) + " m after " +
-                       num(spacings[i - 1]) +
+      throw InputError(v.where("spacings") + "key 'vehicle.spacings': " + io::number_text(spacings[i], 4) +
+                       " m after " + io::number_text(spacings[i - 1], 4) +
                        " m; the distances behind the first wheel must increase strictly");
   const std::size_t n = spacings.size() + 1;
   s.wheel_offsets = {0.0};
@@ -521,14 +521,16 @@ void read_half_car(Reader& v, Scenario& s) {
       v.real("body_cg_offset", "m", "car body centre of gravity ahead of the middle between the bogies",
              d.body_cg_offset, -1e3, 1e3);
   if (!(std::abs(p.body_cg_offset) < p.half_bogie_spacing))
-    throw InputError(v.where("body_cg_offset") + "key 'vehicle.body_cg_offset': " + num(p.body_cg_offset) +
+    throw InputError(v.where("body_cg_offset") +
+                     "key 'vehicle.body_cg_offset': " + io::number_text(p.body_cg_offset, 4) +
                      " m puts the body's centre of gravity outside its bogies; allowed: |offset| < "
                      "half_bogie_spacing = " +
-                     num(p.half_bogie_spacing) + " m");
+                     io::number_text(p.half_bogie_spacing, 4) + " m");
   if (!(p.half_wheelbase < p.half_bogie_spacing))
-    throw InputError(v.where("half_wheelbase") + "key 'vehicle.half_wheelbase': " + num(p.half_wheelbase) +
-                     " m is not shorter than half_bogie_spacing = " + num(p.half_bogie_spacing) +
-                     " m; the two bogies would overlap");
+    throw InputError(
+        v.where("half_wheelbase") + "key 'vehicle.half_wheelbase': " + io::number_text(p.half_wheelbase, 4) +
+        " m is not shorter than half_bogie_spacing = " + io::number_text(p.half_bogie_spacing, 4) +
+        " m; the two bogies would overlap");
   const vehicle::HalfCar car(p, s.speed, s.start_position);
   check_vehicle_fits(v, s, car.wheel_offset(3));
   s.vehicle_mass = p.wheelset_mass;
@@ -733,8 +735,8 @@ void read_scheme(Reader& r, Scenario& s) {
     s.gamma = r.real("gamma", "-", "Newmark gamma", 0.5, 0.0, 1.5);
     if (!(s.gamma >= 0.5 && 2.0 * s.beta >= s.gamma))
       throw InputError(
-          r.where("beta") + "keys 'integrator.beta', 'integrator.gamma': beta = " + num(s.beta) +
-          ", gamma = " + num(s.gamma) +
+          r.where("beta") + "keys 'integrator.beta', 'integrator.gamma': beta = " +
+          io::number_text(s.beta, 4) + ", gamma = " + io::number_text(s.gamma, 4) +
           " is only conditionally stable; trackdyn needs 2 beta >= gamma >= 1/2 (e.g. 0.25, 0.5)");
     s.scheme = integrator::newmark(s.beta, s.gamma);
   } else if (scheme == "hht") {
@@ -751,7 +753,8 @@ void read_scheme(Reader& r, Scenario& s) {
     } catch (const std::invalid_argument&) {
       throw InputError(
           r.where(r.has("zhai_psi") ? "zhai_psi" : "zhai_phi") +
-          "keys 'integrator.zhai_psi', 'integrator.zhai_phi': psi = " + num(psi) + ", phi = " + num(phi) +
+          "keys 'integrator.zhai_psi', 'integrator.zhai_phi': psi = " + io::number_text(psi, 4) +
+          ", phi = " + io::number_text(phi, 4) +
           " is unstable for every time step (with phi = 0.5 it needs psi >= 0.5; usual: 0.5, 0.5)");
     }
   }
@@ -789,16 +792,17 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
   r.finish({"scheme", "time_step", "duration", "beta", "gamma", "alpha", "rho_inf", "zhai_psi", "zhai_phi",
             "tolerance", "max_iterations", "newton", "linear_solver", "max_deflection"});
   if (wheels && s.duration > travel * (1.0 + 1e-9))
-    throw InputError(r.where("duration") + "key 'integrator.duration': " + num(s.duration) +
-                     " s would run the wheel past the rail end (it arrives at " + num(travel) + " s)");
+    throw InputError(r.where("duration") + "key 'integrator.duration': " + io::number_text(s.duration, 4) +
+                     " s would run the wheel past the rail end (it arrives at " + io::number_text(travel, 4) +
+                     " s)");
   // Accuracy limits the integrator can state (see time_step_limits in scenario.hpp).
   const std::vector<TimeStepLimit> limits = time_step_limits(s, cut_on);
   const auto tightest = std::min_element(limits.begin(), limits.end(),
                                          [](const auto& a, const auto& b) { return a.dt_max < b.dt_max; });
   if (tightest != limits.end() && s.dt > tightest->dt_max)
-    throw InputError(r.where("time_step") + "key 'integrator.time_step': " + num(s.dt) +
-                     " s is larger than the accuracy limit " + num(tightest->dt_max) + " s (" +
-                     tightest->reason + "); use time_step <= " + num(tightest->dt_max));
+    throw InputError(r.where("time_step") + "key 'integrator.time_step': " + io::number_text(s.dt, 4) +
+                     " s is larger than the accuracy limit " + io::number_text(tightest->dt_max, 4) + " s (" +
+                     tightest->reason + "); use time_step <= " + io::number_text(tightest->dt_max, 4));
   const double steps = std::round(s.duration / s.dt);
   s.steps = static_cast<std::size_t>(steps);
   root.resolved["integrator"] = r.resolved;
@@ -816,8 +820,9 @@ void read_output(Reader& root, Scenario& s) {
     pr.name = p.text("name", "probe name (file probe_<name>.csv)", std::nullopt, true);
     pr.position = p.real("position", "m", "position along the rail", std::nullopt, -inf, inf);
     if (pr.position < 0.0 || pr.position > s.length)
-      throw InputError(p.where("position") + "key '" + p.path("position") + "': " + num(pr.position) +
-                       " m is outside the rail [0, " + num(s.length) + "] m");
+      throw InputError(p.where("position") + "key '" + p.path("position") +
+                       "': " + io::number_text(pr.position, 4) + " m is outside the rail [0, " +
+                       io::number_text(s.length, 4) + "] m");
     if (!names.insert(pr.name).second)
       throw InputError(p.where("name") + "key '" + p.path("name") + "': probe name \"" + pr.name +
                        "\" is used twice");
@@ -875,8 +880,8 @@ void read_irregularity(Reader& root, Scenario& s) {
     o.x_end = s.length;
     if (!(o.lambda_max > o.lambda_min))
       throw InputError(t->where("wavelength_max") +
-                       "key 'irregularity.wavelength_max': " + num(o.lambda_max) +
-                       " m is not longer than wavelength_min = " + num(o.lambda_min) + " m");
+                       "key 'irregularity.wavelength_max': " + io::number_text(o.lambda_max, 4) +
+                       " m is not longer than wavelength_min = " + io::number_text(o.lambda_min, 4) + " m");
     model->profile = irregularity::random_profile(sp, o);
   } else if (t->has("file")) {
     const std::string name = t->text("file",
@@ -895,7 +900,7 @@ void read_irregularity(Reader& root, Scenario& s) {
           "keys 'irregularity.wavelength_min', "
           "'irregularity.wavelength_max': the band-pass needs 0 < wavelength_min < wavelength_max, "
           "found " +
-          num(lo) + " and " + num(hi) + " m");
+          io::number_text(lo, 4) + " and " + io::number_text(hi, 4) + " m");
     if (!std::filesystem::exists(file))
       throw InputError(t->where("file") + "key 'irregularity.file': cannot read '" + file.string() +
                        "' (no such file; the path is relative to the scenario file)");
@@ -907,9 +912,10 @@ void read_irregularity(Reader& root, Scenario& s) {
     if (filter) band_lo = lo;
     const auto& p = model->profile;
     if (p.x0 > s.start_position + 1e-9 || p.x_end() < path_end - 1e-9)
-      throw InputError(t->where("file") + "key 'irregularity.file': '" + name + "' covers x = " + num(p.x0) +
-                       " ... " + num(p.x_end()) + " m, but the wheel runs over " + num(s.start_position) +
-                       " ... " + num(path_end) + " m; the file must cover the whole path");
+      throw InputError(t->where("file") + "key 'irregularity.file': '" + name +
+                       "' covers x = " + io::number_text(p.x0, 4) + " ... " + io::number_text(p.x_end(), 4) +
+                       " m, but the wheel runs over " + io::number_text(s.start_position, 4) + " ... " +
+                       io::number_text(path_end, 4) + " m; the file must cover the whole path");
     t->resolved["file_hash"] = io::fnv1a64_file_hex(file);
   }
   if (!model->profile.r.empty()) {
@@ -919,10 +925,11 @@ void read_irregularity(Reader& root, Scenario& s) {
         5.0, 0.0, s.length);
   }
   if (band_lo > 0.0 && band_lo < 20.0 * step_travel)
-    throw InputError(t->where("wavelength_min") + "key 'irregularity.wavelength_min': " + num(band_lo) +
-                     " m is crossed in fewer than 20 time steps (the wheel moves " + num(step_travel) +
-                     " m per step); use wavelength_min >= " + num(20.0 * step_travel) +
-                     " m or a smaller time_step");
+    throw InputError(
+        t->where("wavelength_min") + "key 'irregularity.wavelength_min': " + io::number_text(band_lo, 4) +
+        " m is crossed in fewer than 20 time steps (the wheel moves " + io::number_text(step_travel, 4) +
+        " m per step); use wavelength_min >= " + io::number_text(20.0 * step_travel, 4) +
+        " m or a smaller time_step");
   nlohmann::json defects = nlohmann::json::array();
   for (auto& d : t->tables("defects")) {
     const std::string type =
@@ -955,17 +962,18 @@ void read_irregularity(Reader& root, Scenario& s) {
       def.position =
           d.real("position", "m", "centre of the dip (the joint) along the rail", std::nullopt, -inf, inf);
       if (def.position < 0.0 || def.position > s.length)
-        throw InputError(d.where("position") + "key '" + d.path("position") + "': " + num(def.position) +
-                         " m is not on the rail [0, " + num(s.length) + "] m");
+        throw InputError(d.where("position") + "key '" + d.path("position") +
+                         "': " + io::number_text(def.position, 4) + " m is not on the rail [0, " +
+                         io::number_text(s.length, 4) + "] m");
       d.finish({"type", "depth", length_key, "position"});
     }
     const double resolved_length =
         type == "cosine_dip" ? def.length : (type == "wheel_flat" ? def.length : 2.0 * def.length);
     if (resolved_length < 10.0 * step_travel)
       throw InputError(d.where(length_key) + "key '" + d.path(length_key) + "': the defect (" +
-                       num(resolved_length) +
+                       io::number_text(resolved_length, 4) +
                        " m long) is crossed in fewer than 10 time steps (the wheel moves " +
-                       num(step_travel) + " m per step); use a smaller time_step");
+                       io::number_text(step_travel, 4) + " m per step); use a smaller time_step");
     model->defects.push_back(def);
     if (type == "wheel_flat") d.resolved["depth"] = def.depth;
     defects.push_back(d.resolved);
@@ -1062,8 +1070,10 @@ void read_initial(Reader& root, Scenario& s) {
     const double eps = 1e-9 * std::max(1.0, s.length);
     if (s.initial.x.front() > eps || s.initial.x.back() < s.length - eps)
       throw InputError(t->where("file") + "key 'initial.file': '" + name +
-                       "' covers x = " + num(s.initial.x.front()) + " ... " + num(s.initial.x.back()) +
-                       " m; the initial fields must cover the whole rail [0, " + num(s.length) + "] m");
+                       "' covers x = " + io::number_text(s.initial.x.front(), 4) + " ... " +
+                       io::number_text(s.initial.x.back(), 4) +
+                       " m; the initial fields must cover the whole rail [0, " +
+                       io::number_text(s.length, 4) + "] m");
     t->resolved["file_hash"] = io::fnv1a64_file_hex(path);
     t->finish({"state", "file"});
   }
@@ -1113,14 +1123,15 @@ void check_mesh_passing_at(Reader& root, const Scenario& s, double cut_on) {
   if (fp <= mesh_passing_band.lower * cut_on || fp >= mesh_passing_band.upper * cut_on) return;
   auto t = root.table("track", true, "");
   throw InputError(
-      t->where("element_size") + "key 'track.element_size': the mesh-passing frequency v/h = " + num(fp) +
-      " Hz (speed " + num(s.speed) + " m/s, element " + num(h) +
-      " m) is too close to the track's cut-on frequency f0 = " + num(cut_on) +
+      t->where("element_size") +
+      "key 'track.element_size': the mesh-passing frequency v/h = " + io::number_text(fp, 4) + " Hz (speed " +
+      io::number_text(s.speed, 4) + " m/s, element " + io::number_text(h, 4) +
+      " m) is too close to the track's cut-on frequency f0 = " + io::number_text(cut_on, 4) +
       " Hz (rail mass on its foundation): its resonance would amplify the load's node-to-node "
       "ripple 1/|1 - (v/(h f0))^2| = " +
-      num(1.0 / std::abs(1.0 - (fp / cut_on) * (fp / cut_on))) +
+      io::number_text(1.0 / std::abs(1.0 - (fp / cut_on) * (fp / cut_on)), 4) +
       " times (allowed: <= 2, v/h outside (0.707, 1.225) f0); use element_size <= v/(1.225 f0) = " +
-      num(s.speed / (mesh_passing_band.upper * cut_on)) + " m");
+      io::number_text(s.speed / (mesh_passing_band.upper * cut_on), 4) + " m");
 }
 
 void check_mesh_passing(Reader& root, const Scenario& s, const std::vector<double>& cut_ons) {
@@ -1203,11 +1214,12 @@ std::vector<TimeStepLimit> time_step_limits(const Scenario& s, double cut_on) {
   const double h = element_length(s);
   if (s.speed > 0.0)
     out.push_back({h / (4.0 * s.speed), std::string(has_wheels(s) ? "the wheel" : "a moving force") +
-                                            " must cross at most h/4 = " + num(h / 4) + " m per step"});
+                                            " must cross at most h/4 = " + io::number_text(h / 4, 4) +
+                                            " m per step"});
   if (!has_wheels(s)) {
     if (cut_on > 0.0)
-      out.push_back({1.0 / (20.0 * cut_on),
-                     "20 steps per period of the track's cut-on frequency " + num(cut_on) + " Hz"});
+      out.push_back({1.0 / (20.0 * cut_on), "20 steps per period of the track's cut-on frequency " +
+                                                io::number_text(cut_on, 4) + " Hz"});
     return out;
   }
   // Linearised contact stiffness: the spring itself, or Hertz dF/d(delta) at the static load,
@@ -1222,10 +1234,10 @@ std::vector<TimeStepLimit> time_step_limits(const Scenario& s, double cut_on) {
                    s.contact.kind == contact::ContactKind::linear
                        ? "20 steps per wheel-on-contact-spring period"
                        : "20 steps per wheel-on-contact-spring period, Hertz stiffness at the static load " +
-                             num(k_contact) + " N/m"});
+                             io::number_text(k_contact, 4) + " N/m"});
   if (cut_on > 0.0)
-    out.push_back({1.0 / (20.0 * cut_on),
-                   "20 steps per period of the track's cut-on frequency " + num(cut_on) + " Hz"});
+    out.push_back({1.0 / (20.0 * cut_on), "20 steps per period of the track's cut-on frequency " +
+                                              io::number_text(cut_on, 4) + " Hz"});
   return out;
 }
 

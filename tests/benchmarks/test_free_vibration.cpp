@@ -8,7 +8,6 @@ using namespace trackdyn;
 using namespace trackdyn::benchmarks;
 
 namespace {
-const reference::SimpleBeam kBridge{25.0, 8.323e9, 2303.0};
 
 void first_mode_row(Mode mode) {
   // Expectation: from w = 10 mm sin(pi x / L) at rest, mid-span and quarter-span move as
@@ -21,7 +20,7 @@ void first_mode_row(Mode mode) {
     Comparison c;
     for (std::size_t i = 0; i < t.t.size(); ++i) {
       c.x.push_back(t.probe[0][i]);
-      c.ref.push_back(0.01 * std::cos(kBridge.omega(1) * t.t[i]));
+      c.ref.push_back(0.01 * std::cos(reference::yang_yau_bridge.omega(1) * t.t[i]));
     }
     return c;
   };
@@ -33,13 +32,15 @@ void first_mode_row(Mode mode) {
       .set("compared", "mid-span deflection over ten periods from the first mode's shape at rest")
       .set("reference", "w = A sin(pi x / L) cos(omega_1 t), omega_1 = (pi / L)^2 sqrt(EI / m)")
       .set("source", "S.P. Timoshenko, D.H. Young, Vibration Problems in Engineering (simply supported beam)")
-      .set("frequency_reference_Hz", kBridge.f1())
+      .set("frequency_reference_Hz", reference::yang_yau_bridge.f1())
       .set("initial_acceleration_midspan_m_per_s2", tr.rail_a0[0])
-      .set("initial_acceleration_reference_m_per_s2", 0.01 * std::pow(kBridge.omega(1), 2));
-  row.metric(
-      "initial mid-span acceleration (consistent start)",
-      std::abs(tr.rail_a0[0] - 0.01 * std::pow(kBridge.omega(1), 2)) / (0.01 * std::pow(kBridge.omega(1), 2)),
-      0.01, "relative error", tr.rail_a0[0], 0.01 * std::pow(kBridge.omega(1), 2), "m/s^2");
+      .set("initial_acceleration_reference_m_per_s2",
+           0.01 * std::pow(reference::yang_yau_bridge.omega(1), 2));
+  row.metric("initial mid-span acceleration (consistent start)",
+             std::abs(tr.rail_a0[0] - 0.01 * std::pow(reference::yang_yau_bridge.omega(1), 2)) /
+                 (0.01 * std::pow(reference::yang_yau_bridge.omega(1), 2)),
+             0.01, "relative error", tr.rail_a0[0], 0.01 * std::pow(reference::yang_yau_bridge.omega(1), 2),
+             "m/s^2");
   compare_and_converge(row, file, "mode_1", tr, compare, 0.01, 0.02, "mid-span deflection");
   row.figure("time_s", "mid-span deflection (m)",
              {{"time_s", tr.t}, {"engine_m", c.x}, {"reference_m", c.ref}}, 2);
@@ -56,7 +57,8 @@ void release_row(Mode mode) {
     Comparison c;
     for (std::size_t i = 0; i < t.t.size(); ++i) {
       c.x.push_back(t.probe[0][i]);
-      c.ref.push_back(reference::released_point_load_deflection(kBridge, 12.5, t.t[i], 1e6, 12.5, 200));
+      c.ref.push_back(reference::released_point_load_deflection(reference::yang_yau_bridge, 12.5, t.t[i], 1e6,
+                                                                12.5, 200));
     }
     return c;
   };

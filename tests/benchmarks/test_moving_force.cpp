@@ -10,8 +10,7 @@ using namespace trackdyn::benchmarks;
 
 namespace {
 
-const reference::SimpleBeam kBridge{25.0, 8.323e9, 2303.0};  // Yang & Yau's bridge
-constexpr double kForce = 100e3;                             // N
+constexpr double kForce = 100e3;  // N
 
 /// The force's speed as the engine ran it (from its positions).
 double speed_of(const Trace& tr) { return (tr.force_x[0].back() - tr.force_x[0].front()) / tr.t.back(); }
@@ -27,12 +26,14 @@ void fryba_row(const std::string& variant, const std::string& alpha, Mode mode) 
     const double v = speed_of(t);
     c.x = t.probe[0];
     for (const double ti : t.t)
-      c.ref.push_back(reference::fryba_simply_supported_deflection(12.5, std::min(ti, kBridge.L / v), kForce,
-                                                                   kBridge.EI, kBridge.m, kBridge.L, v, 200));
+      c.ref.push_back(reference::fryba_simply_supported_deflection(
+          12.5, std::min(ti, reference::yang_yau_bridge.L / v), kForce, reference::yang_yau_bridge.EI,
+          reference::yang_yau_bridge.m, reference::yang_yau_bridge.L, v, 200));
     return c;
   };
   const Comparison c = compare(tr);
-  const double w_static = kForce * std::pow(kBridge.L, 3) / (48.0 * kBridge.EI);
+  const double w_static =
+      kForce * std::pow(reference::yang_yau_bridge.L, 3) / (48.0 * reference::yang_yau_bridge.EI);
   Row row("fryba_alpha_" + alpha, "Frýba: a moving force on a simply supported beam, α = " + alpha, mode);
   row.set("group", "Moving forces")
       .set("scenario", file)
@@ -68,12 +69,13 @@ void train_row(Mode mode) {
     }
     c.x = t.probe[0];
     for (const double ti : t.t)
-      c.ref.push_back(reference::moving_force_train_deflection(kBridge, 12.5, ti, P, entry, v, 100));
+      c.ref.push_back(
+          reference::moving_force_train_deflection(reference::yang_yau_bridge, 12.5, ti, P, entry, v, 100));
     return c;
   };
   const Comparison c = compare(tr);
   // The resonance: the last axle's peak against the first's (a single axle gives ~1).
-  const double v = speed_of(tr), T1 = (kBridge.L) / v;
+  const double v = speed_of(tr), T1 = (reference::yang_yau_bridge.L) / v;
   double first = 0.0;
   for (std::size_t i = 0; i < tr.t.size(); ++i)
     if (tr.t[i] <= T1) first = std::max(first, std::abs(tr.probe[0][i]));

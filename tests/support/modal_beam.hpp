@@ -42,6 +42,10 @@ struct SimpleBeam {
   [[nodiscard]] double f1() const { return omega(1) / (2.0 * std::numbers::pi); }
 };
 
+/// The 25 m simply supported bridge of Yang, Yau & Hsu's moving-load examples (EI 8.323e9 N m^2,
+/// 2303 kg/m), used by the moving-force and free-vibration benchmark rows.
+inline constexpr SimpleBeam yang_yau_bridge{25.0, 8.323e9, 2303.0};
+
 namespace detail {
 inline double sinc(double z) { return std::abs(z) < 1e-8 ? 1.0 - z * z / 6.0 : std::sin(z) / z; }
 }  // namespace detail
