@@ -13,4 +13,7 @@ configure_file(template_files.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/template_files.
 add_executable(trackdyn main.cpp plugin_commands.cpp)
 target_include_directories(trackdyn PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(trackdyn PRIVATE trackdyn::core CLI11::CLI11)
+# `plugins new --from LAW` in the build tree: the laws' sources (installed: share/trackdyn/examples).
+target_compile_definitions(trackdyn PRIVATE TRACKDYN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plugins"
+                                            TRACKDYN_EXAMPLE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios/laws")
 install(TARGETS trackdyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

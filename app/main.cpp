@@ -191,16 +191,44 @@ int main(int argc, char** argv) {
   auto* check =
       plugins->add_subcommand("check", "run the law contract suite on a law (tangents, purity, schema, K*)");
   std::string check_name;
-  std::vector<std::string> check_settings;
-  double check_u_scale = 1e-3;
+  app::CheckRequest check_rq;
   check->add_option("NAME", check_name, "law name")->required();
-  check->add_option("--set", check_settings, "parameter value KEY=VALUE (repeatable; defaults otherwise)");
-  check->add_option("--u-scale", check_u_scale, "typical deflection of the law, m")
+  check->add_option("--set", check_rq.settings, "parameter value KEY=VALUE (repeatable; defaults otherwise)");
+  check->add_option("--u-scale", check_rq.u_scale, "typical deflection of the law, m")
       ->check(CLI::PositiveNumber);
+  check->add_option("--cycles", check_rq.cycles, "most cycles per harmonic run before 'not steady' (400)")
+      ->check(CLI::PositiveNumber);
+  check
+      ->add_option("--amplitudes", check_rq.amplitudes,
+                   "harmonic amplitudes, m, comma-separated: the first is compared with K* (or the harmonic "
+                   "stiffness), the others with the harmonic stiffness (default 1e-3 u_scale, and 0.05, 0.3, "
+                   "1 u_scale for a law with a harmonic stiffness)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  check
+      ->add_option("--preloads", check_rq.preloads,
+                   "static forces on the support, N, comma-separated, reached under force control "
+                   "(replace the default static deflections)")
+      ->delimiter(',');
+  check
+      ->add_option("--static-deflections", check_rq.static_deflections,
+                   "static deflections, m, comma-separated (default 0, 1, 2.5 u_scale)")
+      ->delimiter(',');
+  check
+      ->add_option("--frequencies", check_rq.frequencies,
+                   "harmonic frequencies, Hz, comma-separated (1, 10, 100)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  check
+      ->add_option("--precondition-cycles", check_rq.precondition_cycles,
+                   "decaying cycles before each harmonic run (40; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   auto* newp = plugins->add_subcommand("new", "write a new plugin project from the SDK template");
-  std::string new_name, new_dir;
+  std::string new_name, new_dir, new_from;
   newp->add_option("NAME", new_name, "law name (lower case, digits, '_')")->required();
   newp->add_option("--dir", new_dir, "folder to create (default: ./NAME)");
+  newp->add_option("--from", new_from,
+                   "start from the source of a built-in law (e.g. bouc_wen) instead of the template");
 
   auto* keys = app.add_subcommand("scenario-keys", "list every scenario key with its unit and default");
 
@@ -332,11 +360,14 @@ int main(int argc, char** argv) {
     }
     if (*newp) {
       const fs::path dir = new_dir.empty() ? fs::path(new_name) : fs::path(new_dir);
-      app::new_plugin_project(new_name, dir);
+      app::new_plugin_project(new_name, dir, new_from);
       std::cout << "plugins new: wrote " << dir.string() << "/ (" << new_name
-                << ".cpp, CMakeLists.txt, README.md, "
-                << "lab.toml, scenario.toml); build it with cmake -S " << dir.string() << " -B "
-                << dir.string() << "/build -DCMAKE_PREFIX_PATH=<trackdyn prefix>\n";
+                << ".cpp, CMakeLists.txt, README.md";
+      for (const char* file : {"lab.toml", "scenario.toml"})
+        if (fs::exists(dir / file)) std::cout << ", " << file;
+      std::cout << (new_from.empty() ? "" : "; from the built-in law " + new_from)
+                << "); build it with cmake -S " << dir.string() << " -B " << dir.string()
+                << "/build -DCMAKE_PREFIX_PATH=<trackdyn prefix>\n";
       return 0;
     }
     if (*irrc) {
@@ -398,7 +429,7 @@ int main(int argc, char** argv) {
     }
     if (*plugins) {
       if (*describe) return cmd_plugins_describe(registry, law_name);
-      if (*check) return app::check_plugin_law(registry, check_name, check_settings, check_u_scale);
+      if (*check) return app::check_plugin_law(registry, check_name, check_rq);
       return cmd_plugins_list(registry);
     }
     if (*lab) {

@@ -224,8 +224,9 @@ int main(int argc, char** argv) {
                     lin.at("median_s") <= 1.0 ? "met" : "not met"});
 
     // Every library law against zener_preload in the same model.
-    const std::vector<std::string> law_names = {"zener_preload",  "kelvin_voigt", "fractional_zener", "cubic",
-                                                "friction_zener", "prony",        "zener_extended"};
+    const std::vector<std::string> law_names = {"zener_preload",  "kelvin_voigt",   "fractional_zener",
+                                                "cubic",          "friction_zener", "prony",
+                                                "zener_extended", "bouc_wen"};
     std::map<std::string, double> law_time;
     for (const auto& name : law_names) law_time[name] = suite.passage(laws, name, {}).at("median_s");
     for (const auto& name : law_names) {

@@ -111,9 +111,12 @@ std::size_t run_lab(const LabProtocol& p, const fs::path& out, const std::string
           t.amplitude = A;
           t.frequency = fr;
           const HarmonicResult r = run_harmonic_test(*p.law.instance, t);
-          // The law's own linearisation about the preload (NaN when it offers none).
+          // The law's own model of the test (NaN when it offers none): its first-harmonic stiffness
+          // at the test's displacement amplitude when it has one (an amplitude-dependent law), else
+          // its linearisation K* about the preload.
           double mk = std::numeric_limits<double>::quiet_NaN(), ml = mk;
-          if (const auto K = p.law.instance->complex_stiffness(2.0 * M_PI * fr, P, L)) {
+          const double a_test = force ? r.displacement_amplitude : A;
+          if (const auto K = p.law.instance->harmonic_stiffness(2.0 * M_PI * fr, P, a_test, L)) {
             mk = K->real();
             ml = K->imag();
           }
@@ -161,7 +164,9 @@ std::size_t run_lab(const LabProtocol& p, const fs::path& out, const std::string
       {"c_energy_Ns_per_m2", "loop area W per cycle / (pi w |U1|^2 L)"},
       {"k_secant_N_per_m2", "(F_max - F_min) / (u_max - u_min) / L of the periodic part"},
       {"sample_*", "the same quantities per sample (N/m, N s/m): the per-unit-length value times L"},
-      {"model_*", "the law's complex_stiffness about the preload (NaN when the law has none)"}};
+      {"model_*",
+       "the law's harmonic_stiffness at the test's displacement amplitude (the measured |U1| under force "
+       "control) when it has one, else its complex_stiffness about the preload (NaN when it has neither)"}};
   run["command_line"] = command_line;
   run["timings_s"] = {
       {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count()}};

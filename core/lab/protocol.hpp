@@ -1,7 +1,9 @@
 // Lab protocols: `trackdyn lab FILE --out DIR`. A TOML file names a law and a test matrix; every
 // (preload, amplitude, frequency) combination is run on the virtual bench and the extracted
 // quantities are written to DIR/table.csv (per unit length; the sample length in a header
-// comment; readable by `trackdyn fit` as a measured table) with run.json.
+// comment; readable by `trackdyn fit` as a measured table) with run.json. Its model_* columns are
+// the law's own prediction of each test: harmonic_stiffness at the test's displacement amplitude
+// when the law has one, else K* about the preload. Every key: sdk/README.md ("Lab and FRF keys").
 //
 //   [law]        law = "zener_preload", [law.parameters] ... (the law's schema)
 //   [sample]     length (m, 0.75), mass (kg, 0: no rigid mass on top)

@@ -3,6 +3,7 @@
 #include "io/fnv1a.hpp"
 #include "io/text.hpp"
 
+#include <spdlog/spdlog.h>
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
@@ -160,12 +161,83 @@ void check_schema(const fs::path& file, const td_law& law) {
   for (int i = 0; i < law.nesting_count; ++i)
     if (law.nestings[i].law == nullptr || *law.nestings[i].law == '\0' || law.nestings[i].doc == nullptr)
       fail("nesting " + std::to_string(i) + " has no law name or doc");
+  std::string relation_error;
+  if (!sdk::law_relations(law, relation_error)) fail(relation_error);
   if (law.create == nullptr || law.destroy == nullptr || law.state_size == nullptr ||
       law.init_state == nullptr || law.evaluate == nullptr)
     fail("a required function pointer is NULL");
 }
 
+/// A by-name law (ABI 1.2 parameter_use) that declares a parameter it never reads, for any
+/// combination of its CHOICE values, is refused naming it (trackdyn/sdk/schema_checks.hpp). The
+/// law is made from its defaults (required parameters: a value in their bounds), moved inside its
+/// relations; combinations it refuses give no evidence.
+void check_parameter_use(const fs::path& file, const Law& law) {
+  std::vector<double> values = sdk::placeholder_values(law.schema());
+  std::vector<bool> adjustable;
+  for (const auto& p : law.schema()) adjustable.push_back(p.kind == TD_PARAM_REAL);
+  (void)law.move_inside(values, adjustable);
+  const sdk::ParameterUse use = sdk::parameter_use(law.raw(), values);
+  if (use.decided() && !use.never_read.empty())
+    throw PluginError("plugin " + file.string() + ": " + use.message(law.raw()));
+}
+
+/// The host's log callback (abi.h td_log_fn): a plugin's line through spdlog, thread safe.
+void host_log(void* /*context*/, int32_t level, const char* law, const char* text) {
+  const auto lvl = level <= TD_LOG_DEBUG     ? spdlog::level::debug
+                   : level == TD_LOG_INFO    ? spdlog::level::info
+                   : level == TD_LOG_WARNING ? spdlog::level::warn
+                                             : spdlog::level::err;
+  spdlog::log(lvl, "law '{}': {}", law != nullptr ? law : "?", text != nullptr ? text : "");
+}
+
 }  // namespace
+
+Law::Law(std::shared_ptr<const LoadedLibrary> library, std::shared_ptr<const td_law> law,
+         std::shared_ptr<const PluginInfo> info)
+    : library_(std::move(library)), law_(std::move(law)), info_(std::move(info)) {
+  std::string error;
+  auto parsed = sdk::law_relations(*law_, error);  // checked at load: it parses
+  relations_ = std::make_shared<const std::vector<sdk::Relation>>(parsed ? std::move(*parsed)
+                                                                         : std::vector<sdk::Relation>{});
+}
+
+std::optional<std::string> Law::violated_relation(std::span<const double> values) const {
+  for (const auto& r : *relations_)
+    if (!r.holds(values)) return r.violation(schema(), values);
+  return std::nullopt;
+}
+
+bool Law::move_inside(std::span<double> values, const std::vector<bool>& adjustable) const {
+  if (relations_->empty()) return true;
+  const auto spec = schema();
+  std::vector<double> scale(values.size(), 1.0);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (std::abs(values[i]) > 0.0 && std::isfinite(values[i])) scale[i] = std::abs(values[i]);
+  for (int sweep = 0; sweep < 200; ++sweep) {
+    bool all = true;
+    for (const auto& r : *relations_) {
+      if (r.holds(values)) continue;
+      all = false;
+      // Project onto sum a_i v_i + b = -margin along the adjustable entries, in v_i / scale_i.
+      double magnitude = std::abs(r.constant), gg = 0.0;
+      for (std::size_t i = 0; i < values.size(); ++i) {
+        magnitude += std::abs(r.coefficients[i] * values[i]);
+        if (i < adjustable.size() && adjustable[i] && spec[i].kind == TD_PARAM_REAL)
+          gg += r.coefficients[i] * r.coefficients[i] * scale[i] * scale[i];
+      }
+      if (!(gg > 0.0)) return false;
+      const double margin = (r.strict ? 1e-9 : 1e-12) * magnitude;
+      const double t = (r.value(values) + margin) / gg;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (i < adjustable.size() && adjustable[i] && spec[i].kind == TD_PARAM_REAL)
+          values[i] = std::clamp(values[i] - t * r.coefficients[i] * scale[i] * scale[i], spec[i].lower,
+                                 spec[i].upper);
+    }
+    if (all) return true;
+  }
+  return violated_relation(values) == std::nullopt;
+}
 
 std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(const fs::path& file) {
   const std::string f = file.string();
@@ -231,7 +303,9 @@ std::pair<std::shared_ptr<const LoadedLibrary>, PluginInfo> Registry::load_file(
                      std::to_string(desc->law_struct_size) + " bytes (the plugin's law_struct_size)");
     if (law.name == nullptr || *law.name == '\0')
       throw PluginError("plugin " + f + ": law " + std::to_string(i) + " has no name");
-    check_schema(file, *host_copy(law));  // members beyond the plugin's size read as absent
+    const auto copy = host_copy(law);  // members beyond the plugin's size read as absent
+    check_schema(file, *copy);
+    check_parameter_use(file, Law(nullptr, copy, nullptr));
   }
   PluginInfo info;
   info.file = fs::absolute(file);
@@ -289,7 +363,9 @@ Registry::Registry(std::vector<fs::path> folders) : folders_(std::move(folders))
           const td_law* law = law_entry(desc, i);
           const bool duplicate =
               std::any_of(laws_.begin(), laws_.end(), [&](const Law& l) { return l.name() == law->name; });
-          if (!duplicate) laws_.emplace_back(lib, host_copy(*law), pi);
+          if (duplicate) continue;
+          laws_.emplace_back(lib, host_copy(*law), pi);
+          if (laws_.back().raw().set_log != nullptr) laws_.back().raw().set_log(&host_log, nullptr);
         }
       } catch (const PluginError& e) {
         rejected_.push_back({file, e.what()});
@@ -384,11 +460,15 @@ const Law& Registry::find(const std::string& name) const {
 }
 
 std::shared_ptr<LawInstance> Law::create(std::span<const double> values) const {
+  const std::string who = "law '" + name() + "' (plugin " + info_->id + " " + info_->version + ") ";
+  if (const auto violated = violated_relation(values))
+    throw PluginError(who + "refused its parameters: " + *violated);
   td_message message{};
   void* instance = nullptr;
   const int32_t status = law_->create(values.data(), &instance, &message);
+  message.text[TD_MESSAGE_CAPACITY - 1] = '\0';
   if (status != TD_OK || instance == nullptr)
-    throw PluginError("law '" + name() + "' (plugin " + info_->id + " " + info_->version + ") " +
+    throw PluginError(who +
                       (status == TD_ERROR_INVALID_PARAMETER || status == TD_OK
                            ? "refused its parameters: "
                            : "failed to create an instance (status " + std::to_string(status) + "): ") +
@@ -398,6 +478,12 @@ std::shared_ptr<LawInstance> Law::create(std::span<const double> values) const {
 
 LawInstance::~LawInstance() {
   if (instance_ != nullptr) law_.raw().destroy(instance_);
+}
+
+std::string LawInstance::state_name(int index) const {
+  const char* n = law_.raw().state_name != nullptr ? law_.raw().state_name(instance_, index) : nullptr;
+  const std::string number = "state double " + std::to_string(index);
+  return n != nullptr && *n != '\0' ? std::string(n) + " (" + number + ")" : number;
 }
 
 int LawInstance::state_size() const {

@@ -6,11 +6,18 @@
 // those folders are considered: a scenario names a law, never a path, so it cannot make
 // trackdyn load a library of its choosing. The first folder that provides a law name wins.
 //
+// Checks at load, beyond the ABI: a schema that contradicts itself, extensions and relations that
+// name parameters the schema lacks, and (ABI 1.2 by-name laws) a parameter the law declares but
+// never reads for any combination of its CHOICE values (trackdyn/sdk/schema_checks.hpp) are
+// refused, naming the parameter. The host's log callback is given to every law (abi.h set_log):
+// a plugin's messages go to trackdyn's logger (spdlog), prefixed by the law's name.
+//
 // Ownership: every Law and LawInstance holds a shared_ptr to its library, so the library stays
 // loaded as long as anything it made is alive.
 #pragma once
 
 #include <trackdyn/abi.h>
+#include <trackdyn/sdk/schema_checks.hpp>
 
 #include <complex>
 #include <filesystem>
@@ -59,8 +66,7 @@ class Law {
  public:
   /// `law`: a host-sized copy of the plugin's descriptor (members an older plugin lacks are null).
   Law(std::shared_ptr<const LoadedLibrary> library, std::shared_ptr<const td_law> law,
-      std::shared_ptr<const PluginInfo> info)
-      : library_(std::move(library)), law_(std::move(law)), info_(std::move(info)) {}
+      std::shared_ptr<const PluginInfo> info);
   [[nodiscard]] std::string name() const { return law_->name; }
   [[nodiscard]] std::string summary() const { return law_->summary ? law_->summary : ""; }
   [[nodiscard]] std::string equations() const { return law_->equations ? law_->equations : ""; }
@@ -89,13 +95,28 @@ class Law {
   void from_nested(const Law& nested, std::span<const double> nested_values, std::span<double> values) const;
   [[nodiscard]] const PluginInfo& plugin() const { return *info_; }
   [[nodiscard]] const td_law& raw() const { return *law_; }
-  /// Create an instance from values in schema order; throws PluginError naming plugin and law.
+  /// The relations between parameters the law declares (ABI 1.2, abi.h td_relation; parsed and
+  /// checked at load): sum_i a_i v_i + b <= 0 (< 0 when strict), with their text.
+  [[nodiscard]] const std::vector<sdk::Relation>& relations() const { return *relations_; }
+  /// The first relation `values` (schema order) violates, as "relation 'gamma <= beta' does not
+  /// hold: gamma = 300 1/m, beta = 200 1/m (why)"; nullopt when every relation holds.
+  [[nodiscard]] std::optional<std::string> violated_relation(std::span<const double> values) const;
+  /// Move `values` into the set the relations allow by changing only the entries marked in
+  /// `adjustable` (free parameters of a fit), staying within the schema bounds: repeated
+  /// projections onto each violated relation, in variables scaled by each value's magnitude, to a
+  /// point just inside (1e-12 relative; 1e-9 for a strict relation). Values that already satisfy
+  /// every relation are left unchanged. Returns false when it cannot (no adjustable parameter in a
+  /// violated relation, or bounds and relations that exclude each other).
+  bool move_inside(std::span<double> values, const std::vector<bool>& adjustable) const;
+  /// Create an instance from values in schema order; throws PluginError naming plugin and law (a
+  /// violated relation is refused with its text before the plugin is asked).
   [[nodiscard]] std::shared_ptr<LawInstance> create(std::span<const double> values) const;
 
  private:
   std::shared_ptr<const LoadedLibrary> library_;
   std::shared_ptr<const td_law> law_;
   std::shared_ptr<const PluginInfo> info_;  // shared: outlives the Registry
+  std::shared_ptr<const std::vector<sdk::Relation>> relations_;
 };
 
 /// An instance of a law with fixed parameter values. Thread safe for concurrent evaluate().
@@ -117,6 +138,8 @@ class LawInstance {
   int32_t evaluate(td_batch& batch, td_message& message) const {
     return law_.raw().evaluate(instance_, &batch, &message);
   }
+  /// "z (state double 1)" for a law that names its state doubles (ABI 1.2), else "state double 1".
+  [[nodiscard]] std::string state_name(int index) const;
   /// K*(omega) of one support of `length` about `static_force`; nullopt if the law lacks it.
   [[nodiscard]] std::optional<std::complex<double>> complex_stiffness(double omega, double static_force,
                                                                       double length) const;

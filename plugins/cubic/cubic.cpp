@@ -72,7 +72,13 @@ struct Cubic {
 
   double k1, k3, c, k2, c2, u_max;
 
-  explicit Cubic(const Values& v) : k1(v[0]), k3(v[1]), c(v[2]), k2(v[3]), c2(v[4]), u_max(v[5]) {
+  explicit Cubic(const Parameters<Cubic>& p)
+      : k1(p.get<"k1">()),
+        k3(p.get<"k3">()),
+        c(p.get<"c">()),
+        k2(p.get<"k2">()),
+        c2(p.get<"c2">()),
+        u_max(p.get<"u_max">()) {
     if (k3 < 0.0 && !(k1 > 0.0))
       throw InvalidParameter("cubic: a softening law (k3 = " + number(k3) + " N/m^4 < 0) needs k1 > 0");
     if (!(k1 > 0.0) && !(k3 > 0.0))
@@ -97,6 +103,9 @@ struct Cubic {
   }
 
   [[nodiscard]] bool maxwell() const { return k2 > 0.0; }
+  [[nodiscard]] const char* state_name(int i) const {
+    return !maxwell() ? nullptr : i == 0 ? "u_n" : i == 1 ? "f2" : nullptr;
+  }
   [[nodiscard]] int state_size() const { return maxwell() ? 2 : 0; }
   void init_state(double /*length*/, double* state) const {
     if (maxwell()) {
@@ -133,9 +142,8 @@ struct Cubic {
     const double r = std::abs(q);
     if (k3 == 0.0) return s * r / k1;
     if (k3 < 0.0 && r > k1 * u_max + k3 * u_max * u_max * u_max)
-      throw InvalidParameter("cubic: the static force per unit length " + number(q) +
-                             " N/m is beyond the softening law's range (|u| <= u_max = " + number(u_max) +
-                             " m)");
+      throw Unsupported("cubic: the static force per unit length " + number(q) +
+                        " N/m is beyond the softening law's range (|u| <= u_max = " + number(u_max) + " m)");
     // h(u) = k1 u + k3 u^3 - r is increasing on [0, u_max]. Hardening: convex, so Newton from a
     // point right of the root (both r/k1 and cbrt(r/k3) are) decreases monotonically onto it.
     // Softening: concave, so Newton from r/k1 (left of the root) increases monotonically.
@@ -149,7 +157,7 @@ struct Cubic {
       u -= step;
       if (!(std::abs(step) > 1e-15 * u)) return s * u;
     }
-    throw std::runtime_error("cubic: no convergence of the static deflection for " + number(q) + " N/m");
+    throw NotConverged("cubic: no convergence of the static deflection for " + number(q) + " N/m");
   }
 
   [[nodiscard]] std::complex<double> complex_stiffness(double omega, double static_force,
@@ -164,9 +172,8 @@ struct Cubic {
     if (!std::isfinite(amplitude)) throw InvalidParameter("cubic: amplitude must be finite");
     const double u0 = static_deflection(static_force / length);
     if (k3 < 0.0 && std::abs(u0) + std::abs(amplitude) > u_max)
-      throw InvalidParameter("cubic: u0 + a = " + number(std::abs(u0) + std::abs(amplitude)) +
-                             " m is beyond the softening law's range (|u| <= u_max = " + number(u_max) +
-                             " m)");
+      throw Unsupported("cubic: u0 + a = " + number(std::abs(u0) + std::abs(amplitude)) +
+                        " m is beyond the softening law's range (|u| <= u_max = " + number(u_max) + " m)");
     std::complex<double> k(k1 + 3.0 * k3 * (u0 * u0 + 0.25 * amplitude * amplitude), omega * c);
     if (maxwell()) {
       const std::complex<double> iwc(0.0, omega * c2);

@@ -319,22 +319,23 @@ struct FractionalZener {
   double k_eff;              // k + c a_0 (soe), k (grunwald)
   std::vector<double> gl_w;  // grunwald weights w_0..w_M
 
-  explicit FractionalZener(const Values& v)
-      : k(v[0]),
-        c(v[1]),
-        alpha(v[2]),
-        ks(v[4]),
-        zener(v.choice(3) == 1),
-        soe(v.choice(5) == 0),
-        modes(kModeChoices.at(static_cast<std::size_t>(v.choice(6)))),
-        band_lo_hz(v[7]),
-        band_hi_hz(v[8]),
-        memory(static_cast<int>(v[9])),
-        preload(v, own_schema.size()),
-        k_eff(v[0]) {
+  explicit FractionalZener(const Parameters<FractionalZener>& p)
+      : k(p.get<"k_0">()),
+        c(p.get<"c_0">()),
+        alpha(p.get<"alpha">()),
+        ks(p.get<"k_series_0">()),
+        zener(p.is<"variant", "zener">()),
+        soe(p.is<"method", "soe">()),
+        modes(kModeChoices.at(static_cast<std::size_t>(p.choice<"modes">()))),
+        band_lo_hz(p.get<"band_low">()),
+        band_hi_hz(p.get<"band_high">()),
+        memory(static_cast<int>(p.get<"memory_steps">())),
+        preload(p),
+        k_eff(k) {
     if (!(alpha > 0.0 && alpha < 1.0)) throw InvalidParameter("alpha must be in (0, 1)");
     if (zener && !(ks > 0.0)) throw InvalidParameter("variant = zener needs k_series_0 > 0 (N/m^2)");
-    if (static_cast<double>(memory) != v[9]) throw InvalidParameter("memory_steps must be an integer");
+    if (static_cast<double>(memory) != p.get<"memory_steps">())
+      throw InvalidParameter("memory_steps must be an integer");
     if (soe) {
       if (!(band_hi_hz >= 10.0 * band_lo_hz))
         throw InvalidParameter("band_high must be at least 10 band_low (Hz)");
@@ -542,7 +543,7 @@ struct FractionalZener {
                     "fractional_zener (method = grunwald): the time step changed from %.9g s to %.9g s; the "
                     "Grunwald-Letnikov reference needs a uniform time step",
                     h_n, p.dt);
-      throw std::runtime_error(text);
+      throw Unsupported(text);
     }
     const double* past = p.committed + 2;  // x_n, x_{n-1}, ...
     const std::size_t M = static_cast<std::size_t>(memory);

@@ -44,16 +44,18 @@ namespace {
 
 using namespace trackdyn::sdk;
 
+// Defaults: the ERS-like support of scenarios/laws/friction_zener (the seed Zener's Maxwell branch,
+// F_fmax/x2 = 40 MN/m^2 of friction stiffness at small amplitude).
 constexpr std::array<td_param_spec, 5> own_schema{
-    required_real("k_e", "N/m^2", "elastic spring per unit length (parallel to friction and Maxwell)", 0.0,
-                  unbounded),
-    required_real("k2", "N/m^2", "Maxwell-branch spring per unit length (0: no viscous branch)", 0.0,
-                  unbounded),
-    required_real("c2", "N s/m^2", "Maxwell-branch dashpot per unit length", 1e-9, unbounded),
-    required_real("F_fmax", "N/m", "maximum friction force per unit length (0: no friction element)", 0.0,
-                  unbounded),
-    required_real("x2", "m", "displacement from a virgin state to half the maximum friction force", 1e-12,
-                  unbounded)};
+    real_param("k_e", "N/m^2", "elastic spring per unit length (parallel to friction and Maxwell)", 40e6, 0.0,
+               unbounded),
+    real_param("k2", "N/m^2", "Maxwell-branch spring per unit length (0: no viscous branch)", 9.6e6, 0.0,
+               unbounded),
+    real_param("c2", "N s/m^2", "Maxwell-branch dashpot per unit length", 0.7e6, 1e-9, unbounded),
+    real_param("F_fmax", "N/m", "maximum friction force per unit length (0: no friction element)", 8e3, 0.0,
+               unbounded),
+    real_param("x2", "m", "displacement from a virgin state to half the maximum friction force", 0.2e-3,
+               1e-12, unbounded)};
 
 struct FrictionZener {
   static constexpr const char* name = "friction_zener";
@@ -78,13 +80,19 @@ struct FrictionZener {
       "  W = 2 [2 a F_fmax - F_fmax (1+f) b ln(1 + 2a/b)]";
   static constexpr auto schema = concat(own_schema, PreloadDependence::schema);
 
+  static constexpr std::array<const char*, 7> state_names{"u_n", "x_s", "F_s", "s", "F_f", "f2", "p_n"};
+
   double k_e, k2, c2;
   BergFriction friction;  ///< F_fmax (N/m), x2 (m)
   PreloadDependence preload;
 
-  explicit FrictionZener(const Values& v)
-      : k_e(v[0]), k2(v[1]), c2(v[2]), friction(v[3], v[4]), preload(v, 5) {
-    if (!(v[4] > 0.0)) throw InvalidParameter("x2 must be > 0");
+  explicit FrictionZener(const Parameters<FrictionZener>& p)
+      : k_e(p.get<"k_e">()),
+        k2(p.get<"k2">()),
+        c2(p.get<"c2">()),
+        friction(p.get<"F_fmax">(), p.get<"x2">()),
+        preload(p) {
+    if (!(p.get<"x2">() > 0.0)) throw InvalidParameter("x2 must be > 0");
     if (!(c2 > 0.0)) throw InvalidParameter("c2 must be > 0");
   }
 

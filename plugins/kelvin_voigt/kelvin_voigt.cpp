@@ -20,7 +20,7 @@ struct KelvinVoigt {
       real_param("c", "N s/m^2", "viscous damping per unit length", 0.0, 0.0, unbounded)};
 
   double k, c;
-  explicit KelvinVoigt(const Values& v) : k(v[0]), c(v[1]) {}
+  explicit KelvinVoigt(const Parameters<KelvinVoigt>& p) : k(p.get<"k">()), c(p.get<"c">()) {}
   [[nodiscard]] int state_size() const { return 0; }
   void init_state(double /*length*/, double* /*state*/) const {}
   [[nodiscard]] bool evaluate(Point& p) const {

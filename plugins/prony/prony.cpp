@@ -76,9 +76,9 @@ constexpr std::array<td_param_spec, 1> integrator_schema{
                  "over a step; for tau_i < dt)",
                  "trapezoidal|exponential", 0)};
 
-constexpr std::size_t kFirstBranch = 2;
-constexpr std::size_t kIntegrator = kFirstBranch + 2 * kMaxBranches;
-constexpr std::size_t kFirstPreload = kIntegrator + 1;
+/// Names of the state doubles: u_n, f_1..f_8, p_n (the first `branches` forces are used).
+constexpr std::array<const char*, kMaxBranches> kForceNames{"f_1", "f_2", "f_3", "f_4",
+                                                            "f_5", "f_6", "f_7", "f_8"};
 
 struct Prony {
   static constexpr const char* name = "prony";
@@ -105,17 +105,17 @@ struct Prony {
   std::array<double, kMaxBranches> k{}, tau{};
   PreloadDependence preload;
 
-  explicit Prony(const Values& v)
-      : k_inf(v[0]), n(0), exponential(v.choice(kIntegrator) == 1), preload(v, kFirstPreload) {
-    const double branches = v[1];
+  explicit Prony(const Parameters<Prony>& p)
+      : k_inf(p.get<"k_inf">()), n(0), exponential(p.is<"integrator", "exponential">()), preload(p) {
+    const double branches = p.get<"branches">();
     if (!(branches >= 1.0 && branches <= kMaxBranches) || branches != std::floor(branches))
       throw InvalidParameter("prony: branches = " + number(branches) +
                              " must be an integer from 1 to 8 (the number of Maxwell branches)");
     n = static_cast<int>(branches);
     for (int i = 0; i < kMaxBranches; ++i) {
       const auto s = static_cast<std::size_t>(i);
-      k[s] = v[kFirstBranch + 2 * s];
-      tau[s] = v[kFirstBranch + 2 * s + 1];
+      k[s] = p.get(kNames[s]);
+      tau[s] = p.get(kTauNames[s]);
       const std::string slot = std::to_string(i + 1);
       if (i < n) {
         if (!(k[s] > 0.0) || !std::isfinite(k[s]))
@@ -133,6 +133,12 @@ struct Prony {
                                " to use them)");
       }
     }
+  }
+
+  [[nodiscard]] const char* state_name(int i) const {
+    if (i == 0) return "u_n";
+    if (i == n + 1) return "p_n";
+    return i > 0 && i <= n ? kForceNames[static_cast<std::size_t>(i - 1)] : nullptr;
   }
 
   /// Per-step update coefficients (depend on dt only): f_i' = e_i f_i + kb_i du; kt = dp_ref/du.

@@ -50,10 +50,13 @@ struct ZenerPreload {
        {"preload_dependence", "preload_shape", "P0", "", "",
         "P0 free: the curvature of the power law g(P) (a stiffening that starts earlier or later)"}}};
 
+  static constexpr std::array<const char*, 3> state_names{"u_n", "f2", "p_n"};
+
   double k1, k2, c2;
   PreloadDependence preload;
 
-  explicit ZenerPreload(const Values& v) : k1(v[0]), k2(v[1]), c2(v[2]), preload(v, 3) {}
+  explicit ZenerPreload(const Parameters<ZenerPreload>& p)
+      : k1(p.get<"k1_0">()), k2(p.get<"k2_0">()), c2(p.get<"c2_0">()), preload(p) {}
 
   [[nodiscard]] int state_size() const { return 3; }
   void init_state(double /*length*/, double* state) const {

@@ -7,5 +7,5 @@
 #   trackdyn run scenario.toml --out run_out
 cmake_minimum_required(VERSION 3.20)
 project(my_law LANGUAGES CXX)
-find_package(trackdyn 0.1 REQUIRED)
+find_package(trackdyn 1.2 REQUIRED)  # the plugin ABI this law is written for (any trackdyn 1.x, x >= 2)
 trackdyn_add_foundation_plugin(my_law SOURCES my_law.cpp)

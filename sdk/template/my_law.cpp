@@ -25,14 +25,19 @@ struct MyLaw {
       real_param("c", "N s/m^2", "viscous damping per unit length", 1e3, 0.0, unbounded)};
 
   double k, c;
-  explicit MyLaw(const Values& v) : k(v[0]), c(v[1]) {}
+  // Parameters by name: p.get<"k">() is checked against `schema` when this file compiles (a name
+  // the schema lacks is an error naming it), and trackdyn refuses a law that never reads a
+  // parameter it declares.
+  explicit MyLaw(const Parameters<MyLaw>& p) : k(p.get<"k">()), c(p.get<"c">()) {}
 
-  // Doubles of state per support (committed at t_n, trial at t_n+1; the host owns them).
+  // Doubles of state per support (committed at t_n, trial at t_n+1; the host owns them). The law
+  // is not given the previous deflection u_n: a law that needs it keeps it here (state[0] = u_n).
   [[nodiscard]] int state_size() const { return 0; }
   void init_state(double /*length*/, double* /*state*/) const {}
 
   // The pure update: from p.committed, p.u, p.v, p.length, p.dt to p.trial, force and tangents.
-  // Return false on a numerical failure (the host reports it with the point and time).
+  // Return false on a numerical failure (the host reports it with the point and time), or throw
+  // sdk::NumericalError / sdk::NotConverged with your own message.
   [[nodiscard]] bool evaluate(Point& p) const {
     p.force = p.length * (k * p.u + c * p.v);
     p.dfdu = p.length * k;

@@ -546,7 +546,7 @@ TEST_CASE("fractional_zener: Grunwald-Letnikov reference vs soe in a transient")
 }
 
 TEST_CASE("fractional_zener: grunwald refuses a change of time step") {
-  // The GL sum assumes a uniform grid; a changed dt is reported (TD_ERROR_INTERNAL, message).
+  // The GL sum assumes a uniform grid; a changed dt is reported (TD_ERROR_UNSUPPORTED, message).
   Config cfg;
   cfg.grunwald = true;
   cfg.memory = 64;

@@ -89,8 +89,22 @@ double psi_static(double u, double m, double x = kX) {
 // ------------------------------------------------------------------ a deliberately broken law
 // One configurable law (a linear spring-dashpot with one history double) with a selectable defect,
 // to check that check_law notices each kind of broken promise.
-// Defect::kink is no defect: a legitimate kink at du = 0 that check_law must accept (as a note).
-enum class Defect { none, tangent, impure, unwritten_trial, wrong_K, bad_default, kink };
+// Defect::kink and Defect::hold_mean are no defects: a kink at u = u_k away from a hold (the
+// tangent one of the one-sided slopes), which check_law must accept as a note, and a kink at every
+// hold with the mean of the one-sided slopes there (the SDK's hold rule), which must pass.
+enum class Defect {
+  none,
+  tangent,
+  impure,
+  unwritten_trial,
+  wrong_K,
+  bad_default,
+  kink,
+  hold_mean,
+  hold_one_sided,
+  virgin_nan,
+  active
+};
 Defect g_defect = Defect::none;
 int g_calls = 0;
 
@@ -120,18 +134,30 @@ int32_t mock_evaluate(const void* inst, td_batch* b, td_message*) {
     // F = l (k u + k u^3 / (1 mm)^2 + c v): a mildly nonlinear spring.
     const double q = 1e6;
     double F = l * (m.k * (u + q * u * u * u) + m.c * b->v[i]);
-    double dFdu = l * m.k * (1.0 + 3.0 * q * u * u);
+    double dFdu = l * m.k * (1.0 + 3.0 * q * u * u), dFdv = l * m.c;
     if (g_defect == Defect::tangent) dFdu = l * m.k * (1.0 + 2.9 * q * u * u);
     if (g_defect == Defect::impure) F *= 1.0 + 1e-12 * (++g_calls % 3);
-    if (g_defect == Defect::kink) {  // + 0.1 l k |u - u_n|: one-sided tangents at holds
-      const double du = u - b->committed[i];
+    const double du = u - b->committed[i];
+    if (g_defect == Defect::hold_mean || g_defect == Defect::hold_one_sided) {  // + 0.1 l k |u - u_n|
       F += 0.1 * l * m.k * std::abs(du);
-      dFdu += 0.1 * l * m.k * (du >= 0.0 ? 1.0 : -1.0);
+      const double one_sided = du >= 0.0 ? 1.0 : -1.0, mean = du > 0.0 ? 1.0 : du < 0.0 ? -1.0 : 0.0;
+      dFdu += 0.1 * l * m.k * (g_defect == Defect::hold_mean ? mean : one_sided);
+    }
+    if (g_defect == Defect::kink) {  // + 0.1 l k max(u - u_k, 0), u_k on the history's first ramp
+      const double uk = 1e-3 * 10 / 30;
+      F += 0.1 * l * m.k * std::max(u - uk, 0.0);
+      dFdu += 0.1 * l * m.k * (u > uk || (u == uk && du > 0.0) ? 1.0 : 0.0);
+    }
+    if (g_defect == Defect::virgin_nan && u == 0.0 && b->committed[i] == 0.0)  // z = 0: |z|^(n-1) = inf
+      dFdu += std::numeric_limits<double>::quiet_NaN();
+    if (g_defect == Defect::active) {  // a negative dashpot: returns energy on every cycle
+      F -= 2.0 * l * m.c * b->v[i];
+      dFdv = -l * m.c;
     }
     if (g_defect != Defect::unwritten_trial) b->trial[i] = u;
     b->force[i] = F;
     b->dfdu[i] = dFdu;
-    b->dfdv[i] = l * m.c;
+    b->dfdv[i] = dFdv;
   }
   b->failed_index = -1;
   return TD_OK;
@@ -139,7 +165,7 @@ int32_t mock_evaluate(const void* inst, td_batch* b, td_message*) {
 int32_t mock_K(const void* inst, double w, double, double l, double* re, double* im, td_message*) {
   const auto& m = *static_cast<const MockLaw*>(inst);
   *re = l * m.k;  // exact at u0 = 0 (the cubic term only matters with a preload)
-  *im = (g_defect == Defect::wrong_K ? -1.0 : 1.0) * l * w * m.c;
+  *im = (g_defect == Defect::wrong_K || g_defect == Defect::active ? -1.0 : 1.0) * l * w * m.c;
   return TD_OK;
 }
 td_law mock_law() {
@@ -179,14 +205,24 @@ bool has_failure(const trackdyn::sdk::ContractReport& r, const std::string& pref
 
 // =================================================================== contract suite
 TEST_CASE("contract: check_law flags each kind of broken promise") {
-  // A correct law passes; each defect is caught by the check meant for it.
+  // A correct law passes; each defect is caught by the check meant for it, and the failure names
+  // what is involved: a one-sided tangent at a hold is (h), a NaN tangent at the virgin state at
+  // rest (hidden from the history, which starts with a move) is (v), a support that returns
+  // energy is (p), an unwritten state double is named.
   trackdyn::sdk::ContractOptions opt;
   opt.static_deflections = {0.0};  // the mock's K* is exact about u0 = 0 only
   opt.harmonic_lengths = {0.6};
   const std::vector<double> values{1e7, 1e4};
-  const std::pair<Defect, std::string> cases[] = {{Defect::none, ""},       {Defect::tangent, "(c)"},
-                                                  {Defect::impure, "(b)"},  {Defect::unwritten_trial, "(d)"},
-                                                  {Defect::wrong_K, "(e)"}, {Defect::bad_default, "(f)"}};
+  const std::pair<Defect, std::string> cases[] = {{Defect::none, ""},
+                                                  {Defect::tangent, "(c)"},
+                                                  {Defect::impure, "(b)"},
+                                                  {Defect::unwritten_trial, "(d)"},
+                                                  {Defect::wrong_K, "(e)"},
+                                                  {Defect::bad_default, "(f)"},
+                                                  {Defect::hold_one_sided, "(h)"},
+                                                  {Defect::virgin_nan, "(v)"},
+                                                  {Defect::active, "(p)"},
+                                                  {Defect::hold_mean, ""}};
   for (const auto& item : cases) {  // no structured binding: clang 14 cannot capture one in doctest's lambdas
     const auto& defect = std::get<0>(item);
     const auto& prefix = std::get<1>(item);
@@ -194,21 +230,30 @@ TEST_CASE("contract: check_law flags each kind of broken promise") {
     g_defect = defect;
     const td_law law = mock_law();
     const auto r = trackdyn::sdk::check_law(law, values, opt);
-    if (defect == Defect::none) {
+    if (prefix.empty()) {
       print_report(r, "mock");
       CHECK(r.ok());
     } else {
       CHECK_FALSE(r.ok());
       CHECK(has_failure(r, prefix));
     }
+    if (defect == Defect::unwritten_trial)
+      CHECK(std::any_of(r.failures.begin(), r.failures.end(), [](const std::string& f) {
+        return f.find("state double 0 of point 0 is NaN (unwritten?)") != std::string::npos;
+      }));
+    if (defect == Defect::virgin_nan)
+      CHECK(std::any_of(r.failures.begin(), r.failures.end(), [](const std::string& f) {
+        return f.find("dF/du of point 0 is nan") != std::string::npos &&
+               f.find("virgin state") != std::string::npos;
+      }));
   }
-  // A kink (here at every hold, u = u_n) is accepted when the tangent is one of the one-sided
-  // derivatives, and reported as a note.
+  // A kink away from holds and reversals (here at u = u_k on the first ramp) is accepted when the
+  // tangent is one of the one-sided derivatives, and reported as a note.
   g_defect = Defect::kink;
   opt.harmonic = false;
   const td_law law = mock_law();
   const auto r = trackdyn::sdk::check_law(law, values, opt);
-  print_report(r, "mock with kinks");
+  print_report(r, "mock with a kink");
   CHECK(r.ok());
   CHECK(std::any_of(r.notes.begin(), r.notes.end(),
                     [](const std::string& n) { return n.rfind("(c) kink", 0) == 0; }));

@@ -13,9 +13,14 @@
 #   good_extra             valid SDK plugin, law "test_spring"
 #   throwing               valid SDK plugin, law "test_throwing" (constructor throws / evaluate fails)
 #   abi_1_0                a plugin built against ABI 1.0 (shorter td_law, two laws): must load
+#   abi_1_1                a plugin frozen at ABI 1.1 (td_law ends before extension_count): must load
+#   unread_parameter       SDK plugin whose law declares a parameter it never reads: refused at load
+#   logging                SDK plugin whose law logs through the host and fails with its own messages,
+#                          and a law that reads a parameter for one CHOICE value only (test_conditional)
+#   bad_relation           a relation naming a parameter the schema lacks
 
 # Raw C plugins: the descriptor is filled by hand, so each can be broken in one way.
-set(_td_raw_plugins abi_1_0 wrong_abi_major wrong_abi_major_field wrong_abi_minor wrong_struct_size not_a_plugin
+set(_td_raw_plugins abi_1_0 abi_1_1 bad_relation wrong_abi_major wrong_abi_major_field wrong_abi_minor wrong_struct_size not_a_plugin
     bad_schema_default bad_schema_duplicate)
 set(_td_targets "")
 foreach(name IN LISTS _td_raw_plugins)
@@ -32,7 +37,7 @@ foreach(name IN LISTS _td_raw_plugins)
 endforeach()
 
 # SDK plugins, built exactly as an out-of-tree plugin would be.
-foreach(name IN ITEMS good_extra throwing)
+foreach(name IN ITEMS good_extra throwing unread_parameter logging)
   trackdyn_add_foundation_plugin(${name}
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/${name}/${name}.cpp
     OUTPUT_DIRECTORY ${TRACKDYN_TEST_PLUGIN_DIR}/${name})

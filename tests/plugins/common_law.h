@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
 static int32_t td_test_create(const double* values, void** instance, td_message* message) {
   static int token = 0;
@@ -42,11 +43,37 @@ static int32_t td_test_evaluate(const void* instance, td_batch* batch, td_messag
   return TD_OK;
 }
 
-/* A td_law with the given name and schema and valid function pointers. */
-#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                   \
-  {                                                                                                        \
-    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy,    \
-        td_test_state_size, td_test_init_state, td_test_evaluate, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL \
+/* A td_law with the given name and schema and valid function pointers (every optional member
+ * NULL or 0). */
+#define TD_TEST_LAW(NAME, COUNT, PARAMS)                                                                    \
+  {                                                                                                         \
+    sizeof(td_law), 0, NAME, "test law", "F = 1e6 l u", COUNT, PARAMS, td_test_create, td_test_destroy,     \
+        td_test_state_size, td_test_init_state, td_test_evaluate, NULL, NULL, 0, 0, NULL, NULL, NULL, NULL, \
+        0, 0, NULL, NULL, NULL, NULL                                                                        \
   }
+
+/* The law table of a plugin built against an older ABI: `count` copies of `law` renamed from
+ * `names`, each `size` bytes (the old sizeof(td_law)), packed into `image` after filling it with
+ * 0xA5 garbage, so a host that reads past an entry reads garbage. */
+static inline void td_test_old_plugin(td_plugin* plugin, unsigned char* image, size_t image_size, td_law law,
+                                      const char* const* names, int count, size_t size, uint32_t minor,
+                                      const char* id, const char* version, const char* description) {
+  int i;
+  law.struct_size = (uint32_t)size;
+  memset(image, 0xA5, image_size);
+  for (i = 0; i < count; ++i) {
+    law.name = names[i];
+    memcpy(image + (size_t)i * size, &law, size);
+  }
+  plugin->abi_major = TRACKDYN_ABI_MAJOR;
+  plugin->abi_minor = minor;
+  plugin->struct_size = sizeof(td_plugin);
+  plugin->law_struct_size = (uint32_t)size;
+  plugin->plugin_id = id;
+  plugin->plugin_version = version;
+  plugin->description = description;
+  plugin->law_count = count;
+  plugin->laws = (const td_law*)(const void*)image;
+}
 
 #endif

@@ -6,7 +6,8 @@
  * host's), struct_size and law_struct_size before it touches anything else. Minor versions only
  * append optional members to td_law: a 1.0 plugin's law_struct_size ends before harmonic_stiffness,
  * a 1.1 plugin's before extension_count, and the host never reads a member beyond the plugin's
- * struct_size.
+ * struct_size. ABI 1.2 appended: extensions, nestings, from_nested, fit_choices, relations,
+ * parameter_use, state_name, set_log, the status TD_ERROR_NOT_CONVERGED and the log levels.
  *
  * Conventions every law follows:
  *   - u   : deflection of the support, m, positive = compression (the rail moves down).
@@ -22,6 +23,27 @@
  *
  * Errors cross as a status code plus a message written into a caller-provided td_message buffer.
  * C++ exceptions never cross this boundary (the C++ SDK layer catches them).
+ *
+ * Threading rules (what the host does, and so what a plugin may rely on and must allow):
+ *   - set_log is called once, right after loading, before any other function of the law;
+ *   - create, destroy, parameter_use and from_nested may run concurrently on several threads (a
+ *     sweep or a fit makes instances on several threads at once): they must not modify plugin-
+ *     global state (a cache they share needs its own lock);
+ *   - an instance is immutable after create: state_size, init_state, evaluate, complex_stiffness,
+ *     harmonic_stiffness and state_name may be called concurrently on the same instance from
+ *     several threads (disjoint batches, disjoint state arrays); they must not write to the
+ *     instance or to plugin-global state;
+ *   - destroy is called once per instance, after every other call on it has returned;
+ *   - the log callback (set_log) may be called from any of these functions, on any thread, at the
+ *     same time from several threads: the host's callback is thread safe. A plugin must not log
+ *     from evaluate in the normal course of a step (it would slow every step down).
+ *
+ * What a law is given, and what it is not: evaluate receives the trial deflection u and velocity
+ * v of the step end, the support length, the time step and the committed state (the state the
+ * law itself wrote at the end of the previous accepted step). It is NOT given the previous
+ * deflection u_n, the previous force, the time or the step number: a law that needs them keeps
+ * them in its state (e.g. state[0] = u_n). At a hold (u = u_n) a rate-independent law returns the
+ * mean of its two one-sided tangents; see sdk/README.md ("Holds and reversals").
  */
 #ifndef TRACKDYN_ABI_H
 #define TRACKDYN_ABI_H
@@ -44,8 +66,19 @@ enum {
   TD_ERROR_INVALID_PARAMETER = 1, /* a parameter value or combination is not allowed */
   TD_ERROR_NUMERICAL = 2,         /* the update failed (NaN, no local convergence, blow-up) */
   TD_ERROR_UNSUPPORTED = 3,       /* an optional capability is not available for these values */
-  TD_ERROR_INTERNAL = 4           /* anything else, including a caught C++ exception */
+  TD_ERROR_INTERNAL = 4,          /* anything else, including a caught C++ exception */
+  TD_ERROR_NOT_CONVERGED = 5      /* ABI 1.2: an iteration inside the law (a local Newton, a
+                                   * root search) did not converge; a host may retry with a
+                                   * smaller time step. Older hosts read it as a failure. */
 };
+
+/* ABI 1.2: message levels of the log callback. */
+enum { TD_LOG_DEBUG = 0, TD_LOG_INFO = 1, TD_LOG_WARNING = 2, TD_LOG_ERROR = 3 };
+
+/* ABI 1.2: the host's log callback. `context` is the pointer the host passed to set_log, `law`
+ * the law's name, `text` one NUL-terminated line (both valid only during the call). Thread safe
+ * (see the threading rules above). */
+typedef void (*td_log_fn)(void* context, int32_t level, const char* law, const char* text);
 
 #define TD_MESSAGE_CAPACITY 512
 typedef struct td_message {
@@ -113,6 +146,20 @@ typedef struct td_extension {
   const char* doc;
 } td_extension;
 
+/* ABI 1.2, optional: a relation between parameters that every accepted set of values satisfies
+ * (the schema's bounds constrain one parameter at a time; a relation constrains several). The
+ * host refuses values that violate one with its text (scenarios, `plugins check`), and `trackdyn
+ * fit` and `trackdyn diagnose` keep their search inside.
+ *   expression  a linear inequality between REAL parameters of the schema:
+ *               SUM OP SUM, OP one of <=, <, >=, >; SUM = [+|-] TERM {(+|-) TERM}, TERM = NUMBER,
+ *               NAME or NUMBER * NAME (e.g. "gamma <= beta", "-gamma <= beta",
+ *               "k_series > k", "k1 + k2 <= 2.5e8")
+ *   doc         one line: why it must hold */
+typedef struct td_relation {
+  const char* expression;
+  const char* doc;
+} td_relation;
+
 /* ABI 1.2, optional: another law this law contains (it equals that law for some of its values). */
 typedef struct td_nesting {
   const char* law; /* the nested law's name, e.g. "zener_preload" */
@@ -168,6 +215,23 @@ typedef struct td_law {
    * through complex_stiffness / harmonic_stiffness (fitting to lab tables), because they give the
    * same K* and are cheaper to create (e.g. an exact kernel instead of a fitted one); NULL or "". */
   const char* fit_choices;
+  /* ABI 1.2, optional (0 and NULL when absent): relations between parameters (td_relation). */
+  int32_t relation_count;
+  int32_t reserved_1_2; /* zero */
+  const td_relation* relations;
+  /* Optional (ABI 1.2): which parameters the law reads when it is created from `values`: sets
+   * read[i] = 1 for every schema entry i the constructor reads, 0 for the others, and destroys
+   * what it made. TD_OK when the law was made; any other status when it refused the values (read
+   * is then incomplete). The host calls it for every combination of the CHOICE parameters and
+   * refuses a law that declares a parameter it never reads. NULL: the law cannot tell. */
+  int32_t (*parameter_use)(const double* values, uint8_t* read, td_message* message);
+  /* Optional (ABI 1.2): a short name for state double `index` (0 <= index < state_size) of an
+   * instance, e.g. "u_n" or "z" (static or owned by the instance; NULL for no name). Failure
+   * messages of the host and of the contract suite use it. */
+  const char* (*state_name)(const void* instance, int32_t index);
+  /* Optional (ABI 1.2): the host gives the plugin its log callback (see td_log_fn) once, right
+   * after loading, before any create; the plugin keeps (log, context) and reports through it. */
+  void (*set_log)(td_log_fn log, void* context);
 } td_law;
 
 /* The plugin descriptor returned by the entry point. */

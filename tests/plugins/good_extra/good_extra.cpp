@@ -16,7 +16,7 @@ struct TestSpring {
       real_param("k", "N/m^2", "stiffness per unit length", 1e7, 0.0, unbounded)};
 
   double k;
-  explicit TestSpring(const Values& v) : k(v[0]) {}
+  explicit TestSpring(const Parameters<TestSpring>& p) : k(p.get<"k">()) {}
   [[nodiscard]] int state_size() const { return 0; }
   void init_state(double /*length*/, double* /*state*/) const {}
   [[nodiscard]] bool evaluate(Point& p) const {

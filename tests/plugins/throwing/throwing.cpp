@@ -39,9 +39,13 @@ struct TestThrowing {
 
   double k, u_fail, nan_after;
   int fail_in, exception;
-  explicit TestThrowing(const Values& v)
-      : k(v[0]), u_fail(v[1]), nan_after(v[3]), fail_in(v.choice(4)), exception(v.choice(5)) {
-    if (v[2] > 0.5) throw InvalidParameter("refuse = 1: test_throwing refuses to be created");
+  explicit TestThrowing(const Parameters<TestThrowing>& p)
+      : k(p.get<"k">()),
+        u_fail(p.get<"u_fail">()),
+        nan_after(p.get<"nan_after">()),
+        fail_in(p.choice<"fail_in">()),
+        exception(p.choice<"exception">()) {
+    if (p.get<"refuse">() > 0.5) throw InvalidParameter("refuse = 1: test_throwing refuses to be created");
     fail_if(create);
   }
   ~TestThrowing() noexcept(false) { fail_if(destroy); }

@@ -6,24 +6,38 @@
 //
 // `law` is the td_law descriptor (from the plugin's entry point or the trackdyn registry) and
 // `values` the parameter values in schema order (CHOICE entries as their index). Header-only;
-// depends only on trackdyn/abi.h and the C++ standard library (no test framework inside).
+// depends only on trackdyn/abi.h, trackdyn/sdk/schema_checks.hpp and the C++ standard library (no
+// test framework inside). `trackdyn plugins check NAME` runs it from the command line.
+//
+// It holds for every kind of law: elastic, viscoelastic (fading memory, fractional), and
+// rate-independent hysteretic (friction, Bouc-Wen), whose steady loops are reached from a
+// preconditioned state (below) and compared with the law's own harmonic_stiffness.
 //
 // Units: u m (+ = compression), v m/s, F N, dF/du N/m, dF/dv N s/m, K* N/m (e^{+i w t}).
 //
 // What is checked (every failure is one line of ContractReport::failures, prefixed by the check
-// letter; ContractReport::notes says what was run and the worst errors measured):
+// letter, and names the parameter, state variable or output involved; ContractReport::notes says
+// what was run and the worst errors measured):
 //
 // (f) schema: name, summary, equations non-null; param_count >= 0 and params non-null when > 0;
 //     names non-empty and unique; units and docs non-null; kind is REAL or CHOICE. REAL:
 //     lower <= upper (not NaN); a non-required default is finite and in [lower, upper]. CHOICE:
 //     `choices` has >= 1 non-empty word; the default is an integer index into it. The given
 //     `values` have param_count entries, each REAL in its bounds, each CHOICE a valid index.
-//     struct_size >= sizeof(td_law).
+//     struct_size >= sizeof(td_law). ABI 1.2: every relation (td_relation) parses as a linear
+//     inequality of the schema's REAL parameters and holds for `values`; a by-name law
+//     (parameter_use) reads every parameter it declares for some combination of its CHOICE values
+//     (trackdyn/sdk/schema_checks.hpp), the REAL values as given.
 // (a) life cycle: create(values) returns TD_OK and a non-null instance (twice: a second, independent
 //     instance is used by (b)); state_size() >= 0 and the same on every call; init_state() returns
 //     TD_OK for every ContractOptions::lengths entry and writes every state double (the buffer is
 //     pre-filled with NaN) with finite values, the same on repeated calls; destroy() is called for
 //     every instance (run under a sanitizer to check it frees).
+// (v) virgin state: from init_state, at rest (u = 0, v = 0: a support far from the load on the
+//     first step of a passage), at u = +-1e-12 u_scale and at a first small step (1e-3 u_scale), for
+//     every time step and length: TD_OK, finite outputs, every trial state double written; at rest
+//     dF/du and dF/dv match central differences (strictly, as at a hold, below; the floor is
+//     1e-3 |F(u_scale)| / u_scale, F(u_scale) from the virgin state).
 // (d) finite outputs: along the history below every evaluate() returns TD_OK, failed_index = -1,
 //     finite force/dfdu/dfdv, and writes every trial state double (pre-filled with NaN) finitely.
 // (b) purity: at every step of the history, (1) evaluating the batch twice from the same committed
@@ -39,49 +53,67 @@
 //     with F_s = max(|F|, |dfdu| u_scale, |dfdv| u_scale/dt) (the floor only matters for a tangent
 //     that is tiny against the law's natural scale). Defaults: tangent_tolerance = 1e-5,
 //     fd_step = 1e-6 (rounding error ~ 1e-10, truncation ~ 1e-12 for a law smooth on the scale
-//     u_scale). A miss is retried with steps 10 h and h/10 (best kept). If the one-sided quotients
-//     differ from each other by more than 100x the tolerance (a kink, e.g. contact or a loading/
-//     unloading switch) and the tangent matches one of them within 100x the tolerance, it is a note,
-//     not a failure.
+//     u_scale). A miss is retried with steps 10 h and h/10 (best kept). Away from holds and
+//     reversals, if the one-sided quotients differ from each other by more than 100x the tolerance
+//     (a kink, e.g. contact or the onset of preload stiffening) and the tangent matches one of them
+//     within 100x the tolerance, it is a note, not a failure.
+// (h) holds and reversals: at a hold (u = u_n: v = 0 in the history) and at a reversal (the step
+//     that moves against the previous motion) the tangent must match the central difference with
+//     no kink allowance: at a hold a rate-independent law's two one-sided slopes differ, and the
+//     rule (sdk/README.md) is their mean, which is what the central difference measures.
 //     The history (one run per ContractOptions::time_steps entry, all `lengths` points in one batch,
 //     each point its own deterministic pseudo-random path, seed `seed`): slow preload ramp 0 ->
 //     u_scale, hold, unload into tension (-0.5 u_scale, sign change), reload to 2 u_scale, then
 //     `history_segments` random segments: holds (v = 0), small reversals (0.5..3 % of u_scale) and
 //     moves to targets in [-0.6, 2.5] u_scale; v = (u_{n+1} - u_n) / dt.
 // (e) harmonic (only if complex_stiffness is provided and `harmonic` is set): for each harmonic
-//     length l, static deflection u0 (in u_scale) and frequency f (omega = 2 pi f):
-//       static state: ramp 0 -> u0 over ramp_time (200 steps), then hold u0 with v = 0 through
-//         sweeps of time steps growing geometrically (x2) from 1e-6 s to relax_dt_max, repeated
-//         until the force changes by < 1e-12 relative between sweeps (this relaxes any fading
-//         memory with a time constant in that range, whatever the law's integrator); F0 = force.
-//       harmonic: u = u0 + a sin(omega t), v = a omega cos(omega t), a = amplitude * u_scale,
-//         dt = T / steps_per_period (T = 1/f), one-period blocks. Per block (exact on the sampled
-//         grid, integer number of periods):
+//     length l, static state (deflection u0 = static_deflections x u_scale, or a force P in
+//     static_forces, N on the support), amplitude and frequency f (omega = 2 pi f):
+//       static state: ramp 0 -> u0 (or 0 -> P under force control: a Newton iteration on u per
+//         step, with the law's tangents) over ramp_time (200 steps);
+//       preconditioning (precondition_cycles > 0): cycles u0 + A_k sin(2 pi k'), A_k falling
+//         geometrically from max(a, precondition_amplitude u_scale) to the run's amplitude a over
+//         precondition_cycles cycles of ramp_time (200 steps each), ending at u0 -- a lab's
+//         preconditioning: a rate-independent law (friction, Bouc-Wen) shakes its loops down at the
+//         large amplitudes and follows them down to the small one, so that its steady loop is
+//         reached in a few cycles instead of the ~1e5 from a monotonic loading (Berg's element
+//         approaches it by ~ (2a/x2)^2 per half cycle); a law with fading memory forgets it in the
+//         relaxation that follows;
+//       relaxation: hold u0 (or P, under force control) with v = 0 through sweeps of time steps
+//         growing geometrically (x2) from 1e-6 s to relax_dt_max, repeated until the force (the
+//         deflection) changes by < 1e-12 relative between sweeps; F0 = the force then.
+//       harmonic: u = u0 + a sin(omega t), v = a omega cos(omega t), dt = T / steps_per_period
+//         (T = 1/f), one-period blocks. Per block (exact on the sampled grid, integer number of
+//         periods):
 //             Fs = (2/N) sum F_n sin(omega t_n),  Fc = (2/N) sum F_n cos(omega t_n)
 //             K*_meas = (Fs + i Fc) / a          (F1 = Re[K* U e^{iwt}], U = -i a)
 //         Steady when the estimated remaining transient |K_k - K_{k-1}| rho / (1 - rho),
 //         rho = |K_k - K_{k-1}| / |K_{k-1} - K_{k-2}|, is below 0.01 harmonic_tolerance |K_k| on two
 //         consecutive blocks (or the change is at rounding level); not steady after max_cycles is a
 //         failure.
-//       pass: |K*_meas - K*_law| <= harmonic_tolerance |K*_law| with K*_law =
-//         complex_stiffness(omega, F0, l), default tolerance 0.5 %; and Im K*_meas >=
-//         -harmonic_tolerance |K*_meas| (a passive support dissipates: W = pi a^2 Im K* >= 0).
+//       The reference of a run: the law's harmonic_stiffness(omega, F0, a, l) when it has one (ABI
+//         1.1; an amplitude-dependent law's K at small a differs from its K* by O(a): comparing
+//         with K* would fail a correct law), else K*_law = complex_stiffness(omega, F0, l). Pass:
+//         |K*_meas - ref| <= harmonic_tolerance |ref|, default 0.5 %.
 //       The tolerance covers the integrator's frequency error ((omega dt)^2 / 12 = 8e-5 for a
 //       trapezoidal internal update at 200 steps per period; a first-order internal update errs by
-//       ~ omega dt / 2 and needs more steps_per_period) and amplitude effects (O(a^2) for a smooth
-//       law; O(a) at a kink such as the onset of preload stiffening at u0 = 0).
-//       complex_stiffness returning TD_ERROR_UNSUPPORTED is a note (no K* for these values).
-//       harmonic_stiffness (ABI 1.1; only when the descriptor's struct_size includes it and it is
-//       non-null): (1) its vanishing-amplitude end must be K*: |K(w, F0, 1e-3 a) - K*_law| <=
-//       harmonic_tolerance |K*_law|; (2) every steady run above is also compared with it at the
-//       run's amplitude, |K*_meas - K(w, F0, a)| <= harmonic_tolerance |K(w, F0, a)|, and so are
-//       runs at the extra amplitudes ContractOptions::harmonic_amplitudes (in u_scale; none by
-//       default), which are compared with harmonic_stiffness only. TD_ERROR_UNSUPPORTED is a note.
+//       ~ omega dt / 2 and needs more steps_per_period) and, for a law without harmonic_stiffness,
+//       amplitude effects (O(a^2) for a smooth law; O(a) at a kink such as the onset of preload
+//       stiffening at u0 = 0). complex_stiffness returning TD_ERROR_UNSUPPORTED is a note.
+//       harmonic_stiffness (only when the descriptor's struct_size includes it and it is non-null):
+//       its vanishing-amplitude end must be K*: |K(w, F0, 1e-3 a) - K*_law| <= harmonic_tolerance
+//       |K*_law|; the runs at the extra amplitudes ContractOptions::harmonic_amplitudes (in
+//       u_scale; none by default, `trackdyn plugins check` runs 0.05, 0.3 and 1) are compared with
+//       it too. TD_ERROR_UNSUPPORTED is a note.
+// (p) passivity: on every steady cycle of (e), the energy dissipated W = sum (F_n + F_{n-1}) / 2
+//     (u_n - u_{n-1}) (J) is >= -harmonic_tolerance pi a^2 |K*_meas| (a passive support never
+//     returns more energy over a closed cycle than it received), and so is pi a^2 Im K*_meas.
 //     Cost with the defaults: ~1e4 calls for (b)-(d) and, for a law with a 0.07 s memory, ~1e5
 //     calls for (e); each call is a single-point batch. The note "law calls" gives the count.
 #pragma once
 
 #include <trackdyn/abi.h>
+#include <trackdyn/sdk/schema_checks.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -104,7 +136,7 @@ namespace trackdyn::sdk {
 /// What check_law runs and how strictly. The defaults suit a railway support (deflections of a
 /// few mm, tributary lengths 0.15..1.5 m, frequencies 1..100 Hz).
 struct ContractOptions {
-  // --- the history of checks (b), (c), (d) ---
+  // --- the history of checks (b), (c), (d), (h) ---
   double u_scale = 1e-3;                        ///< m: typical deflection of the law
   std::vector<double> lengths{0.15, 0.6, 1.5};  ///< m: support lengths (one batch point each)
   std::vector<double> time_steps{1e-4, 2e-3};   ///< s: one history per time step
@@ -117,16 +149,19 @@ struct ContractOptions {
   bool harmonic = true;                                   ///< run (e) when complex_stiffness exists
   std::vector<double> frequencies{1.0, 10.0, 100.0};      ///< Hz
   std::vector<double> static_deflections{0.0, 1.0, 2.5};  ///< u0 in units of u_scale
+  std::vector<double> static_forces{};                    ///< N on the support: preloads (force control)
   std::vector<double> harmonic_lengths{0.6, 1.5};         ///< m
   double amplitude = 1e-3;                                ///< harmonic amplitude in units of u_scale
   /// Further amplitudes (in u_scale) run only for a law with harmonic_stiffness and compared with
-  /// it alone (an amplitude-dependent law's large loops); none by default.
+  /// it (an amplitude-dependent law's large loops); none by default.
   std::vector<double> harmonic_amplitudes{};
   int steps_per_period = 200;
-  int max_cycles = 400;              ///< per run; not steady by then is a failure
-  double harmonic_tolerance = 5e-3;  ///< relative to |K*_law|
-  double ramp_time = 1.0;            ///< s: static loading ramp
-  double relax_dt_max = 10.0;        ///< s: largest time step of the relaxation sweeps
+  int max_cycles = 400;                 ///< per run; not steady by then is a failure
+  int precondition_cycles = 40;         ///< decaying cycles before each run (0: none)
+  double precondition_amplitude = 0.3;  ///< largest preconditioning amplitude, in u_scale
+  double harmonic_tolerance = 5e-3;     ///< relative to |K*_law|
+  double ramp_time = 1.0;               ///< s: static loading ramp (and one preconditioning cycle)
+  double relax_dt_max = 10.0;           ///< s: largest time step of the relaxation sweeps
   // --- reporting ---
   std::size_t max_reported = 8;  ///< failures listed per check; the rest counted
 };
@@ -331,9 +366,59 @@ inline Path make_path(std::uint64_t seed, const std::vector<int>& steps, double 
   return p;
 }
 
+/// Names of a law's state doubles for failure messages (ABI 1.2 state_name, else the index).
+class StateNames {
+ public:
+  StateNames(const td_law& law, const void* instance) : law_(law), instance_(instance) {}
+  [[nodiscard]] std::string operator()(std::size_t index) const {
+    const char* n = nullptr;
+    if (has_member(law_, offsetof(td_law, state_name), sizeof(void*)) && law_.state_name != nullptr)
+      n = law_.state_name(instance_, static_cast<int32_t>(index));
+    return n != nullptr && *n != '\0' ? format("state variable '%s' (state double %zu)", n, index)
+                                      : format("state double %zu", index);
+  }
+
+ private:
+  const td_law& law_;
+  const void* instance_;
+};
+
+/// The first entry of `a` that is not finite: "state variable 'z' (state double 1) of point 2" for
+/// the trial state, or "force"/"dF/du"/"dF/dv" of point i; "" when all are finite.
+inline std::string first_non_finite(const Batch& b, const StateNames& names) {
+  for (std::size_t i = 0; i < b.n; ++i) {
+    for (std::size_t k = 0; k < b.s; ++k)
+      if (!std::isfinite(b.trial[i * b.s + k]))
+        return names(k) + format(" of point %zu is %s", i,
+                                 std::isnan(b.trial[i * b.s + k]) ? "NaN (unwritten?)" : "infinite");
+    if (!std::isfinite(b.force[i])) return format("the force of point %zu is %g", i, b.force[i]);
+    if (!std::isfinite(b.dfdu[i])) return format("dF/du of point %zu is %g", i, b.dfdu[i]);
+    if (!std::isfinite(b.dfdv[i])) return format("dF/dv of point %zu is %g", i, b.dfdv[i]);
+  }
+  return "";
+}
+
+/// The first difference between two batches' results: which output or state variable, which point.
+inline std::string first_difference(const Batch& a, const Batch& b, const StateNames& names) {
+  for (std::size_t i = 0; i < a.n && i < b.n; ++i) {
+    for (std::size_t k = 0; k < a.s; ++k)
+      if (std::memcmp(&a.trial[i * a.s + k], &b.trial[i * b.s + k], sizeof(double)) != 0)
+        return names(k) +
+               format(" of point %zu (%.17g vs %.17g)", i, a.trial[i * a.s + k], b.trial[i * b.s + k]);
+    if (std::memcmp(&a.force[i], &b.force[i], sizeof(double)) != 0)
+      return format("the force of point %zu (%.17g vs %.17g N)", i, a.force[i], b.force[i]);
+    if (std::memcmp(&a.dfdu[i], &b.dfdu[i], sizeof(double)) != 0)
+      return format("dF/du of point %zu (%.17g vs %.17g N/m)", i, a.dfdu[i], b.dfdu[i]);
+    if (std::memcmp(&a.dfdv[i], &b.dfdv[i], sizeof(double)) != 0)
+      return format("dF/dv of point %zu (%.17g vs %.17g N s/m)", i, a.dfdv[i], b.dfdv[i]);
+  }
+  return "the batch sizes";
+}
+
 }  // namespace contract_detail
 
-/// Run the contract checks (f), (a), (d), (b), (c), (e) on the law instance made from `values`.
+/// Run the contract checks (f), (a), (v), (d), (b), (c), (h), (e), (p) on the law instance made from
+/// `values`.
 inline ContractReport check_law(const td_law& law, std::span<const double> values,
                                 const ContractOptions& opt = {}) {
   using namespace contract_detail;
@@ -411,6 +496,38 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       fail.add("(f) schema", format("'%s': unknown kind %d", pname.c_str(), p.kind));
     }
   }
+  if (fail.count("(f) schema") > 0) {  // the checks below trust the schema
+    fail.finish();
+    return report;
+  }
+  {
+    std::string error;
+    const auto relations = law_relations(law, error);
+    if (!relations) {
+      fail.add("(f) schema", error);
+    } else {
+      for (const auto& r : *relations)
+        if (!r.holds(values))
+          fail.add("(f) schema",
+                   "the given values violate a relation: " + r.violation({law.params, np}, values));
+      if (!relations->empty())
+        report.notes.push_back(
+            format("(f) %zu relation(s) between parameters hold for the given values", relations->size()));
+    }
+    if (fail.count("(f) schema") > 0) {
+      fail.finish();
+      return report;
+    }
+    const ParameterUse use = parameter_use(law, values);
+    if (use.decided() && !use.never_read.empty()) fail.add("(f) schema", use.message(law));
+    if (use.available)
+      report.notes.push_back(
+          format("(f) parameter use: %zu of %zu CHOICE combination(s) made, every declared "
+                 "parameter read%s",
+                 use.made, use.combinations, use.never_read.empty() ? "" : " except those reported"));
+    else
+      report.notes.push_back("(f) parameter use not checked: the law reads its parameters by position");
+  }
   if (law.create == nullptr || law.destroy == nullptr || law.state_size == nullptr ||
       law.init_state == nullptr || law.evaluate == nullptr) {
     fail.add("(a) life cycle", "a mandatory function pointer is null");
@@ -427,6 +544,7 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       fail.finish();
       return report;
     }
+  const StateNames names(law, inst.handle);
   const int32_t ss = law.state_size(inst.handle);
   if (ss < 0 || ss != law.state_size(inst.handle) || ss != law.state_size(inst2.handle)) {
     fail.add("(a) life cycle", format("state_size %d negative or not constant", ss));
@@ -451,10 +569,13 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       fail.add("(a) life cycle", format("init_state returned %d: %s", st, m.text));
       return false;
     }
-    if (!all_finite(state)) {
-      fail.add("(a) life cycle", "init_state left state doubles unwritten (NaN) or non-finite");
-      return false;
-    }
+    for (std::size_t k = 0; k < state.size(); ++k)
+      if (!std::isfinite(state[k])) {
+        fail.add("(a) life cycle", "init_state left " + names(k % s) +
+                                       format(" of point %zu %s", k / s,
+                                              std::isnan(state[k]) ? "unwritten (NaN)" : "infinite"));
+        return false;
+      }
     return true;
   };
   {
@@ -471,7 +592,74 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
       "%s: %zu parameters, state_size %d, complex_stiffness %s, harmonic_stiffness %s", law_name, np, ss,
       law.complex_stiffness ? "yes" : "no", harmonic_member && law.harmonic_stiffness ? "yes" : "no"));
 
-  // ---------------------------------------------------------------- (b), (c), (d) history
+  // A single-point batch from `committed` at (u, v): false (and a failure of `kind`) on an error.
+  const auto single = [&](Batch& one, const double* committed, double uu, double vv, double length, double dt,
+                          const std::string& kind, const std::string& where) -> bool {
+    std::copy_n(committed, s, one.committed.begin());
+    one.u[0] = uu;
+    one.v[0] = vv;
+    one.length[0] = length;
+    if (one.evaluate(law, inst.handle, dt, calls) != TD_OK) {
+      fail.add(kind, format("evaluate at u %.9g m, v %.9g m/s returned %d (%s); ", uu, vv, one.status,
+                            one.message.c_str()) +
+                         where);
+      return false;
+    }
+    if (!one.finite()) {
+      fail.add(kind, first_non_finite(one, names) + format(" at u %.9g m, v %.9g m/s; ", uu, vv) + where);
+      return false;
+    }
+    return true;
+  };
+
+  // ---------------------------------------------------------------- (v) virgin state
+  std::size_t virgin_checks = 0;
+  double worst_virgin = 0.0;
+  for (const double dt : opt.time_steps) {
+    std::vector<double> state;
+    if (!init(inst, opt.lengths, state)) break;
+    Batch one(1, s);
+    bool good = true;
+    for (std::size_t i = 0; i < npts && good; ++i) {
+      const double l = opt.lengths[i];
+      const double* c = state.data() + i * s;
+      const std::string where = format("from the virgin state (init_state), dt %g s, length %g m", dt, l);
+      const double us = opt.u_scale;
+      for (const auto& [uu, vv] : {std::pair{0.0, 0.0}, std::pair{1e-12 * us, 0.0},
+                                   std::pair{-1e-12 * us, 0.0}, std::pair{1e-3 * us, 1e-3 * us / dt}})
+        good = good && single(one, c, uu, vv, l, dt, "(v) virgin state", where);
+      if (!good) break;
+      if (!single(one, c, us, 0.0, l, dt, "(v) virgin state", where)) break;
+      const double F_ref = std::abs(one.force[0]);
+      if (!single(one, c, 0.0, 0.0, l, dt, "(v) virgin state", where)) break;
+      const double Tu = one.dfdu[0], Tv = one.dfdv[0];
+      for (const bool wrt_u : {true, false}) {
+        const double h = opt.fd_step * (wrt_u ? us : us / dt);
+        double fp = 0.0, fm = 0.0;
+        if (!single(one, c, wrt_u ? h : 0.0, wrt_u ? 0.0 : h, l, dt, "(v) virgin state", where)) break;
+        fp = one.force[0];
+        if (!single(one, c, wrt_u ? -h : 0.0, wrt_u ? 0.0 : -h, l, dt, "(v) virgin state", where)) break;
+        fm = one.force[0];
+        const double d = (fp - fm) / (2.0 * h);
+        const double T = wrt_u ? Tu : Tv;
+        const double floor = 1e-3 * F_ref / (wrt_u ? us : us / dt);
+        const double e = rel_err(T, d, floor);
+        ++virgin_checks;
+        worst_virgin = std::max(worst_virgin, std::min(e, 1.0));
+        if (e > opt.tangent_tolerance)
+          fail.add(
+              "(v) virgin state",
+              format("at rest (u = 0, v = 0) dF/d%s = %.9g, central difference %.9g (h = %.3g), relative "
+                     "error %.3g > %.3g ",
+                     wrt_u ? "u" : "v", T, d, h, e, opt.tangent_tolerance) +
+                  where);
+      }
+    }
+  }
+  report.notes.push_back(format("(v) virgin state: %zu tangent checks at rest, worst relative error %.3g",
+                                virgin_checks, worst_virgin));
+
+  // ---------------------------------------------------------------- (b), (c), (d), (h) history
   const std::vector<int> steps = segment_steps(opt.seed, opt.history_segments);
   std::vector<Path> paths;
   for (std::size_t i = 0; i < npts; ++i)
@@ -479,14 +667,14 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
   const std::size_t nsteps = paths[0].u.size();
 
   double worst_u = 0.0, worst_v = 0.0;
-  std::size_t tangent_checks = 0, kinks = 0;
+  std::size_t tangent_checks = 0, kinks = 0, holds = 0, reversals = 0;
   for (const double dt : opt.time_steps) {
     Batch a(npts, s), b(npts, s), c(npts, s), one(1, s);
     a.length = opt.lengths;
     b.length = opt.lengths;
     c.length = opt.lengths;
     if (!init(inst, a.length, a.committed) || !init(inst2, c.length, c.committed)) break;
-    std::vector<double> u_prev(npts, 0.0);
+    std::vector<double> u_prev(npts, 0.0), last_move(npts, 0.0);
     bool aborted = false;
     for (std::size_t n = 0; n < nsteps && !aborted; ++n) {
       for (std::size_t i = 0; i < npts; ++i) {
@@ -517,44 +705,48 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
         fail.add("(d) finite outputs", format("failed_index %lld (expected -1 on TD_OK) at %s",
                                               static_cast<long long>(a.failed_index), where(0).c_str()));
       if (!a.finite()) {
-        fail.add("(d) finite outputs",
-                 "non-finite output or trial state double left unwritten at " + where(0));
+        fail.add("(d) finite outputs", first_non_finite(a, names) + " at " + where(0));
         break;
       }
       // (b) purity
-      if (!same_bits(a.committed, committed_copy))
-        fail.add("(b) purity", "evaluate modified the committed state at " + where(0));
+      for (std::size_t k = 0; k < a.committed.size(); ++k)
+        if (std::memcmp(&a.committed[k], &committed_copy[k], sizeof(double)) != 0) {
+          fail.add("(b) purity", "evaluate modified the committed state: " + names(k % s) +
+                                     format(" of point %zu, at ", k / s) + where(k / s));
+          break;
+        }
       if (b.evaluate(law, inst.handle, dt, calls) != TD_OK || !same_bits(a.trial, b.trial) ||
           !same_bits(a.force, b.force) || !same_bits(a.dfdu, b.dfdu) || !same_bits(a.dfdv, b.dfdv))
-        fail.add("(b) purity", "second evaluation from the same committed state differs at " + where(0));
+        fail.add("(b) purity", "second evaluation from the same committed state differs in " +
+                                   first_difference(a, b, names) + " at " + where(0));
       if (c.evaluate(law, inst2.handle, dt, calls) != TD_OK || !same_bits(a.trial, c.trial) ||
           !same_bits(a.force, c.force) || !same_bits(a.dfdu, c.dfdu) || !same_bits(a.dfdv, c.dfdv) ||
           !same_bits(a.committed, c.committed))
-        fail.add("(b) purity", "a second instance with the same values and history differs at " + where(0));
+        fail.add("(b) purity", "a second instance with the same values and history differs in " +
+                                   first_difference(a, c, names) + " at " + where(0));
       for (std::size_t i = 0; i < npts; ++i) {
+        const double* ci = a.committed.data() + i * s;
+        const double du = a.u[i] - u_prev[i];
+        const bool hold = du == 0.0;
+        const bool reversal = !hold && last_move[i] != 0.0 && (du > 0.0) != (last_move[i] > 0.0);
+        holds += hold;
+        reversals += reversal;
         // one point alone from its committed state
-        const auto single = [&](double uu, double vv) -> bool {
-          std::copy_n(a.committed.begin() + static_cast<std::ptrdiff_t>(i * s), s, one.committed.begin());
-          one.u[0] = uu;
-          one.v[0] = vv;
-          one.length[0] = a.length[i];
-          if (one.evaluate(law, inst.handle, dt, calls) != TD_OK || !one.finite()) {
-            fail.add("(d) finite outputs",
-                     format("single-point evaluate at u %.9g, v %.9g returned %d (%s); ", uu, vv, one.status,
-                            one.message.c_str()) +
-                         where(i));
-            return false;
-          }
-          return true;
-        };
-        if (!single(a.u[i], a.v[i])) {
+        if (!single(one, ci, a.u[i], a.v[i], a.length[i], dt, "(d) finite outputs", where(i))) {
           aborted = true;
           break;
         }
         if (one.force[0] != a.force[i] || one.dfdu[0] != a.dfdu[i] || one.dfdv[0] != a.dfdv[i] ||
             !std::equal(one.trial.begin(), one.trial.end(),
-                        a.trial.begin() + static_cast<std::ptrdiff_t>(i * s)))
-          fail.add("(b) purity", "the point evaluated alone differs from the batch at " + where(i));
+                        a.trial.begin() + static_cast<std::ptrdiff_t>(i * s))) {
+          Batch ai(1, s);
+          std::copy_n(a.trial.begin() + static_cast<std::ptrdiff_t>(i * s), s, ai.trial.begin());
+          ai.force[0] = a.force[i];
+          ai.dfdu[0] = a.dfdu[i];
+          ai.dfdv[0] = a.dfdv[i];
+          fail.add("(b) purity", "the point evaluated alone differs from the batch in " +
+                                     first_difference(ai, one, names) + " at " + where(i));
+        }
         // (c) tangents
         const double F = a.force[i], Tu = a.dfdu[i], Tv = a.dfdv[i];
         const double v_ref = opt.u_scale / dt;
@@ -566,7 +758,9 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           const double floor = wrt_u ? floor_u : floor_v;
           const double h0 = opt.fd_step * std::max(std::abs(x0), wrt_u ? opt.u_scale : v_ref);
           const auto f_at = [&](double x, double& out) -> bool {
-            if (!(wrt_u ? single(x, a.v[i]) : single(a.u[i], x))) return false;
+            if (!(wrt_u ? single(one, ci, x, a.v[i], a.length[i], dt, "(d) finite outputs", where(i))
+                        : single(one, ci, a.u[i], x, a.length[i], dt, "(d) finite outputs", where(i))))
+              return false;
             out = one.force[0];
             return true;
           };
@@ -593,6 +787,15 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           }
           ++tangent_checks;
           if (best > opt.tangent_tolerance) {
+            if (hold || reversal) {
+              fail.add("(h) holds and reversals",
+                       format("at a %s dF/d%s = %.9g, central difference (the mean of the one-sided slopes) "
+                              "%.9g (h = %.3g), relative error %.3g > %.3g at ",
+                              hold ? "hold (u = u_n)" : "reversal", wrt_u ? "u" : "v", T, best_d, best_h,
+                              best, opt.tangent_tolerance) +
+                           where(i));
+              continue;
+            }
             double fp = 0.0, fm = 0.0;
             if (!f_at(x0 + best_h, fp) || !f_at(x0 - best_h, fm)) {
               aborted = true;
@@ -618,127 +821,191 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
           (wrt_u ? worst_u : worst_v) = std::max(wrt_u ? worst_u : worst_v, std::min(best, 1.0));
         }
         if (aborted) break;
+        if (!hold) last_move[i] = du;
       }
       a.commit();
       c.commit();
       u_prev = a.u;
     }
   }
-  report.notes.push_back(format(
-      "(c) %zu tangent checks over %zu steps x %zu points x %zu time steps: "
-      "worst relative error dF/du %.3g, dF/dv %.3g (tolerance %.3g); %zu kinks",
-      tangent_checks, nsteps, npts, opt.time_steps.size(), worst_u, worst_v, opt.tangent_tolerance, kinks));
+  report.notes.push_back(
+      format("(c) %zu tangent checks over %zu steps x %zu points x %zu time steps: "
+             "worst relative error dF/du %.3g, dF/dv %.3g (tolerance %.3g); %zu kinks; (h) %zu holds and %zu "
+             "reversals checked strictly",
+             tangent_checks, nsteps, npts, opt.time_steps.size(), worst_u, worst_v, opt.tangent_tolerance,
+             kinks, holds, reversals));
 
-  // ---------------------------------------------------------------- (e) harmonic
+  // ---------------------------------------------------------------- (e) harmonic, (p) passivity
   if (law.complex_stiffness != nullptr && opt.harmonic) {
     const double pi = std::numbers::pi;
-    const double amp = opt.amplitude * opt.u_scale;
     const int N = std::max(opt.steps_per_period, 8);
-    double worst = 0.0, worst_h = 0.0, worst_h0 = 0.0;
+    double worst = 0.0, worst_h = 0.0, worst_h0 = 0.0, worst_w = std::numeric_limits<double>::infinity();
+    std::size_t runs = 0, total_cycles = 0;
     // harmonic_stiffness is an ABI 1.1 member: read it only from a descriptor that has it.
     const bool has_harmonic = harmonic_member && law.harmonic_stiffness != nullptr;
-    std::vector<double> amplitudes{opt.amplitude};  // in u_scale; the first is compared with K*
+    std::vector<double> amplitudes{opt.amplitude};  // in u_scale
     if (has_harmonic)
       amplitudes.insert(amplitudes.end(), opt.harmonic_amplitudes.begin(), opt.harmonic_amplitudes.end());
+    struct StaticState {
+      bool force_control;
+      double target;  // m (deflection) or N (force)
+    };
+    std::vector<StaticState> states;
+    for (const double u0r : opt.static_deflections) states.push_back({false, u0r * opt.u_scale});
+    for (const double P : opt.static_forces) states.push_back({true, P});
     for (const double L : opt.harmonic_lengths) {
-      for (const double u0r : opt.static_deflections) {
-        const double u0 = u0r * opt.u_scale;
-        Batch st(1, s);
-        st.length[0] = L;
-        const std::vector<double> Lv{L};
-        if (!init(inst, Lv, st.committed)) break;
-        const auto step = [&](Batch& bb, double uu, double vv, double dt) -> bool {
-          bb.u[0] = uu;
-          bb.v[0] = vv;
-          if (bb.evaluate(law, inst.handle, dt, calls) != TD_OK || !bb.finite()) {
-            fail.add("(e) harmonic", format("evaluate returned %d (%s) at u %.9g m, v %.9g m/s, dt %g s, "
-                                            "length %g m",
-                                            bb.status, bb.message.c_str(), uu, vv, dt, L));
-            return false;
-          }
-          bb.commit();
-          return true;
-        };
-        // static state: ramp, then relaxation sweeps
-        bool good = true;
-        const int nr = 200;
-        const double dtr = opt.ramp_time / nr;
-        for (int k = 1; k <= nr && good; ++k) good = step(st, u0 * k / nr, u0 / opt.ramp_time, dtr);
-        double F_prev = std::numeric_limits<double>::quiet_NaN();
-        bool relaxed = false;
-        for (int sweep = 0; sweep < 30 && good && !relaxed; ++sweep) {
-          for (double dt = 1e-6; dt <= opt.relax_dt_max && good; dt *= 2.0) good = step(st, u0, 0.0, dt);
-          if (!good) break;
-          const double F = st.force[0];
-          relaxed = std::abs(F - F_prev) <= 1e-12 * std::max(std::abs(F), 1e-300) || F == F_prev;
-          F_prev = F;
-        }
-        if (!good) continue;
-        if (!relaxed)
-          report.notes.push_back(
-              format("(e) static state at u0 %g m, length %g m not relaxed after 30 sweeps", u0, L));
-        const double F0 = st.force[0];
-        for (const double f : opt.frequencies) {
-          const double w = 2.0 * pi * f;
-          double re = 0.0, im = 0.0;
-          td_message m{};
-          const int32_t cs = law.complex_stiffness(inst.handle, w, F0, L, &re, &im, &m);
-          m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
-          if (cs == TD_ERROR_UNSUPPORTED) {
-            report.notes.push_back(format(
-                "(e) complex_stiffness unsupported at f %g Hz, F0 %g N, length %g m: %s", f, F0, L, m.text));
-            continue;
-          }
-          if (cs != TD_OK || !std::isfinite(re) || !std::isfinite(im)) {
-            fail.add("(e) harmonic",
-                     format("complex_stiffness(%g rad/s, %g N, %g m) returned %d (%s), %g%+gi", w, F0, L, cs,
-                            m.text, re, im));
-            continue;
-          }
-          const std::complex<double> K_law(re, im);
-          // harmonic_stiffness(w, F0, a, l), or nullopt with a note / failure.
-          const auto harmonic_law = [&](double a, std::complex<double>& H) -> bool {
-            double hr = 0.0, hi = 0.0;
-            td_message hm{};
-            const int32_t hs = law.harmonic_stiffness(inst.handle, w, F0, a, L, &hr, &hi, &hm);
-            hm.text[TD_MESSAGE_CAPACITY - 1] = '\0';
-            if (hs == TD_ERROR_UNSUPPORTED) {
-              report.notes.push_back(
-                  format("(e) harmonic_stiffness unsupported at f %g Hz, F0 %g N, a %g m, "
-                         "length %g m: %s",
-                         f, F0, a, L, hm.text));
-              return false;
-            }
-            if (hs != TD_OK || !std::isfinite(hr) || !std::isfinite(hi)) {
+      for (const StaticState& state : states) {
+        for (std::size_t ia = 0; ia < amplitudes.size(); ++ia) {
+          const double a = amplitudes[ia] * opt.u_scale;
+          const std::string state_text =
+              state.force_control ? format("preload %g N", state.target) : format("u0 %g m", state.target);
+          Batch st(1, s);
+          st.length[0] = L;
+          const std::vector<double> Lv{L};
+          if (!init(inst, Lv, st.committed)) break;
+          const auto step = [&](Batch& bb, double uu, double vv, double dt) -> bool {
+            bb.u[0] = uu;
+            bb.v[0] = vv;
+            if (bb.evaluate(law, inst.handle, dt, calls) != TD_OK || !bb.finite()) {
               fail.add("(e) harmonic",
-                       format("harmonic_stiffness(%g rad/s, %g N, %g m, %g m) returned %d (%s), "
-                              "%g%+gi",
-                              w, F0, a, L, hs, hm.text, hr, hi));
+                       format("evaluate returned %d (%s) at u %.9g m, v %.9g m/s, dt %g s, length %g m",
+                              bb.status, bb.message.c_str(), uu, vv, dt, L) +
+                           (bb.status == TD_OK ? ": " + first_non_finite(bb, names) : std::string()));
               return false;
             }
-            H = {hr, hi};
+            bb.commit();
             return true;
           };
-          if (has_harmonic) {
-            // The vanishing-amplitude end of the describing function is the linearisation K*.
-            const double a0 = 1e-3 * amp;
-            std::complex<double> H0;
-            if (harmonic_law(a0, H0)) {
-              const double err = std::abs(H0 - K_law) / std::abs(K_law);
-              worst_h0 = std::max(worst_h0, err);
-              if (!(err <= opt.harmonic_tolerance))
-                fail.add(
-                    "(e) harmonic",
-                    format("harmonic_stiffness at a = %.3g m is %.6g%+.6gi N/m, complex_stiffness %.6g%+.6gi "
-                           "N/m: they must agree as a -> 0 (relative difference %.3g > %.3g) at f %g Hz, F0 "
-                           "%.6g N, length %g m",
-                           a0, H0.real(), H0.imag(), K_law.real(), K_law.imag(), err, opt.harmonic_tolerance,
-                           f, F0, L));
+          // Force control: the u that gives force P from the committed state (Newton with the law's
+          // tangents, v = (u - u_n)/dt), committed.
+          double u_now = 0.0;
+          const auto step_force = [&](double P, double dt) -> bool {
+            double uu = u_now;
+            for (int it = 0; it < 60; ++it) {
+              st.u[0] = uu;
+              st.v[0] = (uu - u_now) / dt;
+              if (st.evaluate(law, inst.handle, dt, calls) != TD_OK || !st.finite()) {
+                fail.add("(e) harmonic",
+                         format("evaluate returned %d (%s) holding %s at u %.9g m, dt %g s, length %g m",
+                                st.status, st.message.c_str(), state_text.c_str(), uu, dt, L));
+                return false;
+              }
+              const double r = st.force[0] - P, k = st.dfdu[0] + st.dfdv[0] / dt;
+              const double scale = std::max(std::abs(P), std::abs(k) * opt.u_scale * 1e-3);
+              if (std::abs(r) <= 1e-12 * scale) {
+                st.commit();
+                u_now = uu;
+                return true;
+              }
+              if (!(k > 0.0)) break;
+              uu -= r / k;
+            }
+            fail.add("(e) harmonic", format("could not hold %s (Newton on u with the law's tangent did not "
+                                            "converge) at u %.9g m, dt %g s, length %g m",
+                                            state_text.c_str(), uu, dt, L));
+            return false;
+          };
+          // static state: ramp
+          bool good = true;
+          const int nr = 200;
+          const double dtr = opt.ramp_time / nr;
+          for (int k = 1; k <= nr && good; ++k) {
+            if (state.force_control) {
+              good = step_force(state.target * k / nr, dtr);
+            } else {
+              u_now = state.target * k / nr;
+              good = step(st, u_now, state.target / opt.ramp_time, dtr);
             }
           }
-          for (std::size_t ia = 0; ia < amplitudes.size() && good; ++ia) {
-            const double a = amplitudes[ia] * opt.u_scale;
-            const bool base = ia == 0;  // the run compared with complex_stiffness
+          // preconditioning: decaying cycles about the static deflection, ending at it
+          const double u0_pc = u_now;
+          const double A0 = std::max(a, opt.precondition_amplitude * opt.u_scale);
+          for (int cyc = 0; cyc < opt.precondition_cycles && good; ++cyc) {
+            const double A = A0 * std::pow(a / A0, static_cast<double>(cyc + 1) / opt.precondition_cycles);
+            const double w_pc = 2.0 * pi / opt.ramp_time;
+            for (int n = 1; n <= nr && good; ++n) {
+              const double ph = 2.0 * pi * static_cast<double>(n % nr) / nr;
+              good = step(st, u0_pc + A * std::sin(ph), A * w_pc * std::cos(ph), dtr);
+            }
+          }
+          if (!good) continue;
+          // relaxation sweeps (deflection or force held)
+          double previous = std::numeric_limits<double>::quiet_NaN();
+          bool relaxed = false;
+          for (int sweep = 0; sweep < 30 && good && !relaxed; ++sweep) {
+            for (double dt = 1e-6; dt <= opt.relax_dt_max && good; dt *= 2.0)
+              good = state.force_control ? step_force(state.target, dt) : step(st, u0_pc, 0.0, dt);
+            if (!good) break;
+            const double measure = state.force_control ? u_now : st.force[0];  // creep or relaxation
+            relaxed = std::abs(measure - previous) <= 1e-12 * std::max(std::abs(measure), 1e-300) ||
+                      measure == previous;
+            previous = measure;
+          }
+          if (!good) continue;
+          if (!relaxed)
+            report.notes.push_back(format("(e) static state at %s, length %g m not relaxed after 30 sweeps",
+                                          state_text.c_str(), L));
+          const double u0 = state.force_control ? u_now : u0_pc;
+          const double F0 = st.force[0];
+          for (const double f : opt.frequencies) {
+            const double w = 2.0 * pi * f;
+            double re = 0.0, im = 0.0;
+            td_message m{};
+            const int32_t cs = law.complex_stiffness(inst.handle, w, F0, L, &re, &im, &m);
+            m.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+            if (cs == TD_ERROR_UNSUPPORTED) {
+              report.notes.push_back(
+                  format("(e) complex_stiffness unsupported at f %g Hz, F0 %g N, length %g m: %s", f, F0, L,
+                         m.text));
+              continue;
+            }
+            if (cs != TD_OK || !std::isfinite(re) || !std::isfinite(im)) {
+              fail.add("(e) harmonic",
+                       format("complex_stiffness(%g rad/s, %g N, %g m) returned %d (%s), %g%+gi", w, F0, L,
+                              cs, m.text, re, im));
+              continue;
+            }
+            const std::complex<double> K_law(re, im);
+            // harmonic_stiffness(w, F0, a, l), or false with a note / failure.
+            const auto harmonic_law = [&](double aa, std::complex<double>& H) -> bool {
+              double hr = 0.0, hi = 0.0;
+              td_message hm{};
+              const int32_t hs = law.harmonic_stiffness(inst.handle, w, F0, aa, L, &hr, &hi, &hm);
+              hm.text[TD_MESSAGE_CAPACITY - 1] = '\0';
+              if (hs == TD_ERROR_UNSUPPORTED) {
+                report.notes.push_back(
+                    format("(e) harmonic_stiffness unsupported at f %g Hz, F0 %g N, a %g m, "
+                           "length %g m: %s",
+                           f, F0, aa, L, hm.text));
+                return false;
+              }
+              if (hs != TD_OK || !std::isfinite(hr) || !std::isfinite(hi)) {
+                fail.add("(e) harmonic",
+                         format("harmonic_stiffness(%g rad/s, %g N, %g m, %g m) returned %d (%s), "
+                                "%g%+gi",
+                                w, F0, aa, L, hs, hm.text, hr, hi));
+                return false;
+              }
+              H = {hr, hi};
+              return true;
+            };
+            if (has_harmonic && ia == 0) {
+              // The vanishing-amplitude end of the describing function is the linearisation K*.
+              const double a0 = 1e-3 * a;
+              std::complex<double> H0;
+              if (harmonic_law(a0, H0)) {
+                const double err = std::abs(H0 - K_law) / std::abs(K_law);
+                worst_h0 = std::max(worst_h0, err);
+                if (!(err <= opt.harmonic_tolerance))
+                  fail.add(
+                      "(e) harmonic",
+                      format("harmonic_stiffness at a = %.3g m is %.6g%+.6gi N/m, complex_stiffness "
+                             "%.6g%+.6gi N/m: they must agree as a -> 0 (relative difference %.3g > %.3g) at "
+                             "f %g Hz, F0 %.6g N, length %g m",
+                             a0, H0.real(), H0.imag(), K_law.real(), K_law.imag(), err,
+                             opt.harmonic_tolerance, f, F0, L));
+              }
+            }
             Batch hb(1, s);
             hb.length[0] = L;
             hb.committed = st.committed;
@@ -746,14 +1013,24 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
             std::vector<std::complex<double>> K;
             bool steady = false;
             int calm = 0;
-            double remaining = std::numeric_limits<double>::infinity();
+            double remaining = std::numeric_limits<double>::infinity(), W = 0.0;
             for (int cyc = 0; cyc < opt.max_cycles && good && !steady; ++cyc) {
               double Fs = 0.0, Fc = 0.0;
+              W = 0.0;
+              double F_prev = hb.force[0], u_prev_h = u0;
+              if (cyc == 0) {
+                // the force at the start of the first cycle is the relaxed one
+                F_prev = F0;
+              }
               for (int n = 1; n <= N && good; ++n) {
                 const double ph = 2.0 * pi * static_cast<double>(n % N) / N;
-                good = step(hb, u0 + a * std::sin(ph), a * w * std::cos(ph), dt);
+                const double uu = u0 + a * std::sin(ph);
+                good = step(hb, uu, a * w * std::cos(ph), dt);
                 Fs += hb.force[0] * std::sin(ph);
                 Fc += hb.force[0] * std::cos(ph);
+                W += 0.5 * (hb.force[0] + F_prev) * (uu - u_prev_h);
+                F_prev = hb.force[0];
+                u_prev_h = uu;
               }
               K.emplace_back(2.0 * Fs / (N * a), 2.0 * Fc / (N * a));
               const std::size_t k = K.size();
@@ -771,8 +1048,10 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
               }
             }
             if (!good) break;
-            const std::string run =
-                format("f %g Hz, u0 %g m, a %g m, F0 %.6g N, length %g m", f, u0, a, F0, L);
+            ++runs;
+            total_cycles += K.size();
+            const std::string run = format("f %g Hz, %s (u0 %g m), a %g m, F0 %.6g N, length %g m", f,
+                                           state_text.c_str(), u0, a, F0, L);
             if (!steady) {
               fail.add("(e) harmonic",
                        format("not steady after %d cycles (remaining transient ~ %.3g N/m) at ",
@@ -781,17 +1060,27 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
               continue;
             }
             const std::complex<double> Km = K.back();
+            // (p) passivity on the steady cycle
+            const double W_scale = opt.harmonic_tolerance * pi * a * a * std::abs(Km);
+            worst_w = std::min(worst_w, W / (pi * a * a * std::abs(Km)));
+            if (!(W >= -W_scale))
+              fail.add(
+                  "(p) passivity",
+                  format("the steady cycle returns energy: W = %.6g J per cycle < 0 (tolerance %.3g J) at ",
+                         W, W_scale) +
+                      run);
             if (!(Km.imag() >= -opt.harmonic_tolerance * std::abs(Km)))
               fail.add(
-                  "(e) harmonic",
+                  "(p) passivity",
                   format("Im K*_meas = %.6g N/m < 0: the support generates energy at ", Km.imag()) + run);
-            // The steady run against the law's K* (base run) and its harmonic_stiffness.
+            // The steady run against its reference.
             const auto compare = [&](const char* label, std::complex<double> K_ref, double& worst_err) {
               const double err = std::abs(Km - K_ref) / std::abs(K_ref);
               worst_err = std::max(worst_err, err);
               report.notes.push_back(format(
-                  "(e) %s: K*_meas %.6g%+.6gi N/m, %s %.6g%+.6gi N/m, error %.2e (%zu cycles)", run.c_str(),
-                  Km.real(), Km.imag(), label, K_ref.real(), K_ref.imag(), err, K.size()));
+                  "(e) %s: K*_meas %.8g%+.8gi N/m, %s %.8g%+.8gi N/m, error %.2e, W %.4g J "
+                  "(%zu cycles)",
+                  run.c_str(), Km.real(), Km.imag(), label, K_ref.real(), K_ref.imag(), err, W, K.size()));
               if (!(err <= opt.harmonic_tolerance))
                 fail.add("(e) harmonic", format("|K*_meas - %s| / |%s| = %.3g > %.3g: K*_meas %.6g%+.6gi, %s "
                                                 "%.6g%+.6gi N/m at ",
@@ -799,21 +1088,30 @@ inline ContractReport check_law(const td_law& law, std::span<const double> value
                                                 Km.imag(), label, K_ref.real(), K_ref.imag()) +
                                              run);
             };
-            if (base) compare("K*_law", K_law, worst);
             std::complex<double> H;
-            if (has_harmonic && harmonic_law(a, H)) compare("harmonic_stiffness", H, worst_h);
+            if (has_harmonic) {
+              if (harmonic_law(a, H)) compare("harmonic_stiffness", H, worst_h);
+            } else {
+              compare("K*_law", K_law, worst);
+            }
           }
           if (!good) break;
         }
       }
     }
-    report.notes.push_back(format("(e) worst |K*_meas - K*_law| / |K*_law| = %.3g (tolerance %.3g)", worst,
-                                  opt.harmonic_tolerance));
+    report.notes.push_back(
+        format("(e) %zu steady runs, %zu cycles in all (after %d preconditioning cycles each)", runs,
+               total_cycles, opt.precondition_cycles));
+    if (!has_harmonic)
+      report.notes.push_back(format("(e) worst |K*_meas - K*_law| / |K*_law| = %.3g (tolerance %.3g)", worst,
+                                    opt.harmonic_tolerance));
     if (has_harmonic)
       report.notes.push_back(
           format("(e) harmonic_stiffness: worst |K_meas - K(a)| / |K(a)| = %.3g over %zu "
                  "amplitude(s), worst |K(a -> 0) - K*| / |K*| = %.3g (tolerance %.3g)",
                  worst_h, amplitudes.size(), worst_h0, opt.harmonic_tolerance));
+    report.notes.push_back(format("(p) smallest steady-cycle energy W / (pi a^2 |K*|) = %.3g (>= -%.3g)",
+                                  worst_w, opt.harmonic_tolerance));
   } else if (law.complex_stiffness == nullptr) {
     report.notes.push_back("(e) skipped: the law has no complex_stiffness");
   }

@@ -105,7 +105,18 @@ struct PreloadDependence {
   double inv_P0 = 1.0 / 64e3;
 
   PreloadDependence() { prepare(); }
-  /// Read the block from `values` starting at schema index `first`.
+  /// Read the block by name from a law's parameters (its schema includes PreloadDependence::schema).
+  template <class L>
+  explicit PreloadDependence(const Parameters<L>& p)
+      : P0(p.template get<"P0">()),
+        x(p.template get<"x">()),
+        measure(static_cast<PreloadMeasure>(p.template choice<"preload_measure">())),
+        reference_length(p.template get<"reference_length">()),
+        form(static_cast<PreloadForm>(p.template choice<"form">())) {
+    if (!(P0 > 0.0)) throw InvalidParameter("P0 must be > 0");
+    prepare();
+  }
+  /// Read the block from `values` starting at schema index `first` (the positional API).
   PreloadDependence(const Values& values, std::size_t first)
       : P0(values[first]),
         x(values[first + 1]),
