@@ -1,4 +1,4 @@
-# trackdyn core: one library, one folder per module (see DESIGN §3).
+# trackdyn core: one library, one folder per module (README, "What is here").
 set(TRACKDYN_ANALYSIS_SOURCES "")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/CMakeLists.txt)
   add_subdirectory(analysis)
@@ -18,6 +18,7 @@ add_library(trackdyn_core STATIC
   engine/simulation.cpp
   engine/general_simulation.cpp
   engine/rail_system.cpp
+  engine/static_equilibrium.cpp
   scenario/input_error.cpp
   scenario/reader.cpp
   scenario/scenario.cpp
@@ -27,11 +28,13 @@ add_library(trackdyn_core STATIC
   vehicle/wheelsets.cpp
   vehicle/half_car.cpp
   vehicle/sprung_mass.cpp
+  vehicle/force_signal.cpp
   io/csv_writer.cpp
   io/atomic_dir.cpp
   io/interrupt.cpp
   io/fnv1a.cpp
   io/text.cpp
+  io/numeric_csv.cpp
   io/json_file.cpp
   io/gnuplot.cpp
   recorder/standard.cpp
@@ -43,9 +46,15 @@ add_library(trackdyn_core STATIC
   lab/measured_table.cpp
   lab/frf.cpp
   lab/measured_histories.cpp
+  lab/measured_columns.cpp
+  lab/measured_data.cpp
   fit/law_fit.cpp
   fit/fit_command.cpp
+  temperature/shift.cpp
+  temperature/shift_keys.cpp
   diagnose/diagnose.cpp
+  diagnose/temperature_analysis.cpp
+  diagnose/diagnose_figures.cpp
   diagnose/diagnose_command.cpp
   diagnose/hidden_effect.cpp
   diagnose/campaign.cpp

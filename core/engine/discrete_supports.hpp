@@ -12,7 +12,7 @@
 // a layer's deformation is u = u_upper - u_lower (- gap) (> 0: compression), its force F acts
 // upward on the upper body and downward on the lower one.
 //
-// Laws are written per unit length (DESIGN §4); a layer hands each element `length` m (default
+// Laws are written per unit length (sdk/README.md); a layer hands each element `length` m (default
 // 1 m), so a law's per-length parameters read as per element: kelvin_voigt k = 6.5e7 "N/m^2" is a
 // pad of 6.5e7 N/m.
 #pragma once
@@ -29,11 +29,12 @@ namespace trackdyn::engine {
 /// One law group of a layer: the elements of `sleepers` share a law instance.
 struct SupportGroup {
   std::shared_ptr<const plugin::LawInstance> law;
-  std::vector<std::size_t> sleepers;  ///< indices into DiscreteSupports::node
-  bool unilateral = false;            ///< carries no tension (lifts off); see foundation/law_host.hpp
-  double gap = 0.0;                   ///< m, free play before the element is compressed (unilateral)
-  double length = 1.0;                ///< m, the length the law is evaluated on
-  std::string where;                  ///< scenario position, prefix of errors the law raises later
+  std::vector<std::size_t> sleepers;    ///< indices into DiscreteSupports::node
+  bool unilateral = false;              ///< carries no tension (lifts off); see foundation/law_host.hpp
+  double gap = 0.0;                     ///< m, free play before the element is compressed (unilateral)
+  double length = 1.0;                  ///< m, the length the law is evaluated on
+  std::string where;                    ///< scenario position, prefix of errors the law raises later
+  double shift_a = 1.0, shift_b = 1.0;  ///< time-temperature shift a_T, b_T (foundation/law_host.hpp)
 };
 
 enum class SupportLayerKind { pad, ballast, subgrade };

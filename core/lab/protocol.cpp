@@ -30,9 +30,9 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
   scenario::Reader root({&doc}, "", f);
   root.text("description", "free text", "", false);
   auto law = root.table("law", true, "the law under test: law = NAME and [law.parameters]");
-  law->expect({"law", "parameters"});
-  p.law = scenario::read_law(*law, registry);
-  law->finish({"law", "parameters"});
+  law->expect({"law", "parameters", "temperature"});
+  p.law = scenario::read_law(*law, registry, true);
+  law->finish({"law", "parameters", "temperature"});
   root.resolved["law"] = law->resolved;
 
   static const toml::table empty;
@@ -40,6 +40,10 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
   scenario::Reader sr = sample ? *sample : scenario::Reader({&empty}, "sample", f);
   p.base.sample_length = sr.real("length", "m", "sample length", 0.75, 1e-6, 1e3);
   p.base.mass = sr.real("mass", "kg", "rigid mass on the sample", 0.0, 0.0, inf);
+  if (p.law.temperature) {
+    p.base.temperature = p.law.temperature->value;
+    p.base.shift = p.law.temperature->shift;
+  }
   sr.finish({"length", "mass"});
   root.resolved["sample"] = sr.resolved;
 
@@ -115,10 +119,13 @@ std::size_t run_lab(const LabProtocol& p, const fs::path& out, const std::string
           // at the test's displacement amplitude when it has one (an amplitude-dependent law), else
           // its linearisation K* about the preload.
           double mk = std::numeric_limits<double>::quiet_NaN(), ml = mk;
+          // At a temperature: b_T K(a_T w; P / b_T, a), the shifted law (temperature/shift.hpp; the
+          // displacement amplitude is not shifted).
+          const double aT = p.base.shift.a(p.base.temperature), bT = p.base.shift.b(p.base.temperature);
           const double a_test = force ? r.displacement_amplitude : A;
-          if (const auto K = p.law.instance->harmonic_stiffness(2.0 * M_PI * fr, P, a_test, L)) {
-            mk = K->real();
-            ml = K->imag();
+          if (const auto K = p.law.instance->harmonic_stiffness(2.0 * M_PI * fr * aT, P / bT, a_test, L)) {
+            mk = bT * K->real();
+            ml = bT * K->imag();
           }
           const double w = 2.0 * M_PI * fr;
           csv.row({P,
