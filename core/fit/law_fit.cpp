@@ -19,6 +19,17 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMega = 1e6;
 
+// Moves the free law values of `values` (full schema values) inside the law's relations
+// (plugin::Law::move_inside; a no-op for a law without relations; the shift's parameters are not
+// the law's and take no part). Values it cannot move are left, and the law refuses them.
+void inside_relations(const FitSetup& setup, std::vector<double>& values) {
+  if (setup.law->relations().empty()) return;
+  std::vector<bool> adjustable(values.size(), false);
+  for (const auto& fp : setup.free)
+    if (!fp.shift) adjustable[fp.index] = true;
+  (void)setup.law->move_inside(values, adjustable);
+}
+
 double sample_length_of(const lab::MeasuredTable& table) { return table.sample_length.value_or(1.0); }
 
 // Everything the cost functor needs, shared by all starts.
@@ -28,14 +39,16 @@ struct Problem {
   double length;
   std::vector<double> scales;  // physical value = theta * scale
 
-  // Full schema values from the scaled free values theta (clamped into the schema bounds so a
-  // finite-difference step never leaves the law's domain).
+  // Full schema values from the scaled free values theta (clamped into the schema bounds and moved
+  // inside the law's relations, so that neither a step nor a finite-difference probe leaves the
+  // law's domain: the model is only evaluated on values the law accepts).
   std::vector<double> values_of(double const* const* theta) const {
     std::vector<double> v = setup.values;
     for (std::size_t i = 0; i < setup.free.size(); ++i) {
       const auto& fp = setup.free[i];
       if (!fp.shift) v[fp.index] = std::clamp(theta[i][0] * scale(i), fp.lower, fp.upper);
     }
+    inside_relations(setup, v);
     return v;
   }
   // The temperature shift from theta (its free parameters follow FreeParameter::shift).
@@ -162,6 +175,15 @@ std::vector<std::vector<double>> start_points(const FitSetup& setup) {
   std::vector<double> first;
   for (const auto& fp : setup.free) first.push_back(std::clamp(fp.initial, fp.lower, fp.upper));
   starts.push_back(first);
+  // A start that violates a relation is moved inside it (only its free values change).
+  const auto inside = [&](std::vector<double>& start) {
+    std::vector<double> v = setup.values;
+    for (std::size_t i = 0; i < setup.free.size(); ++i)
+      if (!setup.free[i].shift) v[setup.free[i].index] = start[i];
+    inside_relations(setup, v);
+    for (std::size_t i = 0; i < setup.free.size(); ++i)
+      if (!setup.free[i].shift) start[i] = v[setup.free[i].index];
+  };
   std::mt19937_64 rng(setup.seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int s = 1; s < setup.starts; ++s) {
@@ -176,6 +198,7 @@ std::vector<std::vector<double>> start_points(const FitSetup& setup) {
     }
     starts.push_back(p);
   }
+  for (auto& start : starts) inside(start);
   return starts;
 }
 

@@ -22,7 +22,11 @@
 // value) for the optimiser and by their optimum for the covariance; bounds come from the law's schema,
 // narrowed by the user. Starts: the given initial point, then (starts - 1) points drawn
 // log-uniformly within [initial/10, initial*10] ∩ bounds (uniform for non-positive ranges),
-// seeded; the best final cost wins.
+// seeded; the best final cost wins. Relations between parameters (the law's td_relation, e.g.
+// gamma <= beta) are kept: a start that violates one is moved inside (plugin::Law::move_inside, its
+// free values only), and every model evaluation projects the optimiser's values the same way, so
+// the law is never evaluated outside them (a relation active at the optimum leaves a flat
+// direction: the covariance then reports the parameters as not identifiable).
 // Uncertainty: cov(p) = s^2 (J^T J)^-1 at the optimum (Ceres covariance, dense SVD), with
 // s^2 = SSR / (n_residuals - n_free); intervals p ± t_{1-(1-c)/2, dof} sigma (Student t). A
 // parameter at a bound gets no interval (marked). A singular J^T J (a parameter the data cannot

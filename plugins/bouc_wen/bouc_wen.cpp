@@ -41,6 +41,7 @@
 // State per point: { u_n (m), z (m), p_n (N/m) }.
 #include <trackdyn/sdk/law.hpp>
 #include <trackdyn/sdk/preload.hpp>
+#include <trackdyn/sdk/simd.hpp>
 
 #include <algorithm>
 #include <array>
@@ -52,20 +53,28 @@ namespace {
 
 using namespace trackdyn::sdk;
 
-/// (1 - e^-x) / x for x >= 0 (1 at x = 0): a 12-term series below 0.05 (remainder < 1e-19
-/// relative), -expm1(-x)/x above.
-inline double phi(double x) {
-  if (x < 0.05) {
-    // sum_{k>=0} (-x)^k / (k + 1)!
-    double term = 1.0, sum = 1.0;
-    for (int k = 1; k <= 12; ++k) {
-      term *= -x / (k + 1);
-      sum += term;
+/// (1 - e^-x) / x = sum_{k>=0} (-x)^k / (k + 1)! below x = 0.05, by Horner's scheme on the 13
+/// terms k <= 12 (remainder < 1e-19 relative). A template so that the per-point update and the
+/// batch path (T = simd::v4) evaluate exactly the same operations (no multiply-add contraction).
+template <class T>
+[[gnu::always_inline]] inline T phi_series(T x) {
+  static constexpr std::array<double, 13> c = [] {
+    std::array<double, 13> out{};
+    double factorial = 1.0;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      factorial *= static_cast<double>(k + 1);
+      out[k] = (k % 2 == 0 ? 1.0 : -1.0) / factorial;
     }
-    return sum;
-  }
-  return -std::expm1(-x) / x;
+    return out;
+  }();
+  T r = x * 0.0 + c[12];
+  for (std::size_t k = 12; k-- > 0;) r = simd::no_contract(r * x) + c[k];
+  return r;
 }
+constexpr double kPhiSeriesLimit = 0.05;
+
+/// (1 - e^-x) / x for x >= 0 (1 at x = 0): the series below 0.05, -expm1(-x)/x above.
+inline double phi(double x) { return x < kPhiSeriesLimit ? phi_series(x) : -std::expm1(-x) / x; }
 
 /// Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_N from Chebyshev guesses).
 template <int N>
@@ -124,15 +133,13 @@ struct Hysteresis {
     const double w0 = d * z0;
     double w;
     if (linear) {
-      if (w0 >= 0.0) {
-        w = w0 + (1.0 - c_load * w0) * s * phi(c_load * s);
-      } else {
-        w = w0 + (1.0 - c_unload * w0) * s * phi(c_unload * s);
-        if (w > 0.0) {  // crossed w = 0: the rest of the step on the loading branch
-          const double s0 = c_unload > 0.0 ? std::log1p(-c_unload * w0) / c_unload : -w0;
-          const double r = std::max(s - s0, 0.0);
-          w = r * phi(c_load * r);
-        }
+      // c = beta + gamma on the branch away from z = 0, beta - gamma towards it (as lanes()).
+      const double c = w0 >= 0.0 ? c_load : c_unload;
+      w = w0 + simd::no_contract(simd::no_contract((1.0 - simd::no_contract(c * w0)) * s) * phi(c * s));
+      if (w0 < 0.0 && w > 0.0) {  // crossed w = 0: the rest of the step on the loading branch
+        const double s0 = c_unload > 0.0 ? std::log1p(-c_unload * w0) / c_unload : -w0;
+        const double r = std::max(s - s0, 0.0);
+        w = r * phi(c_load * r);
       }
     } else {
       w = integrate(w0, s);
@@ -178,7 +185,30 @@ struct Hysteresis {
   [[nodiscard]] double g(double w) const {
     const double m = std::abs(w);
     const double p = linear ? m : std::pow(m, n);
-    return w >= 0.0 ? 1.0 - c_load * p : 1.0 + c_unload * p;
+    return w >= 0.0 ? 1.0 - simd::no_contract(c_load * p) : 1.0 + simd::no_contract(c_unload * p);
+  }
+
+  /// step() for n = 1 on four points at once (simd.hpp): du = u - u_n and z0 in the lanes; the
+  /// same operations as step() per lane. Lanes set in `slow` are not given: a hold (du = 0), a long
+  /// step (c s beyond the series of phi) or one that crosses z = 0 (they take step()).
+  struct Step4 {
+    simd::v4 z, dzdu;
+    simd::m4 slow;
+  };
+  [[nodiscard, gnu::always_inline]] inline Step4 step4(simd::v4 z0, simd::v4 du) const {
+    using simd::no_contract;
+    using simd::v4;
+    const v4 one = simd::splat4(1.0);
+    const v4 d = du > 0.0 ? one : -one;
+    const v4 s = d * du, w0 = d * z0;
+    const auto away = w0 >= 0.0;
+    const v4 c = away ? simd::splat4(c_load) : simd::splat4(c_unload);
+    const v4 x = c * s;
+    const v4 w = w0 + no_contract(no_contract((1.0 - no_contract(c * w0)) * s) * phi_series(x));
+    const auto ahead = w >= 0.0;
+    const v4 m = ahead ? w : -w;
+    const v4 g_w = ahead ? 1.0 - no_contract(c_load * m) : 1.0 + no_contract(c_unload * m);
+    return {d * w, g_w, (du == 0.0) | !(x < kPhiSeriesLimit) | ((w0 < 0.0) & (w > 0.0))};
   }
 
   /// Amplitude z_a of the steady loop of displacement amplitude a: the loading branch from -z_a
@@ -319,15 +349,42 @@ struct BoucWen {
   [[nodiscard]] bool evaluate(Point& p) const {
     const double u_n = p.committed[0], z_n = p.committed[1];
     const Hysteresis::Step h = hysteresis.step(z_n, p.u - u_n);
-    const double p_ref = k_el * p.u + k_hys * h.z + c * p.v;
+    using simd::no_contract;
+    const double p_ref = no_contract(k_el * p.u) + no_contract(k_hys * h.z) + no_contract(c * p.v);
     const auto mapped = preload.map(p_ref, p.length, p.committed[2]);
     p.trial[0] = p.u;
     p.trial[1] = h.z;
     p.trial[2] = mapped.p;
     p.force = p.length * mapped.p;
-    p.dfdu = p.length * mapped.dp_dref * (k_el + k_hys * h.dzdu);
+    p.dfdu = p.length * mapped.dp_dref * (k_el + no_contract(k_hys * h.dzdu));
     p.dfdv = p.length * mapped.dp_dref * c;
     return mapped.ok;
+  }
+
+  /// The same update four points at a time for n = 1 (Hysteresis::step4, PreloadDependence::map4);
+  /// holds, long steps, crossings of z = 0, large loads, the total form and n != 1 go through
+  /// evaluate(). Every operation is evaluate()'s, in the same order and without contraction, so
+  /// the results are identical bit for bit (tests/laws/test_bouc_wen.cpp).
+  [[nodiscard]] int64_t evaluate_batch(const td_batch& b) const {
+    using namespace trackdyn::sdk::simd;
+    const auto lanes = [&](int64_t i) -> m4 {
+      if (!hysteresis.linear) return splat4(0.0) == splat4(0.0);  // every lane per point
+      const double* cm = b.committed + 3 * i;
+      const v4 u = load4(b.u + i), v = load4(b.v + i), l = load4(b.length + i);
+      const Hysteresis::Step4 h = hysteresis.step4(gather4(cm + 1, 3), u - gather4(cm, 3));
+      const v4 p_ref = no_contract(k_el * u) + no_contract(k_hys * h.z) + no_contract(c * v);
+      const auto mapped = preload.map4(p_ref, l);
+      const v4 ldp = l * mapped.dp_dref;
+      store4(b.force + i, l * mapped.p);
+      store4(b.dfdu + i, ldp * (k_el + no_contract(k_hys * h.dzdu)));
+      store4(b.dfdv + i, ldp * c);
+      double* t = b.trial + 3 * i;
+      scatter4(t, 3, u);
+      scatter4(t + 1, 3, h.z);
+      scatter4(t + 2, 3, mapped.p);
+      return h.slow | mapped.slow;
+    };
+    return batch4(b, lanes, [&](Point& p) { return evaluate(p); });
   }
 
   [[nodiscard]] std::complex<double> complex_stiffness(double omega, double static_force,

@@ -12,6 +12,7 @@
 
 #include <trackdyn/sdk/contract.hpp>
 
+#include "fit/law_fit.hpp"
 #include "lab/harmonic_test.hpp"
 #include "lab/protocol.hpp"
 #include "laws/law_drivers.hpp"
@@ -368,6 +369,70 @@ TEST_CASE("laws: bouc_wen dissipates a non-negative energy per cycle, on every s
       CHECK(W > 0.0);
       CHECK(W == doctest::Approx(pi * a * a * K.imag()).epsilon(1e-3));
     }
+  }
+}
+
+TEST_CASE(
+    "laws: a bouc_wen fit with beta and gamma free keeps gamma <= beta, from a start that violates it") {
+  // Expectation: an amplitude sweep (10 um .. 2 mm, 10 Hz, 0.75 m sample) of the defaults, fitted
+  // with beta and gamma free from a start with gamma = 5000 > beta = 3000: the start is moved inside
+  // the relation (every start satisfies it), every start converges, and the fit finds the truth
+  // (6000, 4000 1/m) to 1e-6; no model evaluation ever sees gamma > beta (the law would refuse it).
+  const Law& law = bouc_wen();
+  const auto truth = law.create(bw_values(Params{}));
+  trackdyn::lab::MeasuredTable table;
+  table.sample_length = 0.75;
+  for (const double a : {1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 2e-3}) {
+    trackdyn::lab::MeasuredPoint pt;
+    pt.frequency = 10.0;
+    pt.amplitude = a;
+    pt.force_amplitude = false;
+    const cplx K = *truth->harmonic_stiffness(2.0 * pi * 10.0, 0.0, a, 0.75) / 0.75;
+    pt.k_eq = K.real();
+    pt.c_eq = K.imag() / (2.0 * pi * 10.0);
+    table.points.push_back(pt);
+  }
+  trackdyn::fit::FitSetup setup;
+  setup.law = &law;
+  setup.values = bw_values(Params{});
+  setup.objective = trackdyn::fit::Objective::relative;
+  setup.damping_weight = 1.0;
+  setup.starts = 4;
+  const auto index = [&](const char* name) {
+    for (std::size_t i = 0; i < law.schema().size(); ++i)
+      if (std::string(law.schema()[i].name) == name) return i;
+    FAIL("no parameter " << name);
+    return std::size_t{0};
+  };
+  const std::size_t ib = index("beta"), ig = index("gamma");
+  setup.free = {{ib, false, 3e3, 0.0, 1e6, 0.0}, {ig, false, 5e3, -1e6, 1e6, 0.0}};
+  const auto out = trackdyn::fit::fit_law(setup, table);
+  for (const auto& start : out.starts) {
+    CHECK(start.start[1] <= start.start[0]);  // gamma <= beta at every start
+    CHECK(start.usable);
+  }
+  CHECK(out.values[ib] == doctest::Approx(6e3).epsilon(1e-6));
+  CHECK(out.values[ig] == doctest::Approx(4e3).epsilon(1e-6));
+}
+
+TEST_CASE("laws: bouc_wen batch evaluation equals point-by-point evaluation bit for bit") {
+  // The SIMD batch path (4 points at a time, n = 1) must reproduce the per-point update exactly
+  // along histories with holds and reversals, amplitudes from 0.1 um (short steps: the lanes) to
+  // 0.3 mm (long steps, crossings of z = 0: per point), tension and large loads, with and without
+  // the preload map (both forms) and a dashpot; n = 2 takes the per-point path throughout.
+  for (int variant = 0; variant < 4; ++variant) {
+    Params prm;
+    if (variant >= 1) {
+      prm.c = 3e4;
+      prm.x = 0.21;
+    }
+    if (variant == 2) prm.form = "total";
+    if (variant == 3) prm.n = 2.0;
+    CAPTURE(variant);
+    const auto inst = bouc_wen().create(bw_values(prm));
+    long checked = 0;
+    CHECK(batch_mismatches(*inst, 37, 2e-5, 60, 1e-4, &checked) == 0);
+    CHECK(checked == 37L * 60L * 6L);
   }
 }
 

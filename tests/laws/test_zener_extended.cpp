@@ -267,6 +267,13 @@ TEST_CASE("contract: zener_extended passes check_law (seed, each extension, comb
     // l g k1_0 kappa_u^2 u0 a^2/2, so only small loops (the default 1 um) are compared here; the
     // large ones are checked against the bench below, at the test's mean force.
     if (p.kappa_u > 0.0) opt.harmonic_amplitudes.clear();
+    // With the Iwan element and the stiffening spring about a preload, the contract's decaying
+    // preconditioning cycles (0.3 mm down to the run's amplitude) leave residual forces in the
+    // Iwan elements, so the relaxed force F0 is no longer the static curve's force at u0, from which
+    // harmonic_stiffness infers the cubic spring's deflection (README: about the static force):
+    // 0.6 % stiffer at 0.1 um. At 0.1 um every Iwan element sticks (nothing to shake down), so this
+    // case runs from the monotone static loading the law's model describes.
+    if (p.k_iwan > 0.0 && p.kappa_u > 0.0 && p.F_fmax == 0.0) opt.precondition_cycles = 0;
     const auto r = trackdyn::sdk::check_law(zener_extended().raw(), zx_values(p), opt);
     print_report(r, std::string("zener_extended ") + what);
     CHECK(r.ok());

@@ -60,7 +60,7 @@ struct OnePoint {
 
 }  // namespace
 
-TEST_CASE("abi: a plugin frozen at ABI 1.1 loads; its harmonic stiffness is used, no 1.2 member is read") {
+TEST_CASE("abi: a plugin frozen at ABI 1.1 loads, its harmonic stiffness is used, no 1.2 member is read") {
   // Expectation: the two 1.1-sized laws are found (the table is walked with the plugin's stride),
   // the harmonic stiffness it offers is the one the host returns (K = l k (1 + a/1 mm) + i l k 1e-3),
   // and the 1.2 members (extensions, relations, parameter use, state names, log) read as absent
@@ -143,7 +143,7 @@ TEST_CASE("abi: a plugin logs through trackdyn's logger, prefixed by its law") {
 }
 
 TEST_CASE(
-    "parameters by name: a parameter read for one CHOICE value only is read; one never read is refused") {
+    "parameters by name: a parameter read for one CHOICE value only is read, one never read is refused") {
   // Expectation: test_conditional reads c only when mode = viscous and loads; test_unread
   // declares `legacy` and never reads it, and its plugin is refused at load with the name.
   Registry ok({fixture_dir("logging")});

@@ -14,6 +14,14 @@
 #include <cstdint>
 #include <cstring>
 
+// Without AVX (an out-of-tree build without -march) GCC notes that a v4 argument or result would
+// be passed differently from an AVX build; these helpers are always inlined, never called across
+// that boundary, so the note says nothing here.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace trackdyn::sdk::simd {
 
 using v4 = double __attribute__((vector_size(32)));
@@ -47,9 +55,18 @@ using m4 = decltype(v4{} < v4{});
 /// x, opaque to the optimiser (an empty asm, no instruction): a product passed through it is not
 /// fused into the sum that uses it (no multiply-add contraction), so a scalar and a SIMD path that
 /// must agree bit for bit round it alike whatever the compiler's contraction choices elsewhere.
+/// A v4 lives in one register only where the build targets AVX; without it (an out-of-tree
+/// build without -march) it is passed through memory instead.
 template <class T>
 [[gnu::always_inline]] inline T no_contract(T x) {
+#if defined(__AVX__)
   asm("" : "+x"(x));
+#else
+  if constexpr (sizeof(T) > 16)
+    asm("" : "+m"(x));
+  else
+    asm("" : "+x"(x));
+#endif
   return x;
 }
 
@@ -117,3 +134,7 @@ template <class Lanes, class PointUpdate>
 }
 
 }  // namespace trackdyn::sdk::simd
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
