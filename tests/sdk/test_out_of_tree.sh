@@ -24,8 +24,8 @@ abi_major=$(sed -n 's/^#define TRACKDYN_ABI_MAJOR \([0-9]*\).*/\1/p' "$src/sdk/i
 abi_minor=$(sed -n 's/^#define TRACKDYN_ABI_MINOR \([0-9]*\).*/\1/p' "$src/sdk/include/trackdyn/abi.h")
 grep -q "find_package(trackdyn $abi_major.$abi_minor REQUIRED)" "$src/sdk/template/CMakeLists.txt" \
   || fail "the template does not ask for find_package(trackdyn $abi_major.$abi_minor REQUIRED)"
-mkdir -p "$work/major"
-printf 'cmake_minimum_required(VERSION 3.20)\nproject(p LANGUAGES CXX)\nfind_package(trackdyn %s REQUIRED)\n' "$abi_major" \
+mkdir -p "$work/major"  # configure only: no compiler needed
+printf 'cmake_minimum_required(VERSION 3.20)\nproject(p LANGUAGES NONE)\nfind_package(trackdyn %s REQUIRED)\n' "$abi_major" \
   > "$work/major/CMakeLists.txt"
 cmake -S "$work/major" -B "$work/major/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/major.log" 2>&1 \
   || { cat "$work/major.log"; fail "find_package(trackdyn $abi_major REQUIRED) fails"; }

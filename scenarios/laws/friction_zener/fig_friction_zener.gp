@@ -4,7 +4,7 @@
 # and (d) the support loop at mid-span under the passing wheel (trackdyn run passage.toml).
 # Usage: gnuplot -e "table='LAB/table.csv'; probe='PASSAGE/probe_midspan.csv'; out='DIR'" fig_friction_zener.gp
 # Reads table.csv (per unit length of the 0.75 m sample): 2 frequency_Hz, 3 amplitude_m,
-# 4 k_eq_N_per_m2, 5 c_eq_Ns_per_m2, 14 model_k_eq_N_per_m2 (the law's K*, crosses on the dashed lines); probe_midspan.csv: 2 deflection_m,
+# 4 k_eq_N_per_m2, 5 c_eq_Ns_per_m2, 14 model_k_eq_N_per_m2 (the law's harmonic stiffness at the test amplitude, crosses); probe_midspan.csv: 2 deflection_m,
 # 5 foundation_force_N. Without probe= panel (d) is left out. Optional -e overrides: font, lw.
 if (!exists("table")) { print "fig_friction_zener: pass the lab table: gnuplot -e \"table='DIR/table.csv'\" fig_friction_zener.gp"; exit status 2 }
 if (!exists("out")) { out = "." }
@@ -68,7 +68,7 @@ set xlabel "displacement amplitude a (mm)"
 set ylabel "k_{eq} (MN/m^2)"
 set key bottom left Left reverse
 set yrange [40:100]
-set label 1 "law's K* (small-amplitude linearisation, dashed)" at graph 0.98, graph 0.93 right font ",10"
+set label 1 "law's K* (small-amplitude linearisation, dashed); +: the law's harmonic stiffness" at graph 0.98, graph 0.93 right font ",10"
 set samples 60
 plot ke/1e6 + kf1(x*1e-3)/1e6 + mre(0.1)/1e6 with lines lw lw lc rgb c1 title "Berg + k_e + Maxwell, 0.1 Hz", \
      ke/1e6 + kf1(x*1e-3)/1e6 + mre(10)/1e6 with lines lw lw lc rgb c2c title "Berg + k_e + Maxwell, 10 Hz", \
