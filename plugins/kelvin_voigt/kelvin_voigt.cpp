@@ -23,7 +23,7 @@ struct KelvinVoigt {
       {{"baseline", "damping", "c", "c=0", "", "the dashpot is fitted with the spring"}}};
 
   double k, c;
-  explicit KelvinVoigt(const Values& v) : k(v[0]), c(v[1]) {}
+  explicit KelvinVoigt(const Parameters<KelvinVoigt>& p) : k(p.get<"k">()), c(p.get<"c">()) {}
   [[nodiscard]] int state_size() const { return 0; }
   void init_state(double /*length*/, double* /*state*/) const {}
   [[nodiscard]] bool evaluate(Point& p) const {
