@@ -2,6 +2,7 @@
 //
 //   build/bench/bench_diagnose [--draws N] [--noise 0.01,0.02,0.03] [--replicates R] [--jobs J]
 //                              [--master SEED] [--designs factorial,...] [--out FILE.csv]
+//                              [--stated-noise] [--oracle] [--effects none,payne_softening,...]
 //
 // For every case — a design of the tests (diagnose/campaign.hpp design_protocol) and a hidden-effect
 // set — and noise level, N truths are drawn (seeds from a generator seeded with --master),
@@ -13,7 +14,13 @@
 // conditions none and each single effect. A trial succeeds when the named causes are exactly the
 // hidden ones (`none` for none).
 // Prints one line per (effects, noise) with the success rate, its 95 % Wilson interval, the median
-// gain and the median time per trial; --out writes every trial.
+// gain and the median time per trial; --out writes every trial as it completes. --stated-noise gives the
+// diagnosis the true noise level as the instrument's stated precision (instead of estimating it from the
+// data): the power the design would have if the noise were known. --oracle measures noise-free
+// campaigns and tells the diagnosis the noise level: the baseline's chi^2 (CSV column
+// baseline_chi2) is then the non-centrality the hidden effect gives the design at that noise.
+// --effects keeps only the cases whose hidden-effect label (as printed: "none", "payne_softening",
+// "frequency_dependence+amplitude_dependence", ...) is listed; the seeds are drawn as without it.
 #include "diagnose/hidden_effect.hpp"
 #include "plugin/registry.hpp"
 
@@ -71,6 +78,8 @@ int main(int argc, char** argv) {
   unsigned long long master = 2026;
   std::vector<double> noises{0.01, 0.02, 0.03};
   std::string out;
+  bool stated_noise = false, oracle = false;
+  std::vector<std::string> only;
   std::vector<std::string> designs = diagnose::design_names();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -95,6 +104,12 @@ int main(int argc, char** argv) {
       out = next();
     else if (a == "--designs")
       designs = parse_words(next());
+    else if (a == "--stated-noise")
+      stated_noise = true;
+    else if (a == "--oracle")
+      oracle = stated_noise = true;
+    else if (a == "--effects")
+      only = parse_words(next());
     else {
       std::fprintf(stderr, "bench_diagnose: unknown option %s\n", a.c_str());
       return 2;
@@ -145,19 +160,50 @@ int main(int argc, char** argv) {
   std::mt19937_64 g(master);
   for (std::size_t s = 0; s < cases.size(); ++s)
     for (double n : noises)
-      for (int d = 0; d < draws; ++d) work.push_back({s, n, g() % 1000000});
+      for (int d = 0; d < draws; ++d) {
+        const unsigned long long seed = g() % 1000000;
+        if (only.empty() || std::find(only.begin(), only.end(), label(cases[s].effects)) != only.end())
+          work.push_back({s, n, seed});
+      }
   std::vector<diagnose::TrialResult> results(work.size());
   std::vector<std::string> errors(work.size());
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
+  // --out: every trial as it completes (flushed: a run stopped early keeps what it finished).
+  std::ofstream csv;
+  if (!out.empty()) {
+    csv.open(out);
+    csv << "design,hidden,noise,seed,correct,cause,named,gain,min_gain,seconds,baseline_chi2,baseline_p,"
+           "error,"
+           "truth"
+        << std::endl;
+  }
+  const auto csv_row = [&](std::size_t k) {
+    const auto& r = results[k];
+    std::string named;
+    for (const auto& c : r.causes) named += (named.empty() ? "" : "+") + c;
+    std::string truth = r.truth, err = errors[k];
+    std::replace(truth.begin(), truth.end(), ',', ';');
+    std::replace(err.begin(), err.end(), ',', ';');
+    csv << r.design << ',' << label(r.hidden) << ',' << r.noise << ',' << r.seed << ','
+        << (r.correct && errors[k].empty()) << ',' << (r.cause.empty() ? "error" : r.cause) << ',' << named
+        << ',' << r.gain << ',' << r.min_gain << ',' << r.seconds << ',' << r.baseline_chi2 << ','
+        << r.baseline_p << ",\"" << err << "\",\"" << truth << "\"" << std::endl;
+  };
   std::fprintf(stderr, "bench_diagnose: %zu trials (%zu cases x %zu noise levels x %d draws) on %d jobs\n",
                work.size(), cases.size(), noises.size(), draws, jobs);
   const auto worker = [&] {
     for (std::size_t k; (k = next++) < work.size();) {
       try {
         const Case& c = cases[work[k].set];
-        results[k] =
-            diagnose::run_trial(c.effects, work[k].noise, replicates, work[k].seed, registry, {}, c.design);
+        diagnose::DiagnoseOptions options;
+        if (stated_noise) {
+          options.noise.stated_k = work[k].noise;
+          options.noise.force_stated = true;
+        }
+        results[k] = diagnose::run_trial(c.effects, oracle ? 0.0 : work[k].noise, replicates, work[k].seed,
+                                         registry, options, c.design);
+        results[k].noise = work[k].noise;
       } catch (const std::exception& e) {
         errors[k] = e.what();
         results[k].hidden = cases[work[k].set].effects;
@@ -167,6 +213,7 @@ int main(int argc, char** argv) {
       }
       const std::size_t n = ++done;
       std::lock_guard lock(print);
+      if (csv.is_open()) csv_row(k);
       std::fprintf(stderr, "\rbench_diagnose: %zu/%zu trials", n, work.size());
     }
   };
@@ -180,6 +227,8 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|\n");
   for (std::size_t s = 0; s < cases.size(); ++s)
     for (double n : noises) {
+      if (!only.empty() && std::find(only.begin(), only.end(), label(cases[s].effects)) == only.end())
+        continue;
       int ok = 0, count = 0;
       std::vector<double> gains, secs;
       for (std::size_t k = 0; k < work.size(); ++k) {
@@ -201,21 +250,5 @@ int main(int argc, char** argv) {
                       : (std::to_string(static_cast<int>(std::lround(100 * median(gains)))) + " %").c_str(),
                   median(secs));
     }
-  if (!out.empty()) {
-    std::ofstream o(out);
-    o << "design,hidden,noise,seed,correct,cause,named,gain,min_gain,seconds,error,truth\n";
-    for (std::size_t k = 0; k < work.size(); ++k) {
-      const auto& r = results[k];
-      std::string named;
-      for (const auto& c : r.causes) named += (named.empty() ? "" : "+") + c;
-      std::string truth = r.truth, err = errors[k];
-      std::replace(truth.begin(), truth.end(), ',', ';');
-      std::replace(err.begin(), err.end(), ',', ';');
-      o << r.design << ',' << label(r.hidden) << ',' << r.noise << ',' << r.seed << ','
-        << (r.correct && errors[k].empty()) << ',' << (r.cause.empty() ? "error" : r.cause) << ',' << named
-        << ',' << r.gain << ',' << r.min_gain << ',' << r.seconds << ",\"" << err << "\",\"" << truth
-        << "\"\n";
-    }
-  }
   return 0;
 }

@@ -54,6 +54,7 @@ add_library(trackdyn_core STATIC
   temperature/shift_keys.cpp
   diagnose/diagnose.cpp
   diagnose/temperature_analysis.cpp
+  diagnose/kramers_kronig.cpp
   diagnose/diagnose_figures.cpp
   diagnose/diagnose_command.cpp
   diagnose/hidden_effect.cpp

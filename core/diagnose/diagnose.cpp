@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <boost/math/distributions/fisher_f.hpp>
+#include <boost/math/distributions/non_central_f.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -688,6 +689,20 @@ void score(const Context& cx, ModelFit& m) {
   m.bic = m.chi2 + m.n_free * std::log(2.0 * static_cast<double>(m.rk.size()));
 }
 
+// The non-centrality lambda = sum of (effect / sigma)^2 over the points at which the F-test of d1
+// effect and d2 error degrees of freedom at `level` has 80 % power (bisection in log lambda).
+double lambda_for_power(int d1, int d2, double level) {
+  const double critical = boost::math::quantile(
+      boost::math::complement(boost::math::fisher_f_distribution<double>(d1, d2), level));
+  double lo = 1e-3, hi = 1e5;
+  for (int i = 0; i < 60 && hi / lo > 1.0001; ++i) {
+    const double mid = std::sqrt(lo * hi);
+    const boost::math::non_central_f_distribution<double> nc(d1, d2, mid);
+    (boost::math::cdf(boost::math::complement(nc, critical)) < 0.8 ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 Evidence evidence_of(const Context& cx, const ModelFit& m, Variable v, int round) {
   Evidence e;
   e.variable = v;
@@ -700,6 +715,10 @@ Evidence evidence_of(const Context& cx, const ModelFit& m, Variable v, int round
                      : t.quantity == 'c' ? cx.noise.sigma_c
                                          : std::hypot(cx.noise.sigma_k, cx.noise.sigma_c);
     e.effect = std::max(e.effect, t.effect_rms / s);
+    const double lambda =
+        lambda_for_power(t.dof_effect, std::min(t.dof_error, 100000), cx.options.alpha / 3.0);
+    const double n = static_cast<double>(m.rk.size());
+    e.detectable = std::min(e.detectable, std::sqrt(lambda / n));
   }
   e.systematic = e.testable && e.p < cx.options.alpha / 3.0;
   if (!e.testable)
@@ -707,7 +726,9 @@ Evidence evidence_of(const Context& cx, const ModelFit& m, Variable v, int round
                     ? "untestable: no noise estimate (no replicates, no sweep, no stated precision)"
                     : "untestable: no degree of freedom for its effect";
   else
-    e.verdict = e.systematic ? "systematic" : "within noise";
+    e.verdict = e.systematic ? "systematic"
+                             : "within noise (this design detects, with 80 % power, an effect of " +
+                                   fmt(e.detectable, 3) + " noise units RMS or more)";
   return e;
 }
 
@@ -1285,13 +1306,23 @@ Diagnosis diagnose(const lab::MeasuredTable& table, const plugin::Registry& regi
       auto& cs = d.candidates[i];
       const bool gain_ok = cs.gain >= options.min_gain;
       const bool bic_ok = cs.delta_bic <= -options.min_delta_bic;
+      // chi^2 and BIC take the noise as known; estimated with few degrees of freedom (a short
+      // sweep's smoothness), a noise that came out low by chance inflates both. So the extension
+      // must also pass the partial F-test of its added parameters against the noise's degrees of
+      // freedom at the test level (with many degrees of freedom BIC is the stricter of the two).
+      const int added = std::max(1, cs.fit.n_free - current.n_free);
+      const double f_improvement = std::max(0.0, current.chi2 - cs.fit.chi2) / added;
+      const double f_needed = boost::math::quantile(boost::math::complement(
+          boost::math::fisher_f_distribution<double>(added, std::max(1, d.noise.dof)), d.test_level));
+      const bool f_ok = f_improvement >= f_needed;
       std::ostringstream why;
       why << "residual depends on " << to_string(variable_of(cs.cause)) << "; held-out error "
           << fmt(cs.before.error, 3) << " -> " << fmt(cs.after.error, 3) << " (gain " << fmt(100 * cs.gain, 3)
           << " %, needed " << fmt(100 * options.min_gain, 3) << " %); dBIC " << fmt(cs.delta_bic, 4)
-          << " (needed <= -" << fmt(options.min_delta_bic, 3) << ")";
+          << " (needed <= -" << fmt(options.min_delta_bic, 3) << "); F " << fmt(f_improvement, 3)
+          << " (needed " << fmt(f_needed, 3) << ", " << added << " and " << d.noise.dof << " dof)";
       cs.verdict = why.str();
-      if (!(gain_ok && bic_ok)) continue;
+      if (!(gain_ok && bic_ok && f_ok)) continue;
       if (!pick) {
         pick = i;
         continue;

@@ -68,7 +68,10 @@
 // Decision ("name from the evidence, then search the extension"). Each round: the residual tests
 // of the current model; for every systematic variable (and every testable one with p below
 // examine_p) its candidates are fitted and scored. An extension is adopted when it lowers the
-// held-out error on its variable's folds by at least min_gain and BIC by at least min_delta_bic;
+// held-out error on its variable's folds by at least min_gain and BIC by at least min_delta_bic,
+// and passes the partial F-test of its added parameters, (chi^2_current - chi^2_candidate) / added
+// against F(added, noise dof) at the test level (a noise estimated with few degrees of freedom
+// that came out low by chance inflates chi^2 and BIC, not this test);
 // among those the largest gain wins; within 0.05 the one whose law can still be extended for
 // more of the other systematic variables, then the one with fewer parameters. Its cause is
 // named and it becomes the current model. When no
@@ -84,6 +87,7 @@
 #include "plugin/registry.hpp"
 #include "temperature/shift.hpp"
 
+#include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
@@ -216,7 +220,11 @@ struct Evidence {
   bool systematic = false;
   double p = 1.0;       ///< smallest p over the quantities
   double effect = 0.0;  ///< largest effect RMS in noise units
-  std::string verdict;  ///< "systematic", "within noise", "untestable: ..."
+  /// The smallest effect (RMS over the points, noise units) the residual test detects with 80 %
+  /// power at the test level (non-central F, the test's degrees of freedom), over the quantities:
+  /// a design's power, stated where a variable is "within noise".
+  double detectable = HUGE_VAL;
+  std::string verdict;  ///< "systematic", "within noise (...)", "untestable: ..."
 };
 
 /// A named cause: with the adopted extension (candidate) or, when the library has none that

@@ -2,6 +2,7 @@
 
 #include "diagnose/diagnose.hpp"
 #include "diagnose/diagnose_figures.hpp"
+#include "diagnose/kramers_kronig.hpp"
 #include "fit/law_fit.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
@@ -716,10 +717,70 @@ Passage run_passage(const fs::path& dir, const fs::path& scenario_file, const Di
 
 // ---- report ------------------------------------------------------------------------------------
 
+// Kramers-Kronig consistency of the storage and loss parts (diagnose/kramers_kronig.hpp).
+std::string consistency_section(const TableConsistency& kk, const lab::MeasuredTable& t) {
+  std::ostringstream o;
+  o << "\n## Consistency of storage and loss (Kramers-Kronig)\n\n";
+  if (!kk.applicable) {
+    o << "Not checked: " << kk.reason << ".\n";
+    return o.str();
+  }
+  o << "Per frequency sweep, one non-negative relaxation spectrum (a generalised Maxwell body, causal "
+       "by construction) is fitted to the "
+    << (t.quantity == "modulus" ? "storage and loss moduli" : "storage (k_eq) and loss (w c_eq) parts")
+    << " together; where both are the transforms of each other it fits them to their noise. Flagged "
+       "**not consistent** when the misfit exceeds "
+    << num(kMaxZ) << " noise units and " << pct(kMinDeviation)
+    << " (inertia or a resonance, a phase offset or a wrong phase sign, rate-independent hysteresis). "
+       "\"From storage\" is the classic transform, the loss predicted from the storage alone, with the "
+       "spread "
+       "the storage noise alone gives it; the baseline's and the final model's own K* are compared too. "
+    << kk.flagged() << " of " << kk.series.size() << " series flagged.\n\n"
+    << "| series | points | w (rad/s) | storage dev. | loss dev. | z | verdict | loss from storage (spread) "
+       "| "
+       "baseline: storage, loss | final: storage, loss |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : kk.series) {
+    const auto& c = s.check;
+    o << "| " << s.label << " | " << c.points << " | " << num(c.omega_min) << "-" << num(c.omega_max) << " | "
+      << pct(c.storage_rms) << " | " << pct(c.loss_rms) << " | " << num(c.z) << " | "
+      << (c.consistent ? "consistent" : "**not consistent**") << " | " << pct(c.predicted_rms) << " ("
+      << pct(c.predicted_spread) << ") | " << pct(s.baseline_storage_rms) << ", " << pct(s.baseline_loss_rms)
+      << " | " << pct(s.final_storage_rms) << ", " << pct(s.final_loss_rms) << " |\n";
+  }
+  return o.str();
+}
+
+nlohmann::json consistency_json(const TableConsistency& kk) {
+  nlohmann::json j = {{"applicable", kk.applicable},
+                      {"method",
+                       "non-negative relaxation spectrum fitted to storage and loss together (Lawson-Hanson "
+                       "NNLS); loss also predicted from the storage alone"},
+                      {"threshold", {{"z", kMaxZ}, {"min_deviation", kMinDeviation}}},
+                      {"flagged", kk.flagged()},
+                      {"series", nlohmann::json::array()}};
+  if (!kk.applicable) j["reason"] = kk.reason;
+  for (const auto& s : kk.series)
+    j["series"].push_back({{"series", s.label},
+                           {"points", s.check.points},
+                           {"omega_min_rad_per_s", s.check.omega_min},
+                           {"omega_max_rad_per_s", s.check.omega_max},
+                           {"storage_rms_relative", s.check.storage_rms},
+                           {"loss_rms_relative", s.check.loss_rms},
+                           {"z", s.check.z},
+                           {"consistent", s.check.consistent},
+                           {"loss_from_storage_rms_relative", s.check.predicted_rms},
+                           {"loss_from_storage_spread", s.check.predicted_spread},
+                           {"baseline_storage_rms_relative", s.baseline_storage_rms},
+                           {"baseline_loss_rms_relative", s.baseline_loss_rms},
+                           {"final_storage_rms_relative", s.final_storage_rms},
+                           {"final_loss_rms_relative", s.final_loss_rms}});
+  return j;
+}
+
 std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const DiagnoseRequest& rq,
                    const plugin::Registry& reg, const std::vector<LoopShape>& loops,
                    const std::optional<Passage>& passage, bool figures,
-                   const std::vector<std::string>& data_figures) {
+                   const std::vector<std::string>& data_figures, const TableConsistency& kk) {
   std::ostringstream o;
   o << "# Diagnosis of `" << d.baseline.spec.law << "` on " << rq.data.filename().string() << "\n\n";
   o << "**Cause: `" << d.cause() << "`**";
@@ -777,6 +838,7 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     o << "\n";
   }
   if (figures) o << "\n![residual map](residual_map.png)\n";
+  o << consistency_section(kk, t);
   o << "\n## Candidate extensions\n\nEach cause is tried with the library's extensions, fitted to all the "
        "data "
        "and scored on held-out data (cross-validation leaving out one level of the cause's variable at a "
@@ -815,6 +877,22 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
   if (d.named.empty())
     o << "\n## Verdict\n\nNo variable moves the residual beyond the noise: the baseline stands for these "
          "data.\n";
+  // What each variable's test could see in the last round: a variable within noise is stated with
+  // the smallest effect this design detects (80 % power).
+  bool any_power = false;
+  for (const auto& ev : d.evidence) any_power |= ev.testable && !ev.systematic;
+  if (any_power) {
+    o << "\nPower of the residual tests (last round in which each variable was tested): an effect "
+         "smaller than this is not told from the noise by these data.\n\n";
+    std::map<Variable, Evidence> last;
+    for (const auto& ev : d.evidence) last[ev.variable] = ev;
+    for (const auto& [v, ev] : last)
+      if (ev.testable && !ev.systematic)
+        o << "- " << to_string(v) << " (round " << ev.round << "): effect " << num(ev.effect)
+          << " noise units RMS, p = " << sci(ev.p) << "; detectable from " << num(ev.detectable)
+          << " noise units RMS (" << pct(ev.detectable * std::hypot(d.noise.sigma_k, d.noise.sigma_c))
+          << " on c_eq/k_eq)\n";
+  }
   if (!loops.empty()) {
     o << "\n## Loops (time histories)\n\nHigher-harmonic share of the response signal (noise excluded), "
          "measured "
@@ -928,6 +1006,8 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
     }
   }
 
+  const TableConsistency kk = kramers_kronig_check(table, d);
+
   // diagnosis.json
   nlohmann::json j;
   j["cause"] = d.cause();
@@ -1000,6 +1080,17 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   j["baseline"] = model_json(registry, d.baseline);
   if (d.extended) j["extended"] = model_json(registry, *d.extended);
   j["notes"] = d.notes;
+  j["evidence"] = nlohmann::json::array();
+  for (const auto& ev : d.evidence)
+    j["evidence"].push_back({{"variable", to_string(ev.variable)},
+                             {"round", ev.round},
+                             {"testable", ev.testable},
+                             {"systematic", ev.systematic},
+                             {"p", ev.p},
+                             {"effect_noise_units", ev.effect},
+                             {"detectable_noise_units", std::isfinite(ev.detectable) ? ev.detectable : -1.0},
+                             {"verdict", ev.verdict}});
+  j["kramers_kronig"] = consistency_json(kk);
   j["thresholds"] = {{"alpha", options.alpha},
                      {"min_gain", options.min_gain},
                      {"min_delta_bic", options.min_delta_bic},
@@ -1012,7 +1103,7 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   }
   io::write_json(out / "diagnosis.json", j);
   io::write_text_file(out / "report.md",
-                      report(d, table, rq, registry, loops, passage, figures, data_figures));
+                      report(d, table, rq, registry, loops, passage, figures, data_figures, kk));
 
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::json run;
@@ -1025,6 +1116,7 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   run["resolved"] = resolved;
   run["baseline_plugin"] = plugin::provenance(registry.find(d.baseline.spec.law));
   if (d.extended) run["extended_plugin"] = plugin::provenance(registry.find(d.extended->spec.law));
+  run["kramers_kronig"] = consistency_json(kk);
   run["seconds"] = seconds;
   io::write_json(out / "run.json", run);
   dir.commit();

@@ -24,6 +24,9 @@ TrialResult run_trial(const std::vector<Effect>& hidden, double relative_noise, 
   const Campaign campaign = make_campaign(truth, protocol, noise, registry);
   const Diagnosis d = diagnose(campaign.table, registry, options);
   r.cause = d.cause();
+  r.baseline_chi2 = d.baseline.chi2;
+  for (const auto& t : d.baseline.tests)
+    if (t.testable) r.baseline_p = std::min(r.baseline_p, t.p);
   std::vector<std::string> expected;
   for (Effect e : hidden) expected.push_back(cause_name(e));
   r.min_gain = d.named.empty() ? 0.0 : 1.0;

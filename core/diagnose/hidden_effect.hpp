@@ -21,6 +21,8 @@ struct TrialResult {
   double gain = 0.0;                 ///< primary cause's held-out gain (0 for none)
   double min_gain = 0.0;             ///< smallest gain among the named causes
   double seconds = 0.0;              ///< campaign + diagnosis
+  double baseline_chi2 = 0.0;        ///< the baseline's chi^2 in noise units (sum over both quantities)
+  double baseline_p = 1.0;           ///< smallest residual-test p of the baseline over all variables
   std::string truth;                 ///< the truth's description
   std::string design = "factorial";  ///< the protocol (design_protocol)
 };

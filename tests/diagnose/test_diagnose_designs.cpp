@@ -38,10 +38,11 @@ TEST_CASE("diagnose designs: a master curve at one amplitude names the frequency
 }
 
 TEST_CASE("diagnose designs: a preload series names the preload dependence") {
-  // The preload effect is the subtlest (README, Limits): on 10 points without replicates the
-  // right extension is adopted with a held-out gain of 0.1-0.2, so the bar here is the adoption
-  // threshold itself, not the 0.2 of the other designs.
-  testing::check_trial({Effect::preload}, 0.02, testing::trial_seeds(13, 1)[0], "preload_series", {}, 0.1);
+  // The preload effect is the subtlest (README, Limits): a damping exponent on 10 points without
+  // replicates leaves the baseline a non-centrality of 27-227 noise units^2 at 1 % noise (20 draws,
+  // `bench_diagnose --oracle`; detection needs about 13), but only 5.8-70 at 2 %, where 14 of 20
+  // draws are detectable even with the noise known. So 1 % here, with the usual gain of 0.2.
+  testing::check_trial({Effect::preload}, 0.01, testing::trial_seeds(13, 1)[0], "preload_series");
 }
 
 TEST_CASE("diagnose designs: an isotherm grid names the temperature dependence, without one, nothing") {

@@ -34,7 +34,17 @@ TEST_CASE("validation: the one-factor designs and the isotherm grid, 1 % and 3 %
       testing::check_trial({}, noise, s, "master_curve");
       testing::check_trial({Effect::frequency}, noise, s, "master_curve");
       testing::check_trial({}, noise, s, "preload_series");
-      testing::check_trial({Effect::preload}, noise, s, "preload_series");
+      if (noise < 0.02) {
+        testing::check_trial({Effect::preload}, noise, s, "preload_series");
+      } else {
+        // Power limit, measured (README, Limits): a damping exponent on a 10-point preload series
+        // at 3 % noise leaves the baseline a non-centrality of only 1-30 noise units^2 (median 12
+        // over 20 draws; `bench_diagnose --oracle`), and the test needs about 13: even with the
+        // noise known, 8 of 20 draws are found. Required here: no wrong cause.
+        const auto r = diagnose::run_trial({Effect::preload}, noise, 1, s, testing::diagnose_registry(), {},
+                                           "preload_series");
+        for (const auto& c : r.causes) CHECK(c == "preload_dependence");
+      }
       testing::check_trial({}, noise, s, "isotherms");
       testing::check_trial({Effect::temperature}, noise, s, "isotherms");
     }
