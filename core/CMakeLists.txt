@@ -76,9 +76,6 @@ add_library(trackdyn::core ALIAS trackdyn_core)
 if(TRACKDYN_UNITY_BUILD)
   set_target_properties(trackdyn_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 endif()
-# The heavy third-party headers, parsed once (precompiled) rather than once per source or batch.
-target_precompile_headers(trackdyn_core PRIVATE <Eigen/Dense> <nlohmann/json.hpp> <toml++/toml.h>
-                          <spdlog/spdlog.h> <filesystem> <string> <vector>)
 # The fuzzers' coverage instrumentation (scripts/sanitize.sh sets -fsanitize=fuzzer-no-link) goes
 # on the sources the fuzz targets read with only: the scenario, measured-data, io and plugin readers.
 # The rest of core runs the unit tests under the sanitizers without the coverage hooks' cost.
@@ -88,8 +85,7 @@ if(TRACKDYN_READER_COVERAGE_FLAGS)
   separate_arguments(_td_cov UNIX_COMMAND "${TRACKDYN_READER_COVERAGE_FLAGS}")
   file(GLOB _td_reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/plugin/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lab/measured_*.cpp)
-  # (their own options: the precompiled header, built without them, does not apply)
-  set_source_files_properties(${_td_reader_sources} PROPERTIES COMPILE_OPTIONS "${_td_cov}" SKIP_PRECOMPILE_HEADERS ON)
+  set_source_files_properties(${_td_reader_sources} PROPERTIES COMPILE_OPTIONS "${_td_cov}")
 endif()
 target_include_directories(trackdyn_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_link_libraries(trackdyn_core PUBLIC

@@ -734,7 +734,7 @@ std::string consistency_section(const TableConsistency& kk, const lab::MeasuredT
     << (t.quantity == "modulus" ? "storage and loss moduli" : "storage (k_eq) and loss (w c_eq) parts")
     << " together; where both are the transforms of each other it fits them to their noise. Flagged "
        "**not consistent** when the misfit exceeds "
-    << num(kMaxZ) << " noise units and " << pct(kMinDeviation)
+    << io::number_text(kMaxZ) << " noise units and " << pct(kMinDeviation)
     << " (inertia or a resonance, a phase offset or a wrong phase sign, rate-independent hysteresis). "
        "\"From storage\" is the classic transform, the loss predicted from the storage alone, with the "
        "spread "
@@ -745,11 +745,12 @@ std::string consistency_section(const TableConsistency& kk, const lab::MeasuredT
        "baseline: storage, loss | final: storage, loss |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : kk.series) {
     const auto& c = s.check;
-    o << "| " << s.label << " | " << c.points << " | " << num(c.omega_min) << "-" << num(c.omega_max) << " | "
-      << pct(c.storage_rms) << " | " << pct(c.loss_rms) << " | " << num(c.z) << " | "
-      << (c.consistent ? "consistent" : "**not consistent**") << " | " << pct(c.predicted_rms) << " ("
-      << pct(c.predicted_spread) << ") | " << pct(s.baseline_storage_rms) << ", " << pct(s.baseline_loss_rms)
-      << " | " << pct(s.final_storage_rms) << ", " << pct(s.final_loss_rms) << " |\n";
+    o << "| " << s.label << " | " << c.points << " | " << io::number_text(c.omega_min) << "-"
+      << io::number_text(c.omega_max) << " | " << pct(c.storage_rms) << " | " << pct(c.loss_rms) << " | "
+      << io::number_text(c.z) << " | " << (c.consistent ? "consistent" : "**not consistent**") << " | "
+      << pct(c.predicted_rms) << " (" << pct(c.predicted_spread) << ") | " << pct(s.baseline_storage_rms)
+      << ", " << pct(s.baseline_loss_rms) << " | " << pct(s.final_storage_rms) << ", "
+      << pct(s.final_loss_rms) << " |\n";
   }
   return o.str();
 }
@@ -893,8 +894,8 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
     for (const auto& ev : d.evidence) last[ev.variable] = ev;
     for (const auto& [v, ev] : last)
       if (ev.testable && !ev.systematic)
-        o << "- " << to_string(v) << " (round " << ev.round << "): effect " << num(ev.effect)
-          << " noise units RMS, p = " << sci(ev.p) << "; detectable from " << num(ev.detectable)
+        o << "- " << to_string(v) << " (round " << ev.round << "): effect " << io::number_text(ev.effect)
+          << " noise units RMS, p = " << sci(ev.p) << "; detectable from " << io::number_text(ev.detectable)
           << " noise units RMS (" << pct(ev.detectable * std::hypot(d.noise.sigma_k, d.noise.sigma_c))
           << " on c_eq/k_eq)\n";
   }
