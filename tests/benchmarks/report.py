@@ -62,9 +62,15 @@ def pct(x):
     return f"{100 * x:.3g} %"
 
 
+ROUND_OFF = 1e-9  # relative errors below this are the doubles' round-off, whose digits vary by compiler
+
+
 def err(x, measure):
-    """Relative measures in %, absolute ones (a drift) as numbers."""
-    return pct(x) if "NRMS" in measure or "error" in measure or "/" in measure else f"{x:.3g}"
+    """Relative measures in %, absolute ones (a drift) as numbers. A relative error below ROUND_OFF
+    is written as that bound: its digits change with the compiler's optimisation, not the physics."""
+    if "NRMS" in measure or "error" in measure or "/" in measure:
+        return f"< {100 * ROUND_OFF:.0e} %" if x is not None and 0 < x < ROUND_OFF else pct(x)
+    return f"{x:.3g}"
 
 
 def val(x):
