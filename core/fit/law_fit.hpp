@@ -17,7 +17,7 @@
 //              — the seed paper's eq. (2) in MN units, damping weight wc = 10 by default;
 //   relative : r_k = (k_model - k_meas) / k_meas,  r_c = sqrt(wc) (c_model - c_meas) / c_meas (wc = 1);
 //   log      : r_k = ln(k_model / k_meas),           r_c = sqrt(wc) ln(c_model / c_meas) — relative
-//              errors on the scale lab noise lives on (DESIGN §10); wc = (sigma_k / sigma_c)^2.
+//              errors on the scale lab noise lives on (docs/design.md §10); wc = (sigma_k / sigma_c)^2.
 // Free parameters are scaled by a typical magnitude (FreeParameter::scale, else the starting
 // value) for the optimiser and by their optimum for the covariance; bounds come from the law's schema,
 // narrowed by the user. Starts: the given initial point, then (starts - 1) points drawn

@@ -74,7 +74,7 @@ cplx zener_ref(double w) {
 cplx zener_ref_discrete(double w, double dt) { return zener_ref(2.0 / dt * std::tan(0.5 * w * dt)); }
 /// g(P) = (1 + max(P,0)/P0)^x.
 double g_of(double P, double x = kX) { return std::pow(1.0 + std::max(P, 0.0) / kP0, x); }
-/// Small-signal factor G: incremental g(P); total g(P) / (1 - x P/(P0+P)) (DESIGN §6).
+/// Small-signal factor G: incremental g(P); total g(P) / (1 - x P/(P0+P)) (docs/design.md §6).
 double G_of(double P, bool total, double x = kX) {
   const double Pc = std::max(P, 0.0);
   return total ? g_of(P, x) / (1.0 - x * Pc / (kP0 + Pc)) : g_of(P, x);
@@ -313,7 +313,7 @@ TEST_CASE("laws: kelvin_voigt steady harmonic K* through LawHost equals l (k + i
 TEST_CASE("laws: zener_preload steady harmonic K* through LawHost, without and with preload") {
   // Physical expectation: about a relaxed static preload P, a small harmonic deflection sees
   // K* = l G(P) [k1 + k2 i w c2/(k2 + i w c2)] (reference parameters), G = g(P) = (1 + P/P0)^x for
-  // the incremental form and g(P)/(1 - x P/(P0+P)) for the total form (DESIGN §6), P = F0/l
+  // the incremental form and g(P)/(1 - x P/(P0+P)) for the total form (docs/design.md §6), P = F0/l
   // (per_unit_length). Without preload (u0 = 0) G = 1. Required within 0.5 % of the closed form
   // (and of the plugin's own complex_stiffness). Sharper: the trapezoidal update has the exact
   // discrete K* with w -> (2/dt) tan(w dt/2) in the Maxwell branch; the measurement matches it to
@@ -396,7 +396,7 @@ TEST_CASE("laws: zener_preload static curve of the incremental form (relaxed slo
 }
 
 TEST_CASE("laws: zener_preload small-signal stiffness about a preload, every measure and both forms") {
-  // Physical expectation (DESIGN §6): about a relaxed preload P = m F0/l, the small-signal
+  // Physical expectation (docs/design.md §6): about a relaxed preload P = m F0/l, the small-signal
   // stiffness is l g(P) K*_ref (incremental) and l g(P) K*_ref / (1 - x P/(P0+P)) (total).
   // Measured by a 1 um harmonic run at 5 Hz; within 0.5 % of the continuous closed form and 1e-5
   // of the discrete one (see the test above). The two forms differ by up to 1/(1 - x) = 27 %.

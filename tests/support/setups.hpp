@@ -19,7 +19,7 @@ inline const plugin::Registry& builtin_registry() {
   return registry;
 }
 
-/// The seed paper's Zener ERS (DESIGN §6 conventions).
+/// The seed paper's Zener ERS (docs/design.md §6 conventions).
 inline std::shared_ptr<const plugin::LawInstance> seed_zener() {
   // k1_0, k2_0, c2_0, P0, x, preload_measure (per_unit_length), reference_length, form (incremental)
   const std::vector<double> values{62e6, 9.6e6, 0.7e6, 64e3, 0.21, 0.0, 1.0, 0.0};

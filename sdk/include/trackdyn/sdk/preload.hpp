@@ -10,7 +10,7 @@
 //
 // so P = m * p with m = 1, l or l_ref. Only compression stiffens: g uses max(P, 0).
 //
-// Two time-domain forms (DESIGN §6):
+// Two time-domain forms (docs/design.md §6):
 //   form = "incremental" (default): dp = g(P) dp_ref. The ODE dp/dp_ref = g(m p) is autonomous,
 //          so it integrates exactly, with no time-step error, to
 //              p = Psi(p_ref) = (P0/m) [ (1 + (1-x) m p_ref / P0)^(1/(1-x)) - 1 ]  (p_ref >= 0),
