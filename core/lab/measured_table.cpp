@@ -17,6 +17,17 @@ namespace trackdyn::lab {
 
 namespace {
 
+/// A condition (preload or amplitude) of one row and its nominal label: the measured value where a
+/// column gives it, else the label, else the nominal column; the nominal is the label where there
+/// is a measured value, else the nominal column.
+std::pair<std::optional<double>, std::optional<double>> measured_over_label(std::optional<double> measured,
+                                                                            std::optional<double> label,
+                                                                            std::optional<double> nominal) {
+  if (measured) return {measured, label ? label : nominal};
+  if (label) return {label, nominal};
+  return {nominal, nominal};
+}
+
 using scenario::InputError;
 using Q = Quantity;
 using D = Dimension;
@@ -524,18 +535,9 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
     const std::optional<double> label = preload ? std::optional(value(*preload)) : std::nullopt;
     const std::optional<double> nominal_label =
         nominal_preload ? std::optional(value(*nominal_preload)) : std::nullopt;
-    if (mean_force) {
-      p.preload = value(*mean_force);
-      p.nominal_preload = label ? label : nominal_label;
-    } else if (label) {
-      p.preload = label;
-      p.nominal_preload = nominal_label;
-    } else if (nominal_label) {
-      p.preload = nominal_label;
-      p.nominal_preload = nominal_label;
-    } else if (decl.preload) {
-      p.preload = decl.preload;
-    }
+    std::tie(p.preload, p.nominal_preload) = measured_over_label(
+        mean_force ? std::optional(value(*mean_force)) : std::nullopt, label, nominal_label);
+    if (!p.preload) p.preload = decl.preload;
     // Amplitude: force or displacement (a strain x thickness, a stress x area).
     auto amplitude_of = [&](Column& c) {
       const double v = value(c);
@@ -545,16 +547,8 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
     };
     const std::optional<double> a_label = primary ? std::optional(amplitude_of(*primary)) : std::nullopt;
     const std::optional<double> a_nominal = nominal_amp ? std::optional(value(*nominal_amp)) : std::nullopt;
-    if (measured_amp) {
-      p.amplitude = value(*measured_amp);
-      p.nominal_amplitude = a_label ? a_label : a_nominal;
-    } else if (a_label) {
-      p.amplitude = a_label;
-      p.nominal_amplitude = a_nominal;
-    } else if (a_nominal) {
-      p.amplitude = a_nominal;
-      p.nominal_amplitude = a_nominal;
-    }
+    std::tie(p.amplitude, p.nominal_amplitude) = measured_over_label(
+        measured_amp ? std::optional(value(*measured_amp)) : std::nullopt, a_label, a_nominal);
     p.force_amplitude = force_amplitude.value_or(true);
     // Response.
     const double kv = value(*k_col), cv = value(*c_col);
