@@ -428,6 +428,26 @@ std::vector<VariableLevels> variables_of(const lab::MeasuredTable& table, const 
   return out;
 }
 
+// One noise for k_eq and c_eq where the data do not tell their levels apart (diagnose.hpp, "Noise").
+void pool_if_consistent(NoiseEstimate& e) {
+  if (e.dof < 1 || !(e.sigma_k > 0.0) || !(e.sigma_c > 0.0)) return;
+  const double ratio = std::pow(e.sigma_k / e.sigma_c, 2);
+  const boost::math::fisher_f_distribution<double> dist(e.dof, e.dof);
+  const double p = std::min(1.0, 2.0 * std::min(boost::math::cdf(dist, ratio),
+                                                boost::math::cdf(boost::math::complement(dist, ratio))));
+  if (p < 0.05) {
+    e.detail += "; k_eq and c_eq kept apart (their variance ratio " + fmt(ratio, 3) +
+                ", F-test p = " + fmt(p, 3) + ")";
+    return;
+  }
+  const double sk = e.sigma_k, sc = e.sigma_c;
+  e.sigma_k = e.sigma_c = std::sqrt(0.5 * (sk * sk + sc * sc));
+  e.dof *= 2;
+  e.detail += "; pooled over k_eq and c_eq (separately " + fmt(100 * sk, 3) + " % and " + fmt(100 * sc, 3) +
+              " %, not told apart: variance-ratio F-test p = " + fmt(p, 3) + "), " + std::to_string(e.dof) +
+              " degrees of freedom";
+}
+
 NoiseEstimate estimate_noise(const std::vector<VariableLevels>& vars, const std::vector<double>& rk,
                              const std::vector<double>& rc, const lab::MeasuredTable& table,
                              const NoiseOptions& options) {
@@ -457,6 +477,7 @@ NoiseEstimate estimate_noise(const std::vector<VariableLevels>& vars, const std:
     e.method = "replicates";
     e.detail = std::to_string(e.replicate_groups) + " groups of replicates (pure error, " +
                std::to_string(dk) + " degrees of freedom)";
+    pool_if_consistent(e);
     return e;
   }
   // Smoothness along the sweeps of each variable with three levels or more.
@@ -483,7 +504,10 @@ NoiseEstimate estimate_noise(const std::vector<VariableLevels>& vars, const std:
                  std::to_string(e.dof) + " degrees of freedom)";
     }
   }
-  if (e.method == "smoothness") return e;
+  if (e.method == "smoothness") {
+    pool_if_consistent(e);
+    return e;
+  }
   if (options.stated_k) return stated();
   if (dk >= 1) {
     e.sigma_k = std::sqrt(pk);
@@ -492,6 +516,7 @@ NoiseEstimate estimate_noise(const std::vector<VariableLevels>& vars, const std:
     e.method = "replicates";
     e.detail = std::to_string(e.replicate_groups) + " groups of replicates (pure error, only " +
                std::to_string(dk) + " degrees of freedom)";
+    pool_if_consistent(e);
     return e;
   }
   e.method = "none";
@@ -545,7 +570,15 @@ std::vector<ResidualTest> residual_tests(const std::vector<VariableLevels>& vars
         const boost::math::fisher_f_distribution<double> dist(dof_effect, noise.dof);
         p = boost::math::cdf(boost::math::complement(dist, F));
       };
+      const auto own_test = [&](double ssr_without, const AdditiveFit& with, int dof_effect) {
+        const int own_dof = static_cast<int>(y.size()) - with.rank;
+        if (own_dof <= 0 || !(with.ssr > 0.0)) return 1.0;
+        const double F_own = std::max(0.0, (ssr_without - with.ssr) / dof_effect) / (with.ssr / own_dof);
+        return boost::math::cdf(
+            boost::math::complement(boost::math::fisher_f_distribution<double>(dof_effect, own_dof), F_own));
+      };
       f_test(reduced.ssr, with_v.ssr, t.dof_effect, t.F, t.p);
+      t.p_own = own_test(reduced.ssr, with_v, t.dof_effect);
       if (pairs && !t.marginal) {
         // With interactions in the model, also the main effect alone (V's interactions left out of
         // both models): more power for an effect that is mostly a shift per level. The smaller p
@@ -561,6 +594,7 @@ std::vector<ResidualTest> residual_tests(const std::vector<VariableLevels>& vars
             t.dof_effect = dm;
           }
           t.p = std::min(1.0, 2.0 * std::min(pm, t.p));
+          t.p_own = std::min(1.0, 2.0 * std::min(own_test(without_main.ssr, with_main, dm), t.p_own));
         }
       }
       out.push_back(t);
@@ -711,6 +745,7 @@ Evidence evidence_of(const Context& cx, const ModelFit& m, Variable v, int round
     if (t.variable != v || !t.testable) continue;
     e.testable = true;
     e.p = std::min(e.p, t.p);
+    e.p_own = std::min(e.p_own, t.p_own);
     const double s = t.quantity == 'k'   ? cx.noise.sigma_k
                      : t.quantity == 'c' ? cx.noise.sigma_c
                                          : std::hypot(cx.noise.sigma_k, cx.noise.sigma_c);
@@ -1308,19 +1343,31 @@ Diagnosis diagnose(const lab::MeasuredTable& table, const plugin::Registry& regi
       const bool bic_ok = cs.delta_bic <= -options.min_delta_bic;
       // chi^2 and BIC take the noise as known; estimated with few degrees of freedom (a short
       // sweep's smoothness), a noise that came out low by chance inflates both. So the extension
-      // must also pass the partial F-test of its added parameters against the noise's degrees of
-      // freedom at the test level (with many degrees of freedom BIC is the stricter of the two).
+      // must also pass a partial F-test of its added parameters (diagnose.hpp, "Decision"): against
+      // the noise estimate's degrees of freedom, or against the candidate's own residuals (the
+      // nested-model test, free of the noise estimate's scale), each at half the test level.
       const int added = std::max(1, cs.fit.n_free - current.n_free);
       const double f_improvement = std::max(0.0, current.chi2 - cs.fit.chi2) / added;
-      const double f_needed = boost::math::quantile(boost::math::complement(
-          boost::math::fisher_f_distribution<double>(added, std::max(1, d.noise.dof)), d.test_level));
-      const bool f_ok = f_improvement >= f_needed;
+      const auto f_quantile = [&](int dof_error) {
+        return boost::math::quantile(boost::math::complement(
+            boost::math::fisher_f_distribution<double>(added, std::max(1, dof_error)), 0.5 * d.test_level));
+      };
+      const double f_needed = f_quantile(d.noise.dof);
+      // (Not with a stated precision: it is taken as known, and the noise-based test is exact.)
+      const int nested_dof =
+          d.noise.method == "stated" ? 0 : 2 * static_cast<int>(cs.fit.rk.size()) - cs.fit.n_free;
+      const double nested_scale = nested_dof > 0 ? cs.fit.chi2 / nested_dof : kNaN;
+      const double f_nested = nested_dof > 0 && nested_scale > 0.0 ? f_improvement / nested_scale : 0.0;
+      const double f_nested_needed = nested_dof > 0 ? f_quantile(nested_dof) : HUGE_VAL;
+      const bool f_ok = f_improvement >= f_needed || f_nested >= f_nested_needed;
       std::ostringstream why;
       why << "residual depends on " << to_string(variable_of(cs.cause)) << "; held-out error "
           << fmt(cs.before.error, 3) << " -> " << fmt(cs.after.error, 3) << " (gain " << fmt(100 * cs.gain, 3)
           << " %, needed " << fmt(100 * options.min_gain, 3) << " %); dBIC " << fmt(cs.delta_bic, 4)
           << " (needed <= -" << fmt(options.min_delta_bic, 3) << "); F " << fmt(f_improvement, 3)
-          << " (needed " << fmt(f_needed, 3) << ", " << added << " and " << d.noise.dof << " dof)";
+          << " (needed " << fmt(f_needed, 3) << ", " << added << " and " << d.noise.dof
+          << " dof) or nested F " << fmt(f_nested, 3) << " (needed " << fmt(f_nested_needed, 3) << ", "
+          << added << " and " << nested_dof << " dof)";
       cs.verdict = why.str();
       if (!(gain_ok && bic_ok && f_ok)) continue;
       if (!pick) {
@@ -1362,9 +1409,23 @@ Diagnosis diagnose(const lab::MeasuredTable& table, const plugin::Registry& regi
     }
     // No extension gains: name from the evidence the variables that are still systematic and
     // large, strongest first.
+    // A cause without a model needs the trend to stand out also from the residuals' own scatter:
+    // against a noise estimated from few degrees of freedom that came out low by chance, every
+    // residual looks systematic, but its trend then explains no more than the scatter around it.
     std::vector<Evidence> strong;
-    for (const auto& ev : round_evidence)
-      if (ev.systematic && ev.effect >= options.min_effect) strong.push_back(ev);
+    for (const auto& ev : round_evidence) {
+      if (!ev.systematic || ev.effect < options.min_effect) continue;
+      if (ev.p_own < d.test_level) {
+        strong.push_back(ev);
+        continue;
+      }
+      d.notes.push_back(
+          std::string(to_string(ev.variable)) +
+          " is systematic against the estimated noise (p = " + fmt(ev.p, 3) +
+          ") but its trend does not stand out from the residuals' own scatter (p = " + fmt(ev.p_own, 3) +
+          ") and no extension gains: not named (the noise estimate may be low; " +
+          "replicates or the instrument's precision, --noise, would settle it)");
+    }
     std::sort(strong.begin(), strong.end(), [](const auto& a, const auto& b) { return a.effect > b.effect; });
     for (const auto& ev : strong) {
       if (static_cast<int>(d.named.size()) >= options.max_causes) break;

@@ -32,6 +32,11 @@
 //      used, with dof = m / 1.94 for m differences (neighbours share points: correlations -2/3
 //      and 1/6);
 //   3. stated: the instrument's precision (DiagnoseOptions::stated_noise, `--noise` or config).
+//   From replicates or smoothness, k_eq and c_eq get one pooled noise, sigma^2 = (s_k^2 + s_c^2)
+//   / 2 with twice the degrees of freedom, unless the two-sided F-test of s_k^2 / s_c^2 on
+//   (dof, dof) rejects their equality at 5 %: with few degrees of freedom the ratio of two
+//   separate estimates is itself noisy (F(4, 4) spans 0.10-9.6 at 95 %) and its error would
+//   re-weight the two quantities in every fit.
 //   A stated precision is used only when the data give neither (or when forced). Without any, a
 //   variable is "untestable", never "within noise", and the diagnosis is refused when nothing at
 //   all is testable.
@@ -69,9 +74,16 @@
 // of the current model; for every systematic variable (and every testable one with p below
 // examine_p) its candidates are fitted and scored. An extension is adopted when it lowers the
 // held-out error on its variable's folds by at least min_gain and BIC by at least min_delta_bic,
-// and passes the partial F-test of its added parameters, (chi^2_current - chi^2_candidate) / added
-// against F(added, noise dof) at the test level (a noise estimated with few degrees of freedom
-// that came out low by chance inflates chi^2 and BIC, not this test);
+// and passes a partial F-test of its added parameters at the test level. Two error estimates can
+// carry that test, each at half the level (Bonferroni, so the pair keeps the level): the noise
+// estimate, F = (chi^2_current - chi^2_candidate) / added against F(added, noise dof), and the
+// candidate's own residuals, the textbook nested-model test F = [(chi^2_current -
+// chi^2_candidate) / added] / [chi^2_candidate / (n - p_candidate)] against F(added, n -
+// p_candidate), n the residuals of both quantities. The second does not depend on the noise
+// estimate's scale (a short sweep's smoothness has ~4 degrees of freedom, so a noise that came
+// out low by chance inflates chi^2 and BIC) and has n - p degrees of freedom; where the candidate
+// leaves another effect in its residuals, that inflates its denominator and the test only gets
+// stricter;
 // among those the largest gain wins; within 0.05 the one whose law can still be extended for
 // more of the other systematic variables, then the one with fewer parameters. Its cause is
 // named and it becomes the current model. When no
@@ -153,6 +165,10 @@ struct ResidualTest {
   char quantity = 'k';  ///< 'k' (k_eq), 'c' (c_eq) or 'l' (ln(c_eq/k_eq))
   double F = 0.0, p = 1.0;
   int dof_effect = 0, dof_error = 0;
+  /// The same effect against the residuals' own scatter instead of the noise estimate (the
+  /// regression F-test: [(SSR_without_V - SSR_with_V) / d_V] / [SSR_with_V / (n - rank_with_V)]);
+  /// 1 where the model with V leaves no degree of freedom.
+  double p_own = 1.0;
   double effect_rms = 0.0;  ///< RMS over points of the fitted effect of this variable (log units)
   bool testable = true;     ///< false: no noise estimate, or no degree of freedom for the effect
   bool marginal = false;    ///< V confounded with the others: tested alone
@@ -219,6 +235,7 @@ struct Evidence {
   bool testable = false;
   bool systematic = false;
   double p = 1.0;       ///< smallest p over the quantities
+  double p_own = 1.0;   ///< smallest p against the residuals' own scatter (ResidualTest::p_own)
   double effect = 0.0;  ///< largest effect RMS in noise units
   /// The smallest effect (RMS over the points, noise units) the residual test detects with 80 %
   /// power at the test level (non-central F, the test's degrees of freedom), over the quantities:

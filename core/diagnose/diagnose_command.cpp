@@ -880,9 +880,22 @@ std::string report(const Diagnosis& d, const lab::MeasuredTable& t, const Diagno
       if (!d.named[k].candidate)
         o << "- `" << to_string(d.named[k].cause) << "`: " << evidence(d, k) << ".\n";
   }
-  if (d.named.empty())
-    o << "\n## Verdict\n\nNo variable moves the residual beyond the noise: the baseline stands for these "
-         "data.\n";
+  if (d.named.empty()) {
+    std::string doubtful;
+    for (const auto& ev : d.evidence)
+      if (ev.systematic && doubtful.find(to_string(ev.variable)) == std::string::npos)
+        doubtful += (doubtful.empty() ? "" : ", ") + std::string(to_string(ev.variable));
+    if (doubtful.empty())
+      o << "\n## Verdict\n\nNo variable moves the residual beyond the noise: the baseline stands for these "
+           "data.\n";
+    else
+      o << "\n## Verdict\n\nNo cause is named. The residual moves with " << doubtful
+        << " beyond the estimated noise, but no extension gains on held-out data and the trend does not "
+           "stand "
+           "out from the residuals' own scatter (notes above): the noise estimate may be low. Replicates or "
+           "the "
+           "instrument's precision (`--noise`) would settle it.\n";
+  }
   // What each variable's test could see in the last round: a variable within noise is stated with
   // the smallest effect this design detects (80 % power).
   bool any_power = false;

@@ -25,10 +25,10 @@ struct Planted {
 };
 
 template <class F>
-Planted planted(F effect, double sigma, int replicates, unsigned seed) {
+Planted planted(F effect, double sigma, int replicates, unsigned seed, double sigma_c = -1.0) {
   Planted p;
   std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
+  std::normal_distribution<double> n(0.0, sigma), nc(0.0, sigma_c > 0.0 ? sigma_c : sigma);
   p.table.sample_length = 0.75;
   for (double P : {6e3, 20e3, 40e3, 55e3})
     for (double A : {1e3, 2.5e3, 5e3})
@@ -42,7 +42,7 @@ Planted planted(F effect, double sigma, int replicates, unsigned seed) {
           q.c_eq = 1e5;
           p.table.points.push_back(q);
           p.rk.push_back(effect(f, P, A) + n(rng));
-          p.rc.push_back(n(rng));
+          p.rc.push_back(nc(rng));
         }
   return p;
 }
@@ -97,8 +97,11 @@ TEST_CASE(
   const auto e = diagnose::estimate_noise(vars, with.rk, with.rc, with.table);
   CHECK(e.method == "replicates");
   CHECK(e.replicate_groups == 72);
-  CHECK(e.dof == 144);
-  CHECK(e.sigma_k == doctest::Approx(0.02).epsilon(0.15));  // 144 dof: sampling spread ~6 %
+  // 144 degrees of freedom per quantity; k_eq and c_eq have the same noise, so it is pooled: 288.
+  CHECK(e.dof == 288);
+  CHECK(e.sigma_k == e.sigma_c);
+  CHECK(e.detail.find("pooled") != std::string::npos);
+  CHECK(e.sigma_k == doctest::Approx(0.02).epsilon(0.15));  // 288 dof: sampling spread ~4 %
   const auto without = planted([](double f, double, double) { return 0.03 * std::log(f); }, 0.02, 1, 6);
   const auto e1 =
       diagnose::estimate_noise(diagnose::variables_of(without.table), without.rk, without.rc, without.table);
@@ -106,6 +109,18 @@ TEST_CASE(
   // The planted frequency trend is smooth (linear in ln f): it does not inflate the estimate.
   CHECK(e1.sigma_k == doctest::Approx(0.02).epsilon(0.3));
   CHECK(e1.sigma_c == doctest::Approx(0.02).epsilon(0.3));
+}
+
+TEST_CASE("diagnose: k_eq and c_eq keep their own noise where the data tell them apart") {
+  // Replicates with 1 % noise on k_eq and 4 % on c_eq: the variance ratio 1/16 is far outside
+  // F(144, 144) (95 %: 0.72-1.39), so the two are not pooled and each keeps 144 dof.
+  const auto p = planted([](double, double, double) { return 0.0; }, 0.01, 3, 7, 0.04);
+  const auto e = diagnose::estimate_noise(diagnose::variables_of(p.table), p.rk, p.rc, p.table);
+  CHECK(e.method == "replicates");
+  CHECK(e.dof == 144);
+  CHECK(e.sigma_k == doctest::Approx(0.01).epsilon(0.15));
+  CHECK(e.sigma_c == doctest::Approx(0.04).epsilon(0.15));
+  CHECK(e.detail.find("kept apart") != std::string::npos);
 }
 
 // ---- hidden effects (one draw each; the rates over many draws: tests/validation and bench_diagnose) --

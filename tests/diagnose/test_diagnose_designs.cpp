@@ -55,13 +55,7 @@ TEST_CASE(
   // Expectation: preload, amplitude and frequency scatter by 2 %, 4 % and 0.5 % about the grid; the
   // grouping tolerances (5 %, 10 %, 2 %; gaps between sorted values) recover 4, 3 and 6 levels, and the
   // hidden friction is named as on the nominal grid.
-  const auto& reg = testing::diagnose_registry();
-  const auto protocol = diagnose::design_protocol("measured");
-  diagnose::CampaignNoise noise;
-  noise.relative = 0.02;
-  noise.seed = 77;
-  const auto truth = diagnose::draw_truth({Effect::amplitude}, 16, protocol);
-  const auto c = diagnose::make_campaign(truth, protocol, noise, reg);
+  const auto c = testing::design_campaign({Effect::amplitude}, 16, "measured", 0.02, 77);
   std::size_t distinct_amplitudes = 0;
   {
     std::vector<double> a;
@@ -83,16 +77,10 @@ TEST_CASE(
   // Expectation: kelvin_voigt as the baseline — no law nests it, it declares no amplitude
   // extension — on an amplitude sweep with hidden friction: the residual moves with amplitude far
   // beyond the noise, so amplitude_dependence is named, with no extension and a suggestion.
-  const auto& reg = testing::diagnose_registry();
-  const auto protocol = diagnose::design_protocol("amplitude_sweep");
-  diagnose::CampaignNoise noise;
-  noise.relative = 0.02;
-  noise.seed = 78;
-  const auto c =
-      diagnose::make_campaign(diagnose::draw_truth({Effect::amplitude}, 17, protocol), protocol, noise, reg);
+  const auto c = testing::design_campaign({Effect::amplitude}, 17, "amplitude_sweep", 0.02, 78);
   diagnose::DiagnoseOptions o;
   o.baseline_law = "kelvin_voigt";
-  const auto d = diagnose::diagnose(c.table, reg, o);
+  const auto d = diagnose::diagnose(c.table, testing::diagnose_registry(), o);
   REQUIRE_FALSE(d.named.empty());
   CHECK(d.cause() == "amplitude_dependence");
   CHECK_FALSE(d.named.front().candidate.has_value());
@@ -100,19 +88,34 @@ TEST_CASE(
   CHECK(d.named.front().evidence.effect >= 2.0);
 }
 
+TEST_CASE(
+    "diagnose designs: a noise estimate that came out low by chance does not name a cause without a law") {
+  // Expectation: no hidden effect, 3 % noise on a 12-point amplitude sweep (bench_diagnose draw
+  // 634839): its 10 second differences happen to be smooth, so the noise comes out at 1.25 % and
+  // the baseline's residual looks systematic against it (p ~ 6e-4), while no extension gains on
+  // held-out data. Against the residuals' own scatter the trend is ordinary (p ~ 0.01 > alpha/3),
+  // so nothing is named and the report says why.
+  const auto c = testing::design_campaign({}, 634839, "amplitude_sweep", 0.03, 634839ULL + 1000003ULL);
+  const auto d = diagnose::diagnose(c.table, testing::diagnose_registry(), diagnose::DiagnoseOptions{});
+  CHECK(d.cause() == "none");
+  CHECK(d.noise.sigma_k < 0.02);  // the chance underestimate this case is about
+  const bool flagged = std::any_of(d.evidence.begin(), d.evidence.end(), [](const auto& e) {
+    return e.variable == diagnose::Variable::amplitude && e.systematic;
+  });
+  CHECK(flagged);
+  const bool said = std::any_of(d.notes.begin(), d.notes.end(), [](const std::string& n) {
+    return n.find("own scatter") != std::string::npos;
+  });
+  CHECK(said);
+}
+
 TEST_CASE("diagnose designs: the noise estimate is not inflated by the baseline's misfit") {
   // Expectation: a fractional (Cole-Cole) truth on a master curve at 1 % noise, no replicates. A
   // Zener leaves a large systematic misfit in c_eq (tens of %); the smoothness estimate along the
   // frequency sweep stays near the true 1 % (the additive-model estimate it replaces absorbed the
   // misfit).
-  const auto& reg = testing::diagnose_registry();
-  const auto protocol = diagnose::design_protocol("master_curve");
-  diagnose::CampaignNoise noise;
-  noise.relative = 0.01;
-  noise.seed = 79;
-  const auto c =
-      diagnose::make_campaign(diagnose::draw_truth({Effect::frequency}, 18, protocol), protocol, noise, reg);
-  const auto d = diagnose::diagnose(c.table, reg, {});
+  const auto c = testing::design_campaign({Effect::frequency}, 18, "master_curve", 0.01, 79);
+  const auto d = diagnose::diagnose(c.table, testing::diagnose_registry(), {});
   MESSAGE("noise " << d.noise.method << ": k " << d.noise.sigma_k << ", c " << d.noise.sigma_c
                    << "; baseline misfit RMS k " << d.baseline.outcome.rms_rel_k << ", c "
                    << d.baseline.outcome.rms_rel_c);

@@ -27,6 +27,18 @@ inline std::vector<unsigned long long> trial_seeds(unsigned long long master, in
   return out;
 }
 
+/// A drawn truth with `hidden` effects measured with the tests of `design` and relative noise.
+inline diagnose::Campaign design_campaign(const std::vector<diagnose::Effect>& hidden,
+                                          unsigned long long truth_seed, const std::string& design,
+                                          double relative_noise, unsigned long long noise_seed) {
+  const auto protocol = diagnose::design_protocol(design);
+  diagnose::CampaignNoise noise;
+  noise.relative = relative_noise;
+  noise.seed = noise_seed;
+  return diagnose::make_campaign(diagnose::draw_truth(hidden, truth_seed, protocol), protocol, noise,
+                                 diagnose_registry());
+}
+
 inline diagnose::TrialResult check_trial(const std::vector<diagnose::Effect>& hidden, double noise,
                                          unsigned long long seed, const std::string& design = "factorial",
                                          const diagnose::DiagnoseOptions& options = {},
