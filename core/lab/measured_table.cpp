@@ -316,36 +316,48 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
         at(header_row) +
         "missing column 'frequency_Hz' (or an angular frequency, e.g. 'Angular Frequency (rad/s)')");
 
-  // Response pair: k_eq + c_eq, k_storage + k_loss, E' + E'', |E*| + tan delta.
+  // Response pair: k_eq + c_eq, k_storage + k_loss, E' + E'', |E*| + tan delta, E' + tan delta.
+  // A modulus table may give more of E', E'', |E*| and tan delta than one pair (DMA software
+  // exports all of them): the first pair in this order is used, and every other modulus column
+  // is checked against it on every row.
   struct Pair {
     Quantity k, c;
   };
   const std::vector<Pair> pairs{{Q::k_eq, Q::c_eq},
                                 {Q::k_storage, Q::k_loss},
                                 {Q::storage_modulus, Q::loss_modulus},
-                                {Q::complex_modulus, Q::tan_delta}};
+                                {Q::complex_modulus, Q::tan_delta},
+                                {Q::storage_modulus, Q::tan_delta}};
+  constexpr std::size_t kFirstModulusPair = 2;
   Column *k_col = nullptr, *c_col = nullptr;
   std::size_t response = 0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     Column *k = find(pairs[i].k), *c = find(pairs[i].c);
     if (!k || !c) continue;
-    if (k_col)
+    if (k_col && (response < kFirstModulusPair || i < kFirstModulusPair))
       throw InputError(at(header_row) + "two response pairs ('" + k_col->header + "' + '" + c_col->header +
                        "' and '" + k->header + "' + '" + c->header + "'): keep one");
-    k_col = k, c_col = c, response = i;
+    if (!k_col) k_col = k, c_col = c, response = i;
   }
   if (!k_col)
     throw InputError(at(header_row) +
                      "missing response columns: give k_eq_N_per_m and c_eq_Ns_per_m, or "
                      "k_storage_N_per_m and k_loss_N_per_m (per sample), or the same with _per_m2 "
                      "(per unit length), or a storage and a loss modulus (e.g. 'E' (MPa)', 'E'' (MPa)'), or "
-                     "'|E*|' and 'tan delta'");
+                     "'|E*|' and 'tan delta', or a storage modulus and 'tan delta'");
+  const bool modulus = response >= kFirstModulusPair;
+  std::vector<Column*> redundant;  // further modulus columns of a modulus table, checked per row
   for (const auto& p : pairs)
     for (Quantity q : {p.k, p.c})
-      if (Column* other = find(q); other && other != k_col && other != c_col)
-        throw InputError(at(header_row) + "column '" + other->header + "' is a second response besides '" +
-                         k_col->header + "' + '" + c_col->header + "': keep one response pair");
-  const bool modulus = response >= 2;
+      if (Column* other = find(q); other && other != k_col && other != c_col) {
+        const bool modulus_column =
+            q == Q::storage_modulus || q == Q::loss_modulus || q == Q::complex_modulus || q == Q::tan_delta;
+        if (!(modulus && modulus_column))
+          throw InputError(at(header_row) + "column '" + other->header + "' is a second response besides '" +
+                           k_col->header + "' + '" + c_col->header + "': keep one response pair");
+        if (std::find(redundant.begin(), redundant.end(), other) == redundant.end())
+          redundant.push_back(other);
+      }
   table.quantity = modulus ? "modulus" : "stiffness";
 
   // Per sample or per unit length (stiffness pairs); the specimen (moduli).
@@ -460,6 +472,8 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
   if (response == 3)
     add_unique(table.conversions, "E' = |E*| cos(delta), E'' = |E*| sin(delta), delta = atan(tan delta) ('" +
                                       k_col->header + "', '" + c_col->header + "')");
+  if (response == 4)
+    add_unique(table.conversions, "E'' = E' tan(delta) ('" + k_col->header + "', '" + c_col->header + "')");
   if (modulus)
     add_unique(table.conversions,
                "moduli -> stiffness: " + table.geometry + "; k_eq = K' / L, c_eq = K'' / (2 pi f L)");
@@ -478,6 +492,7 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
 
   // ---- rows ----
   std::set<std::tuple<double, double, double, double, double, double>> seen;
+  double redundant_worst = 0.0;  // largest disagreement of a further modulus column (share of |E*|)
   for (; next < lines.size(); ++next) {
     const std::size_t row = next + 1;
     const std::string& t = lines[next];
@@ -557,6 +572,27 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
       if (response == 3) {
         Ms = kv / std::sqrt(1.0 + cv * cv);
         Ml = Ms * cv;
+      } else if (response == 4) {
+        Ml = kv * cv;
+      }
+      // The other modulus columns must describe the same test: each, turned into modulus units
+      // (tan delta as E' tan delta), within 1 % of |E*| of what the pair gives.
+      const double magnitude = std::hypot(Ms, Ml);
+      for (Column* r : redundant) {
+        const double v = value(*r);
+        const double implied = r->quantity == Q::storage_modulus   ? Ms
+                               : r->quantity == Q::loss_modulus    ? Ml
+                               : r->quantity == Q::complex_modulus ? magnitude
+                                                                   : Ml / Ms;
+        const double off = (r->quantity == Q::tan_delta ? (v - implied) * Ms : v - implied) / magnitude;
+        redundant_worst = std::max(redundant_worst, std::abs(off));
+        if (!(std::abs(off) <= 0.01))
+          throw InputError(at(row) + "column '" + r->header + "': " + cells[r->index] + " disagrees with " +
+                           plain(r->quantity == Q::tan_delta ? implied : implied / r->unit.factor) +
+                           " from '" + k_col->header + "' + '" + c_col->header + "' (by " +
+                           plain(100.0 * std::abs(off)) +
+                           " % of |E*|, more than 1 %): the columns do not describe the same test; keep one "
+                           "response pair or correct the export");
       }
       if (!(Ml >= 0.0))
         throw InputError(at(row) + "column '" + c_col->header + "': " + cells[c_col->index] +
@@ -605,6 +641,10 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
     table.points.push_back(p);
   }
   if (table.points.empty()) throw InputError(f + ": the table has a header but no data rows");
+  for (const Column* r : redundant)
+    add_unique(table.conversions, "'" + r->header + "' checked against '" + k_col->header + "' + '" +
+                                      c_col->header + "' on every row and not used (largest difference " +
+                                      plain(100.0 * redundant_worst) + " % of |E*|)");
   for (const Column& c : cols)
     if (c.overridden > 0)
       add_unique(table.warnings,

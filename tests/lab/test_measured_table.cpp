@@ -137,6 +137,37 @@ TEST_CASE(
   CHECK_CONTAINS(all, "moduli -> stiffness: unit specimen");
 }
 
+TEST_CASE("lab: E' and tan delta; further modulus columns of a DMA export are checked, not used") {
+  testing::TempDir dir("trackdyn_table_test");
+  // E' = 8 MPa and tan delta = 0.75 (a rail-pad master curve's columns): E'' = 6 MPa.
+  const auto a = lab::read_measured_table(
+      dir.write("a.csv", "Frequency (Hz),Storage Modulus (MPa),tan delta\n2,8,0.75\n"));
+  REQUIRE(a.points.size() == 1);
+  CHECK(a.points[0].k_eq == doctest::Approx(8e6).epsilon(1e-15));
+  CHECK(a.points[0].c_eq == doctest::Approx(6e6 / (4 * M_PI)).epsilon(1e-15));
+  // E', E'', tan delta and |E*| together, as DMA software exports them: E' + E'' are used, the
+  // others agree to the printed digits and are reported as checked.
+  const auto b = lab::read_measured_table(dir.write(
+      "b.csv", "Frequency (Hz),E' (MPa),E'' (MPa),tan delta,|E*| (MPa)\n2,8,6,0.75,10\n5,8,6,0.7501,10.0\n"));
+  REQUIRE(b.points.size() == 2);
+  CHECK(b.points[0].k_eq == doctest::Approx(8e6).epsilon(1e-15));
+  CHECK(b.points[0].c_eq == doctest::Approx(6e6 / (4 * M_PI)).epsilon(1e-15));
+  std::string all;
+  for (const auto& c : b.conversions) all += c + "\n";
+  CHECK_CONTAINS(all, "'tan delta' checked against 'E' (MPa)' + 'E'' (MPa)' on every row and not used");
+  CHECK_CONTAINS(all, "'|E*| (MPa)' checked against");
+  // A tan delta that is not E''/E' (0.9 against 0.75: 1.2 MPa of E'' on |E*| 10 MPa, 12 %) is refused.
+  try {
+    (void)lab::read_measured_table(
+        dir.write("c.csv", "Frequency (Hz),E' (MPa),E'' (MPa),tan delta\n2,8,6,0.75\n5,8,6,0.9\n"));
+    FAIL("accepted");
+  } catch (const scenario::InputError& e) {
+    const std::string m = e.what();
+    CHECK_CONTAINS(m, "c.csv:3: column 'tan delta': 0.9 disagrees with 0.75 from 'E' (MPa)' + 'E'' (MPa)'");
+    CHECK_CONTAINS(m, "the columns do not describe the same test");
+  }
+}
+
 TEST_CASE("lab: |E*| and tan delta, a units row, strain and stress amplitudes, units people write") {
   testing::TempDir dir("trackdyn_table_test");
   // |E*| = 10 MPa, tan delta = 0.75: E' = 10 / 1.25 = 8 MPa, E'' = 6 MPa (a 3-4-5 triangle).
