@@ -19,7 +19,10 @@
 // temperature, a preload (or a measured mean force, and a nominal label), an amplitude of force or
 // displacement (or a strain or stress amplitude; measured and nominal as for the preload).
 // Responses, one pair: k_eq + c_eq, k_storage + k_loss (c_eq = k_loss / w), storage + loss
-// modulus, or |E*| + tan delta (E' = |E*| cos delta, E'' = |E*| sin delta).
+// modulus, |E*| + tan delta (E' = |E*| cos delta, E'' = |E*| sin delta), or storage modulus + tan
+// delta (E'' = E' tan delta). A modulus table that gives more of E', E'', |E*| and tan delta uses
+// the first pair in that order; each further modulus column must agree with it on every row within
+// 1 % of |E*| (else InputError naming the row), and MeasuredTable::conversions says it was checked.
 //
 // Everything becomes per unit length, SI: k_eq (N/m^2), c_eq = k_loss / w (N s/m^2), per unit
 // length = per sample / sample_length. A modulus M (Pa) becomes a sample stiffness K = M A / t
