@@ -388,8 +388,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     for (std::size_t k = 0; k < segment.count; ++k) lengths[k] = mesh.tributary_length(segment.first + k);
     auto& g = s.groups.emplace_back(segment.law, lengths);
     g.host.set_unilateral(tm.unilateral_supports);
-    if (tm.nodal_shift_a != 1.0 || tm.nodal_shift_b != 1.0)
-      g.host.set_temperature_shift(tm.nodal_shift_a, tm.nodal_shift_b);
+    if (segment.shift_a != 1.0 || segment.shift_b != 1.0)
+      g.host.set_temperature_shift(segment.shift_a, segment.shift_b);
     for (std::size_t k = 0; k < segment.count; ++k) {
       const std::size_t i = segment.first + k;
       g.p.push_back(s.gdof[2 * i]);

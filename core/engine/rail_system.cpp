@@ -41,7 +41,7 @@ std::vector<TrackModel::NodalSegment> nodal_partition(const TrackModel& tm) {
   auto fill_to = [&](std::size_t end) {
     if (end <= next) return;
     if (!tm.nodal_law) throw std::invalid_argument("nodal supports: nodes without a law");
-    out.push_back({next, end - next, tm.nodal_law});
+    out.push_back({next, end - next, tm.nodal_law, tm.nodal_shift_a, tm.nodal_shift_b});
     next = end;
   };
   for (const auto& g : tm.nodal_segments) {

@@ -533,8 +533,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     for (std::size_t k = 0; k < g.count; ++k) lengths[k] = mesh.tributary_length(g.first + k);
     auto& sg = s.seg.emplace_back(g.law, std::move(lengths), g.first);
     sg.host.set_unilateral(tm.unilateral_supports);
-    if (tm.nodal_shift_a != 1.0 || tm.nodal_shift_b != 1.0)
-      sg.host.set_temperature_shift(tm.nodal_shift_a, tm.nodal_shift_b);
+    if (g.shift_a != 1.0 || g.shift_b != 1.0) sg.host.set_temperature_shift(g.shift_a, g.shift_b);
   }
   if (!s.seg.empty()) {
     // Reference tangent: the law at rest from its virgin state.

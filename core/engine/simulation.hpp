@@ -58,11 +58,14 @@ struct TrackModel {
   struct NodalSegment {
     std::size_t first = 0, count = 0;  ///< nodes [first, first + count)
     std::shared_ptr<const plugin::LawInstance> law;
+    double shift_a = 1.0, shift_b = 1.0;  ///< the segment's time-temperature shift (a_T, b_T)
   };
   std::vector<NodalSegment> nodal_segments;
   /// Nodal supports carry no tension (lift off); see foundation/law_host.hpp.
   bool unilateral_supports = false;
-  double nodal_shift_a = 1.0, nodal_shift_b = 1.0;  ///< time-temperature shift of nodal_law (a_T, b_T)
+  /// Time-temperature shift of nodal_law (a_T, b_T) on the nodes no segment covers; a segment
+  /// carries its own (a zone of another material, or at another temperature).
+  double nodal_shift_a = 1.0, nodal_shift_b = 1.0;
   /// Where the continuous foundation differs along the track (zones, tapers; empty: uniform
   /// winkler_stiffness / winkler_damping); see track::FoundationProfile.
   std::vector<track::FoundationZone> winkler_zones;

@@ -152,12 +152,16 @@ engine::SimulationSetup build_setup(const scenario::Scenario& s) {
     t.discrete = discrete_supports(s, t.mesh);
   } else {
     t.nodal_law = s.law_instance;
-    for (const auto& st : s.nodal_stretches)
-      if (st.law != s.law_instance) t.nodal_segments.push_back({st.first, st.count, st.law});
     t.unilateral_supports = s.unilateral;
     if (s.law_temperature) {
       t.nodal_shift_a = s.law_temperature->a();
       t.nodal_shift_b = s.law_temperature->b();
+    }
+    for (const auto& st : s.nodal_stretches) {
+      const double a = st.temperature ? st.temperature->a() : 1.0,
+                   b = st.temperature ? st.temperature->b() : 1.0;
+      if (st.law != s.law_instance || a != t.nodal_shift_a || b != t.nodal_shift_b)
+        t.nodal_segments.push_back({st.first, st.count, st.law, a, b});
     }
   }
   setup.vehicle = make_vehicle(s);

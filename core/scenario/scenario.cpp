@@ -194,6 +194,24 @@ SupportLayerChoice read_support_layer(Reader& t, const plugin::Registry& registr
   return out;
 }
 
+/// A zone's temperature: its own where it gives one; else the foundation's where the zone keeps
+/// the foundation's law (the same material); a zone of another law under a foundation at a
+/// temperature must give its own, since the shift constants belong to a material.
+std::optional<temperature::Setting> zone_temperature(const Reader& zone, const std::string& zone_law,
+                                                     const std::optional<temperature::Setting>& own,
+                                                     const std::string& base_law,
+                                                     const std::optional<temperature::Setting>& base,
+                                                     const std::string& base_path) {
+  if (own || !base) return own;
+  if (zone_law == base_law) return base;
+  throw InputError(zone.where("law") + "key '" + zone.path("law") + "': law '" + zone_law +
+                   "' in a zone of a foundation at a temperature ('" + base_path + "', law '" + base_law +
+                   "'): the shift constants belong to the material, so give the zone its own '" +
+                   zone.path("temperature") +
+                   "' (value, shift, reference and its constants; shift = \"none\" runs it at its "
+                   "parameters' temperature)");
+}
+
 /// [foundation] type = "discrete": sleepers at first_sleeper + k spacing, which must be mesh nodes.
 void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   auto d = std::make_shared<Scenario::DiscreteTrack>();
@@ -249,12 +267,20 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
                          "': the track has no ballast blocks (set [foundation] ballast_mass > 0)");
       zone.ballast_mass = z.real("ballast_mass", "kg", "ballast block mass in the zone", 0.0, 1e-3, 1e5);
     }
+    // A zone's layer at the foundation's temperature unless it gives its own (zone_temperature).
+    const auto layer_temperature = [&](const Reader& t, SupportLayerChoice& layer,
+                                       const SupportLayerChoice& base, const char* name) {
+      layer.temperature = zone_temperature(t, layer.name, layer.temperature, base.name, base.temperature,
+                                           f.path(name) + ".temperature");
+    };
     if (auto t = z.table("pad", false, "pad law in the zone")) {
       zone.pad = read_support_layer(*t, registry, false);
+      layer_temperature(*t, *zone.pad, d->pad, "pad");
       z.resolved["pad"] = t->resolved;
     }
     if (auto t = z.table("ballast", false, "ballast law in the zone")) {
       zone.ballast = read_support_layer(*t, registry, true);
+      layer_temperature(*t, *zone.ballast, d->ballast, "ballast");
       z.resolved["ballast"] = t->resolved;
     }
     if (auto t = z.table("subgrade", false, "subgrade law in the zone")) {
@@ -262,6 +288,7 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
         throw InputError(z.where("subgrade") + "key '" + z.path("subgrade") +
                          "': the track has no ballast blocks (set [foundation] ballast_mass > 0)");
       zone.subgrade = read_support_layer(*t, registry, false);
+      layer_temperature(*t, *zone.subgrade, *d->subgrade, "subgrade");
       z.resolved["subgrade"] = t->resolved;
     }
     z.finish({"from", "to", "sleeper_mass", "ballast_mass", "pad", "ballast", "subgrade"});
@@ -312,6 +339,9 @@ void read_continuous_zones(Reader& f, Scenario& s) {
 /// zone naming the foundation's law inherits the parameters it does not give); a taper blends
 /// the parameters linearly node by node, so it needs the same law on both sides.
 void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, const LawChoice& base) {
+  const auto shift_of = [](const std::optional<temperature::Setting>& t) {
+    return t ? std::pair(t->a(), t->b()) : std::pair(1.0, 1.0);
+  };
   struct Zone {
     double from, to, taper;
     LawChoice law;
@@ -322,9 +352,11 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
   for (auto& z : f.tables("zones")) {
     Zone zone;
     read_zone_extent(z, s, zone.from, zone.to, zone.taper);
-    zone.law = read_law(z, registry, false, &base);
+    zone.law = read_law(z, registry, true, &base);
+    zone.law.temperature = zone_temperature(z, zone.law.name, zone.law.temperature, base.name,
+                                            base.temperature, f.path("temperature"));
     zone.where = zone.law.where;
-    z.finish({"from", "to", "taper", "law", "parameters"});
+    z.finish({"from", "to", "taper", "law", "parameters", "temperature"});
     resolved.push_back(z.resolved);
     zones.push_back(std::move(zone));
   }
@@ -351,6 +383,14 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
         continue;
       }
       const auto schema = z.law.instance->law().schema();
+      if (shift_of(node.law->temperature) != shift_of(z.law.temperature))
+        throw InputError(z.where + "the taper at x = " + io::number_text(mesh.node_position(i), 4) +
+                         " m blends supports at different temperatures or shifts (a_T, b_T " +
+                         io::number_text(shift_of(node.law->temperature).first, 4) + ", " +
+                         io::number_text(shift_of(node.law->temperature).second, 4) + " into " +
+                         io::number_text(shift_of(z.law.temperature).first, 4) + ", " +
+                         io::number_text(shift_of(z.law.temperature).second, 4) +
+                         "): a taper interpolates the parameters at one temperature; use taper = 0");
       bool blendable = node.law->name == z.law.name;
       for (std::size_t k = 0; blendable && k < schema.size(); ++k)
         if (schema[k].kind == TD_PARAM_CHOICE && node.values[k] != z.law.values[k]) blendable = false;
@@ -373,11 +413,14 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
   // Stretches of equal law and values; the base's own instance where nothing changed.
   for (std::size_t i = 0; i < mesh.nodes();) {
     std::size_t j = i + 1;
-    while (j < mesh.nodes() && at[j].law->name == at[i].law->name && at[j].values == at[i].values) ++j;
+    while (j < mesh.nodes() && at[j].law->name == at[i].law->name && at[j].values == at[i].values &&
+           shift_of(at[j].law->temperature) == shift_of(at[i].law->temperature))
+      ++j;
     NodalStretch st;
     st.first = i;
     st.count = j - i;
     const auto& node = at[i];
+    st.temperature = node.law->temperature;
     st.where = node.zone == 0 ? base.where : zones[node.zone - 1].where;
     if (node.law->values == node.values) {
       st.law = node.law->instance;

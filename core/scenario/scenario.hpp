@@ -60,6 +60,7 @@ struct InitialChoice {
 struct NodalStretch {
   std::size_t first = 0, count = 0;  ///< nodes
   std::shared_ptr<const plugin::LawInstance> law;
+  std::optional<temperature::Setting> temperature;  ///< the stretch's temperature and shift, if any
   std::string where;  ///< the zone's "file:line:column: key '...': " (errors raised later)
 };
 

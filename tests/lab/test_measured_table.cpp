@@ -137,7 +137,7 @@ TEST_CASE(
   CHECK_CONTAINS(all, "moduli -> stiffness: unit specimen");
 }
 
-TEST_CASE("lab: E' and tan delta; further modulus columns of a DMA export are checked, not used") {
+TEST_CASE("lab: E' with tan delta, and the further modulus columns of a DMA export checked, not used") {
   testing::TempDir dir("trackdyn_table_test");
   // E' = 8 MPa and tan delta = 0.75 (a rail-pad master curve's columns): E'' = 6 MPa.
   const auto a = lab::read_measured_table(
