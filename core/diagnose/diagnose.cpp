@@ -1267,6 +1267,7 @@ Diagnosis diagnose(const lab::MeasuredTable& table, const plugin::Registry& regi
   }
 
   ModelFit current = base;
+  int polishes = 0;  // refits of the current model out of a local minimum (below)
   std::map<Variable, HeldOut> current_heldout;
   std::vector<Cause> named_causes;
   for (int round = 1; round <= options.max_causes && static_cast<int>(d.named.size()) < options.max_causes;
@@ -1387,6 +1388,57 @@ Diagnosis diagnose(const lab::MeasuredTable& table, const plugin::Registry& regi
                                : (cs.fit.spec.added < best.fit.spec.added ||
                                   (cs.fit.spec.added == best.fit.spec.added && cs.fit.bic < best.fit.bic)))
         pick = i;
+    }
+    // A candidate on top of the current model may gain only because the current model's fit sits
+    // in a local minimum: the current model refitted from the candidate's values (its extension
+    // switched off, the shared parameters as the candidate found them) then gains the same. Such a
+    // candidate is not a cause: the refitted current model replaces the current one and the round
+    // is repeated (at most twice per diagnosis).
+    if (pick && round > 1 && polishes < 2 && d.candidates[*pick].fit.spec.law == current.spec.law) {
+      auto& chosen = d.candidates[*pick];
+      ModelSpec again = current.spec;
+      std::vector<std::pair<std::string, double>> start;
+      for (const auto& name : again.free) {
+        const double v = chosen.fit.value(name);
+        start.emplace_back(name, std::isfinite(v) ? v : current.value(name));
+      }
+      again.starts = {start};
+      try {
+        ModelFit polished = fit_spec(again, table, registry, cx.weight, 0, options.seed);
+        score(cx, polished);
+        if (polished.chi2 < current.chi2) {
+          const Variable v = variable_of(chosen.cause);
+          const HeldOut before = held_out(cx, polished, v);
+          const double gain = 1.0 - chosen.after.error / before.error;
+          const double delta_bic = chosen.fit.bic - polished.bic;
+          if (!(gain >= options.min_gain && delta_bic <= -options.min_delta_bic)) {
+            d.notes.push_back("round " + std::to_string(round) + ": " + chosen.fit.spec.id + " gained " +
+                              fmt(100 * chosen.gain, 3) + " % held out only over a local minimum of " +
+                              current.spec.id + ": refitted from its values, " + current.spec.id +
+                              " reaches a held-out error of " + fmt(before.error, 3) + " (the candidate " +
+                              fmt(chosen.after.error, 3) + ", gain " + fmt(100 * gain, 3) + " %, dBIC " +
+                              fmt(delta_bic, 4) + "): " + to_string(chosen.cause) +
+                              " is not named and the refitted model goes on");
+            chosen.verdict += "; not named: it gains only over a local minimum of the current model (notes)";
+            polished.spec.id = current.spec.id;
+            // The named cause's extension is reported with the refitted values.
+            for (auto it = d.named.rbegin(); it != d.named.rend(); ++it)
+              if (it->candidate && d.candidates[*it->candidate].fit.spec.id == polished.spec.id) {
+                d.candidates[*it->candidate].fit = polished;
+                break;
+              }
+            current = polished;
+            current_heldout.clear();
+            ++polishes;
+            --round;
+            continue;
+          }
+        }
+      } catch (const io::Interrupted&) {
+        throw;
+      } catch (const std::exception&) {
+        // The refit failed: the candidate stands as scored.
+      }
     }
     if (pick) {
       auto& chosen = d.candidates[*pick];
