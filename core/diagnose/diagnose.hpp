@@ -84,12 +84,12 @@
 // out low by chance inflates chi^2 and BIC) and has n - p degrees of freedom; where the candidate
 // leaves another effect in its residuals, that inflates its denominator and the test only gets
 // stricter;
-// among those the largest gain wins (from the second round on, a winner whose gain the current
-// model matches when refitted from the winner's values, its extension off, is not a cause but a
-// local minimum of the current fit: the refitted model replaces the current one, the round is
-// repeated, at most twice, and a note says so); within 0.05 the one whose law can still be extended for
+// among those the largest gain wins; within 0.05 the one whose law can still be extended for
 // more of the other systematic variables, then the one with fewer parameters. Its cause is
-// named and it becomes the current model. When no
+// named and it becomes the current model. (From the second round on, a winner whose gain the
+// current model matches when refitted from the winner's values, its extension off, is not a
+// cause but a local minimum of the current fit: the refitted model replaces the current one, the
+// round is repeated, at most twice, and a note says so.) When no
 // extension qualifies, every variable still systematic with an effect of at least min_effect
 // noise units is named as a cause from the evidence alone, strongest first, with the best gain
 // any candidate reached, the shape of its residual and the kind of law that would capture it:
