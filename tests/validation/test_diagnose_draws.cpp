@@ -55,6 +55,6 @@ TEST_CASE("validation: a second cause that gains only over a local minimum of th
   // Payne softening on the factorial grid at 1 % noise, bench_diagnose draw 195615: the Iwan
   // extension's first fit stops at 5.2 noise units held out; a damping exponent on top of it then
   // gains 53 %, but so does the Iwan model alone refitted from that candidate's values (0.913
-  // against 0.912): the diagnosis names amplitude_dependence only (about 4 minutes).
+  // against 0.912): the diagnosis names amplitude_dependence only (about 20 s of CPU).
   testing::check_trial({Effect::payne}, 0.01, 195615);
 }
