@@ -3,6 +3,7 @@
 // mid-span is the difference between the short track's response and that of a track five times
 // longer (same wheel, same mid-span), from which nothing returns within the window. The absorbing
 // layers must cut that reflected wave by a stated factor.
+#include "support/compare.hpp"
 #include "support/setups.hpp"
 
 #include <doctest/doctest.h>
@@ -42,12 +43,6 @@ Midspan midspan_response(double L, const track::AbsorbingLayer& layer) {
   return rec;
 }
 
-double max_difference(const std::vector<double>& a, const std::vector<double>& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) m = std::max(m, std::abs(a[i] - b[i]));
-  return m;
-}
-
 }  // namespace
 
 TEST_CASE(
@@ -63,9 +58,12 @@ TEST_CASE(
   const auto absorbed = midspan_response(30.0, layer);
   const double peak_a =
       std::max(*std::max_element(ref.a.begin(), ref.a.end()), -*std::min_element(ref.a.begin(), ref.a.end()));
-  const double rw_pinned = max_difference(pinned.w, ref.w), rw_absorbed = max_difference(absorbed.w, ref.w);
-  const double ra_pinned = max_difference(pinned.a, ref.a), ra_absorbed = max_difference(absorbed.a, ref.a);
-  const double ref_error_w = max_difference(ref.w, longer.w), ref_error_a = max_difference(ref.a, longer.a);
+  const double rw_pinned = testing::max_abs_diff(pinned.w, ref.w),
+               rw_absorbed = testing::max_abs_diff(absorbed.w, ref.w);
+  const double ra_pinned = testing::max_abs_diff(pinned.a, ref.a),
+               ra_absorbed = testing::max_abs_diff(absorbed.a, ref.a);
+  const double ref_error_w = testing::max_abs_diff(ref.w, longer.w),
+               ref_error_a = testing::max_abs_diff(ref.a, longer.a);
   MESSAGE("reflected deflection at mid-span: pinned " << rw_pinned << " m, absorbing " << rw_absorbed
                                                       << " m, factor " << rw_pinned / rw_absorbed);
   MESSAGE("reflected acceleration: pinned " << ra_pinned << " m/s^2, absorbing " << ra_absorbed

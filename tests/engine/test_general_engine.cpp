@@ -8,6 +8,7 @@
 //     agrees with Newmark's;
 //   - discrete supports with a pad at every node, rigid below, are the nodal foundation.
 #include "engine/general_simulation.hpp"
+#include "support/compare.hpp"
 #include "support/setups.hpp"
 #include "vehicle/half_car.hpp"
 
@@ -23,17 +24,6 @@ using namespace trackdyn::testing;
 
 namespace {
 
-double max_abs(const std::vector<double>& x) {
-  double m = 0.0;
-  for (double v : x) m = std::max(m, std::abs(v));
-  return m;
-}
-double max_diff(const std::vector<double>& x, const std::vector<double>& y) {
-  REQUIRE(x.size() == y.size());
-  double m = 0.0;
-  for (std::size_t i = 0; i < x.size(); ++i) m = std::max(m, std::abs(x[i] - y[i]));
-  return m;
-}
 TraceRecorder run_general(engine::SimulationSetup s, double probe) {
   s.solver.general_engine = true;
   return run_trace(s, probe);
@@ -49,8 +39,8 @@ TEST_CASE("general engine: reproduces the fast engine on the seed's linear track
   const auto s = seed_setup(30.0, 0.1, 5e-5, false, 0.3);
   const auto fast = run_trace(s, 15.0);
   const auto gen = run_general(s, 15.0);
-  const double df = max_diff(fast.contact_force, gen.contact_force) / max_abs(fast.contact_force);
-  const double dw = max_diff(fast.w_probe, gen.w_probe) / max_abs(fast.w_probe);
+  const double df = max_rel_diff(fast.contact_force, gen.contact_force);
+  const double dw = max_rel_diff(fast.w_probe, gen.w_probe);
   MESSAGE("linear: contact force " << df << ", mid-span deflection " << dw << " (relative)");
   CHECK(df < 1e-9);
   CHECK(dw < 1e-9);
@@ -62,8 +52,8 @@ TEST_CASE("general engine: reproduces the fast engine on the seed's non-linear t
   const auto s = seed_setup(30.0, 0.1, 5e-5, true, 0.3);
   const auto fast = run_trace(s, 15.0);
   const auto gen = run_general(s, 15.0);
-  const double df = max_diff(fast.contact_force, gen.contact_force) / max_abs(fast.contact_force);
-  const double dw = max_diff(fast.w_probe, gen.w_probe) / max_abs(fast.w_probe);
+  const double df = max_rel_diff(fast.contact_force, gen.contact_force);
+  const double dw = max_rel_diff(fast.w_probe, gen.w_probe);
   MESSAGE("non-linear: contact force " << df << ", mid-span deflection " << dw << " (relative)");
   CHECK(df < 1e-6);
   CHECK(dw < 1e-6);
@@ -201,8 +191,8 @@ TEST_CASE("general engine: a pad at every node on rigid sleepers is the nodal fo
   ds.ballast = {ballast};
   disc.track.discrete = ds;
   const auto gen = run_trace(disc, 6.0);
-  const double df = max_diff(ref.contact_force, gen.contact_force) / max_abs(ref.contact_force);
-  const double dw = max_diff(ref.w_probe, gen.w_probe) / max_abs(ref.w_probe);
+  const double df = max_rel_diff(ref.contact_force, gen.contact_force);
+  const double dw = max_rel_diff(ref.w_probe, gen.w_probe);
   MESSAGE("pads at every node vs nodal foundation: contact force " << df << ", deflection " << dw);
   CHECK(df < 1e-4);
   CHECK(dw < 1e-4);
@@ -222,9 +212,9 @@ TEST_CASE("general engine: reproduces the fast engine with a half car on an irre
     }
   const auto fast = run_trace(s, 20.0);
   const auto gen = run_general(s, 20.0);
-  const double df = max_diff(fast.contact_force, gen.contact_force) / max_abs(fast.contact_force);
-  const double dw = max_diff(fast.w_probe, gen.w_probe) / max_abs(fast.w_probe);
-  const double dz = max_diff(fast.z_wheel, gen.z_wheel) / max_abs(fast.z_wheel);
+  const double df = max_rel_diff(fast.contact_force, gen.contact_force);
+  const double dw = max_rel_diff(fast.w_probe, gen.w_probe);
+  const double dz = max_rel_diff(fast.z_wheel, gen.z_wheel);
   MESSAGE("half car, irregular ERS track: contact force " << df << ", deflection " << dw << ", wheel " << dz);
   CHECK(df < 1e-6);
   CHECK(dw < 1e-6);

@@ -6,6 +6,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace trackdyn;
@@ -74,18 +75,38 @@ TEST_CASE("engine: banded and general sparse paths give the same passage") {
   }
 }
 
-TEST_CASE("engine: the wheel loses contact and the contact force is never tensile") {
-  // Starting with zero contact compression, the loaded wheel first drops and bounces: the
-  // linear contact spring opens (force exactly 0), never pulls.
-  const auto tr = run_trace(seed_setup(20.0, 0.1, 2e-5, false, 0.05), 10.0);
-  double fmin = 1e300;
-  bool opened = false;
-  for (double f : tr.contact_force) {
-    fmin = std::min(fmin, f);
-    opened = opened || f == 0.0;
+TEST_CASE("engine: the wheel loses contact over a dip, and the contact force is the law at the compression") {
+  // A 1 mm deep, 0.3 m long cosine dip of the rail top (irregularity r > 0 opens the gap) at
+  // 55.6 m/s asks the wheel to follow 0.5 mm (2 pi v / 0.3 m)^2 = 680 m/s^2 downward, while the
+  // 55 kN load on the 750 kg wheel gives it 73 m/s^2 at most: the wheel leaves the rail. The
+  // recorded force must be the linear law k max(0, z_wheel - w_rail - r) (k = 1e9 N/m) of the
+  // recorded wheel and rail displacements at every step, so the gap is really open
+  // (z_wheel < w_rail + r) where the force is 0, and the spring never pulls. The contact solve is
+  // exact for a linear track (one linear system per step): the tolerance 1e-6 N of a 55 kN load is
+  // round-off of the displacements (1e-15 m) times k, with margin.
+  auto setup = seed_setup(20.0, 0.1, 2e-5, false, 0.05);
+  const double x0 = 1.0, length = 0.3, depth = 1e-3;
+  std::vector<double> r(setup.steps + 1, 0.0);
+  for (std::size_t i = 0; i <= setup.steps; ++i) {
+    const double x = kSpeed * setup.dt * static_cast<double>(i) - x0;  // the wheel starts at 0
+    if (x > 0.0 && x < length) r[i] = 0.5 * depth * (1.0 - std::cos(2.0 * M_PI * x / length));
   }
-  CHECK(fmin >= 0.0);
-  CHECK(opened);
+  setup.contact_irregularity = {r};
+  const auto tr = run_trace(setup, 10.0);
+  const double k = 1e9;
+  REQUIRE(tr.contact_force.size() == r.size());
+  double worst = 0.0;
+  std::size_t open = 0, closed = 0;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double delta = tr.z_wheel[i] - tr.w_under_wheel[i] - r[i];
+    worst = std::max(worst, std::abs(tr.contact_force[i] - k * std::max(0.0, delta)));
+    ++(delta < 0.0 ? open : closed);
+  }
+  MESSAGE("steps with the gap open " << open << " of " << r.size() << "; worst |F - k delta+| " << worst
+                                     << " N");
+  CHECK(worst < 1e-6);
+  CHECK(open > 10);  // more than a touch: the wheel flies for a while (0.2 ms = 10 steps)
+  CHECK(closed > open);
 }
 
 TEST_CASE("engine: a nonlinear solve that cannot converge stops with time, step, position and cause") {

@@ -443,7 +443,10 @@ TEST_CASE("scenario: the cut-on frequency is sqrt(k/m)/2pi, a nodal law's K* tak
   Workspace ws;
   const Study c = load_study(ws.write("c.toml", track_at(50.0)), registry_with_throwing());
   CHECK(trackdyn::scenario::cut_on_frequency(c.runs[0]) == doctest::Approx(seed_cut_on).epsilon(1e-12));
-  CHECK(seed_cut_on == doctest::Approx(183.47).epsilon(1e-4));  // the ~180 Hz of docs/design.md §6
+  // The seed's own scenario, as the code reads it (its rail mass and foundation stiffness, not this
+  // test's), has the cut-on frequency docs/design.md §6 and the bad-inputs criteria state: 183.5 Hz.
+  const Study s = load_study(ws.write("seed_linear.toml", seed("linear.toml")), registry_with_throwing());
+  CHECK(trackdyn::scenario::cut_on_frequency(s.runs[0]) == doctest::Approx(183.47).epsilon(1e-4));
   // Kelvin-Voigt at every node: Re K* = k for every frequency, so the same f0.
   std::string kv =
       replaced(track_at(50.0), "type = \"continuous\"\nstiffness = 80e6",

@@ -4,6 +4,7 @@
 
 #include "engine/simulation.hpp"
 #include "recorder/recorder.hpp"
+#include "support/compare.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,13 +27,6 @@ class VehicleTrace final : public recorder::Recorder {
  private:
   double probe_;
 };
-
-/// max |x_i| (0 for an empty x).
-inline double max_abs(const std::vector<double>& x) {
-  double m = 0.0;
-  for (double v : x) m = std::max(m, std::abs(v));
-  return m;
-}
 
 inline VehicleTrace run_vehicle(const engine::SimulationSetup& setup, double probe) {
   engine::Simulation sim(setup);
