@@ -4,6 +4,7 @@
 #include "diagnose/diagnose_command.hpp"
 #include "engine/simulation.hpp"
 #include "fit/fit_command.hpp"
+#include "io/csv_reader.hpp"
 #include "io/interrupt.hpp"
 #include "io/text.hpp"
 #include "irregularity/irregularity.hpp"
@@ -107,35 +108,24 @@ int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
 
 int cmd_spectrogram(const std::string& file, const std::string& column, double window, double overlap,
                     double fmax, const std::string& out) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file);
-  std::string header;
-  std::getline(in, header);
-  std::stringstream hs(header);
-  std::string cell;
-  int col = -1, time_col = -1, idx = 0;
-  while (std::getline(hs, cell, ',')) {
-    if (cell == column) col = idx;
-    if (cell == "time_s") time_col = idx;
-    ++idx;
-  }
-  if (col < 0) throw std::runtime_error(file + ":1: no column '" + column + "' in header '" + header + "'");
-  if (time_col < 0) throw std::runtime_error(file + ":1: no column 'time_s'");
+  io::CsvReader csv(file, "cannot read the signal: the file could not be opened");
+  io::CsvLine line;
+  if (!csv.header(line)) throw scenario::InputError(file + ": no header line");
+  const auto col = io::column_index(line.cells, column);
+  const auto time_col = io::column_index(line.cells, "time_s");
+  if (!col)
+    throw scenario::InputError(csv.at(line.number) + "no column '" + column + "' in header '" + line.text +
+                               "'");
+  if (!time_col) throw scenario::InputError(csv.at(line.number) + "no column 'time_s'");
   std::vector<double> t, x;
-  std::string line;
-  std::size_t row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    std::stringstream ss(line);
-    int c = 0;
-    while (std::getline(ss, cell, ',')) {
-      try {
-        if (c == col) x.push_back(std::stod(cell));
-        if (c == time_col) t.push_back(std::stod(cell));
-      } catch (const std::exception&) {
-        throw std::runtime_error(file + ":" + std::to_string(row) + ": not a number: '" + cell + "'");
-      }
-      ++c;
+  while (csv.next(line)) {
+    for (const std::size_t c : {*time_col, *col}) {
+      const std::string cell = c < line.cells.size() ? line.cells[c] : "";
+      const auto v = io::parse_number(cell);
+      if (!v)
+        throw scenario::InputError(csv.at(line.number) + "column '" + (c == *col ? column : "time_s") +
+                                   "': not a number: '" + cell + "'");
+      (c == *col ? x : t).push_back(*v);
     }
   }
   if (t.size() < 3) throw std::runtime_error(file + ": too few rows");

@@ -22,6 +22,8 @@
 // --effects keeps only the cases whose hidden-effect label (as printed: "none", "payne_softening",
 // "frequency_dependence+amplitude_dependence", ...) is listed; the seeds are drawn as without it.
 #include "diagnose/hidden_effect.hpp"
+#include "io/csv_reader.hpp"
+#include "io/text.hpp"
 #include "plugin/registry.hpp"
 
 #include <algorithm>
@@ -44,9 +46,11 @@ namespace {
 
 std::vector<double> parse_list(const std::string& s) {
   std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) v.push_back(std::stod(item));
+  for (const auto& item : io::split_csv(s)) {
+    const auto x = io::parse_number(item);
+    if (!x) throw std::runtime_error("not a number in the list '" + s + "': '" + item + "'");
+    v.push_back(*x);
+  }
   return v;
 }
 

@@ -66,6 +66,7 @@ add_library(trackdyn_core STATIC
   sweep/collect.cpp
   sweep/mpi_world.cpp
   sweep/sweep_command.cpp
+  io/csv_reader.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

@@ -5,6 +5,7 @@
 #include "diagnose/kramers_kronig.hpp"
 #include "fit/law_fit.hpp"
 #include "io/atomic_dir.hpp"
+#include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
 #include "io/gnuplot.hpp"
 #include "io/json_file.hpp"
@@ -222,7 +223,11 @@ ModelFit for_time_domain(const plugin::Registry& reg, ModelFit m) {
           m.outcome.values[k] =
               static_cast<double>(std::find(words.begin(), words.end(), text) - words.begin());
         } else {
-          m.outcome.values[k] = std::stod(text);
+          const auto v = io::parse_number(text);
+          if (!v)
+            throw std::runtime_error("model " + m.spec.id + ": scenario override " + name + " = '" + text +
+                                     "' is neither a number nor one of the choices");
+          m.outcome.values[k] = *v;
         }
       }
   return m;

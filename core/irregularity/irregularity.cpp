@@ -1,4 +1,5 @@
 #include "irregularity/irregularity.hpp"
+#include "io/csv_reader.hpp"
 #include "io/text.hpp"
 
 #include "scenario/input_error.hpp"
@@ -130,41 +131,30 @@ Profile random_profile(const Spectrum& s, const RandomOptions& o) {
 }
 
 Profile read_measured(const std::filesystem::path& file, double lambda_min, double lambda_max) {
-  const std::string f = file.string();
-  std::ifstream in(file);
-  if (!in)
-    throw scenario::InputError(f + ": cannot read measured irregularity: the file could not be opened");
-  std::string line;
-  long row = 0;
-  auto at = [&](long r) { return f + ":" + std::to_string(r) + ": "; };
-  if (!std::getline(in, line)) throw scenario::InputError(f + ": empty irregularity file (no header line)");
-  ++row;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != "x_m,irregularity_m")
-    throw scenario::InputError(at(row) + "header is '" + line + "', expected 'x_m,irregularity_m'");
+  io::CsvReader csv(file, "cannot read measured irregularity: the file could not be opened");
+  const std::string& f = csv.file();
+  io::CsvLine line;
+  if (!csv.header(line)) throw scenario::InputError(f + ": empty irregularity file (no header line)");
+  if (line.cells != std::vector<std::string>{"x_m", "irregularity_m"})
+    throw scenario::InputError(csv.at(line.number) + "header is '" + line.text +
+                               "', expected 'x_m,irregularity_m'");
   std::vector<double> xs, rs;
-  while (std::getline(in, line)) {
-    ++row;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto comma = line.find(',');
-    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
-      throw scenario::InputError(at(row) + "expected 2 values 'x_m,irregularity_m', found '" + line + "'");
+  while (csv.next(line)) {
+    const std::string at = csv.at(line.number);
+    if (line.cells.size() != 2)
+      throw scenario::InputError(at + "expected 2 values 'x_m,irregularity_m', found '" + line.text + "'");
     double v[2];
-    const std::string cells[2] = {line.substr(0, comma), line.substr(comma + 1)};
     const char* names[2] = {"x_m", "irregularity_m"};
-    for (int c = 0; c < 2; ++c) {
-      const char* b = cells[c].c_str();
-      char* e = nullptr;
-      v[c] = std::strtod(b, &e);
-      while (e && (*e == ' ' || *e == '\t')) ++e;
-      if (e == b || (e && *e != '\0'))
-        throw scenario::InputError(at(row) + "column '" + names[c] + "': '" + cells[c] + "' is not a number");
-      if (!std::isfinite(v[c]))
-        throw scenario::InputError(at(row) + "column '" + names[c] + "': '" + cells[c] + "' is not finite");
+    for (std::size_t c = 0; c < 2; ++c) {
+      const auto n = io::parse_number(line.cells[c]);
+      if (!n)
+        throw scenario::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not a number");
+      if (!std::isfinite(*n))
+        throw scenario::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not finite");
+      v[c] = *n;
     }
     if (!xs.empty() && !(v[0] > xs.back()))
-      throw scenario::InputError(at(row) + "column 'x_m': " + io::number_text(v[0], 6) +
+      throw scenario::InputError(at + "column 'x_m': " + io::number_text(v[0], 6) +
                                  " m does not increase (previous row " + io::number_text(xs.back(), 6) +
                                  " m); positions must be strictly increasing");
     xs.push_back(v[0]);

@@ -1,6 +1,7 @@
 #include "lab/measured_histories.hpp"
 
 #include "io/atomic_dir.hpp"
+#include "io/csv_reader.hpp"
 #include "io/fnv1a.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
@@ -250,29 +251,18 @@ HistoryIndex load_history_index(const fs::path& file) {
 // ---- one history ------------------------------------------------------------------------------
 
 History read_history(const fs::path& file) {
-  const std::string f = file.string();
-  std::ifstream in(file);
-  if (!in) throw InputError(f + ": cannot read history: the file could not be opened");
+  io::CsvReader csv(file, "cannot read history: the file could not be opened");
+  const std::string& f = csv.file();
   History h;
   h.file = file;
-  std::string line;
-  std::size_t row = 0, header_row = 0;
-  std::vector<std::string> header;
-  char sep = ',';
-  while (std::getline(in, line)) {
-    ++row;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    sep = t.find('\t') != std::string::npos ? '\t' : ',';
-    header = io::split(t, sep);
-    for (auto& c : header) c = trim(c);
-    header_row = row;
-    break;
-  }
-  if (header.empty())
-    throw InputError(at(f, std::max<std::size_t>(row, 1)) +
+  io::CsvLine line;
+  if (!csv.header(line, true))
+    throw InputError(at(f, std::max<std::size_t>(csv.line_number(), 1)) +
                      "empty history (no header line): the first line that is not a '#' comment must be "
                      "the header time_s,force_N,displacement_m");
+  const std::vector<std::string> header = line.cells;
+  const std::size_t header_row = line.number;
+  const char sep = csv.separator();
   // Column of each quantity and its unit.
   const Quantity wanted[] = {Quantity::time, Quantity::force, Quantity::displacement};
   std::size_t col[3] = {0, 0, 0};
@@ -321,12 +311,9 @@ History read_history(const fs::path& file) {
       h.conversions.push_back("history column '" + name[k] + "': " + unit[k].name + " -> " +
                               si_unit(unit[k].dimension) + " (" + conversion_text(unit[k]) + ")");
   }
-  while (std::getline(in, line)) {
-    ++row;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    auto cells = io::split(t, sep);
-    for (auto& c : cells) c = trim(c);
+  while (csv.next(line)) {
+    const std::size_t row = line.number;
+    const auto& cells = line.cells;
     if (cells.size() != header.size())
       throw InputError(at(f, row) + "expected " + std::to_string(header.size()) + " values, found " +
                        std::to_string(cells.size()) +
@@ -335,16 +322,15 @@ History read_history(const fs::path& file) {
                             : " (a truncated line?)"));
     auto value = [&](std::size_t k) {
       const std::string& s = cells[col[k]];
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || end != s.c_str() + s.size())
+      const auto v = io::parse_number(s);
+      if (!v)
         throw InputError(at(f, row) + "column '" + name[k] + "': '" + s +
                          "' is not a number (plain numbers only, the unit is in the header" +
                          (s.find(',') != std::string::npos ? "; a decimal comma? use '.'" : "") + ")");
-      if (!std::isfinite(v))
+      if (!std::isfinite(*v))
         throw InputError(at(f, row) + "column '" + name[k] + "': '" + s +
                          "' is not finite: remove the sample or fill the gap");
-      return unit[k].factor * v;
+      return unit[k].factor * *v;
     };
     const double tv = value(0), fv = value(1), uv = value(2);
     if (!h.t.empty() && !(tv > h.t.back()))

@@ -1,5 +1,6 @@
 #include "lab/measured_table.hpp"
 
+#include "io/csv_reader.hpp"
 #include "io/text.hpp"
 #include "lab/measured_columns.hpp"
 #include "scenario/input_error.hpp"
@@ -64,17 +65,9 @@ std::string unquote(std::string s) {
   return io::trim(s);
 }
 
-std::vector<std::string> split_cells(const std::string& line, char sep) {
-  std::vector<std::string> cells = io::split(line, sep);
-  for (auto& c : cells) c = unquote(c);
+std::vector<std::string> unquoted(std::vector<std::string> cells) {
+  for (auto& c : cells) c = unquote(std::move(c));
   return cells;
-}
-
-bool is_number(const std::string& s) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  (void)std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size();
 }
 
 bool is_si(const Unit& u) { return u.factor == 1.0 && u.offset == 0.0; }
@@ -159,38 +152,29 @@ void add_unique(std::vector<std::string>& list, const std::string& text) {
 }
 
 MeasuredTable read_measured_table(const std::filesystem::path& file, const TableDeclarations& decl) {
-  const std::string f = file.string();
-  std::ifstream in(file);
-  if (!in) throw InputError(f + ": cannot read measured table: the file could not be opened");
+  io::CsvReader csv(file, "cannot read measured table: the file could not be opened");
+  const std::string& f = csv.file();
   MeasuredTable table;
   table.file = file;
   table.sources = {file};
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) lines.push_back(io::trim(line));
-  std::size_t next = 0;  // index of the next line to read; its number in the file is next + 1
-  std::size_t header_row = 0;
+  io::CsvLine line;
   std::vector<std::string> header;
-  char sep = ',';
-  auto at = [&](std::size_t r) { return f + ":" + std::to_string(r) + ": "; };
-  for (; next < lines.size(); ++next) {
-    const std::string& t = lines[next];
-    if (t.empty()) continue;
-    if (t[0] == '#') {
-      const auto eq = t.find('=');
-      if (t.find("sample_length_m") != std::string::npos && eq != std::string::npos) {
-        char* end = nullptr;
-        const std::string v = io::trim(t.substr(eq + 1));
-        const double L = std::strtod(v.c_str(), &end);
-        if (end == v.c_str() || !(L > 0.0) || !std::isfinite(L))
-          throw InputError(f + ": sample_length_m = '" + v + "' is not a positive length in m");
-        table.sample_length = L;
-      }
-      continue;
+  std::size_t header_row = 0;
+  if (csv.header(line, true)) {
+    header = unquoted(line.cells);
+    header_row = line.number;
+  }
+  auto at = [&](std::size_t r) { return csv.at(r); };
+  for (const auto& comment : csv.preamble()) {
+    const std::string& t = comment.text;
+    const auto eq = t.find('=');
+    if (t.find("sample_length_m") != std::string::npos && eq != std::string::npos) {
+      const std::string v = io::trim(t.substr(eq + 1));
+      const auto L = io::parse_number(v.substr(0, v.find_first_of(" \t")));  // a unit after it is ignored
+      if (!L || !(*L > 0.0) || !std::isfinite(*L))
+        throw InputError(f + ": sample_length_m = '" + v + "' is not a positive length in m");
+      table.sample_length = *L;
     }
-    sep = t.find('\t') != std::string::npos ? '\t' : ',';
-    header = split_cells(t, sep);
-    header_row = ++next;
-    break;
   }
   if (header.empty()) throw InputError(f + ": empty measured table (no header line)");
   if (decl.sample_length) {
@@ -204,18 +188,17 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
   // A units row: the line after the header when none of its cells is a number.
   std::vector<std::string> unit_row;
   std::size_t unit_row_line = 0;
-  for (std::size_t i = next; i < lines.size(); ++i) {
-    if (lines[i].empty() || lines[i][0] == '#') continue;
-    const auto cells = split_cells(lines[i], sep);
+  const bool first_row = csv.next(line);  // the units row, or the first data row
+  if (first_row) {
+    const auto cells = unquoted(line.cells);
     bool any_number = false;
-    for (const auto& c : cells) any_number = any_number || is_number(c);
+    for (const auto& c : cells) any_number = any_number || io::parse_number(c).has_value();
     if (!any_number) {
       unit_row = cells;
-      unit_row_line = i + 1;
-      next = i + 1;
+      unit_row_line = line.number;
     }
-    break;
   }
+  bool pending = first_row && unit_row_line == 0;  // `line` is a data row not yet read
 
   // ---- the columns ----
   std::vector<Column> cols;
@@ -478,11 +461,10 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
 
   // ---- rows ----
   std::set<std::tuple<double, double, double, double, double, double>> seen;
-  for (; next < lines.size(); ++next) {
-    const std::size_t row = next + 1;
-    const std::string& t = lines[next];
-    if (t.empty() || t[0] == '#') continue;
-    auto cells = split_cells(t, sep);
+  while (pending || csv.next(line)) {
+    pending = false;
+    const std::size_t row = line.number;
+    auto cells = unquoted(line.cells);
     while (cells.size() > header.size() && cells.back().empty()) cells.pop_back();
     if (cells.size() < header.size() && header.back().empty()) cells.resize(header.size());
     if (cells.size() != header.size())
@@ -490,14 +472,13 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
                        std::to_string(cells.size()) + " (truncated or extra cells?)");
     auto raw = [&](const Column& c) {
       const std::string& s = cells[c.index];
-      char* end = nullptr;
-      const double v = std::strtod(s.c_str(), &end);
-      if (s.empty() || end != s.c_str() + s.size())
+      const auto number = io::parse_number(s);
+      if (!number)
         throw InputError(at(row) + "column '" + c.header + "': '" + s + "' is not a number" +
                          (s.find(',') != std::string::npos ? " (a decimal comma? use '.')" : ""));
-      if (!std::isfinite(v))
+      if (!std::isfinite(*number))
         throw InputError(at(row) + "column '" + c.header + "': '" + s + "' is not finite");
-      return v;
+      return *number;
     };
     // The SI value, checked against the column's plausible range.
     auto value = [&](Column& c) {

@@ -4,6 +4,7 @@
 #include "engine/general_simulation.hpp"
 #include "engine/simulation.hpp"
 #include "io/atomic_dir.hpp"
+#include "io/csv_reader.hpp"
 #include "io/fnv1a.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
@@ -62,17 +63,15 @@ std::string host_name() {
 void write_midspan_spectrogram(const fs::path& dir, const scenario::Scenario& s) {
   const fs::path probe = dir / "probe_midspan.csv";
   if (!fs::exists(probe)) return;
-  std::ifstream in(probe);
-  std::string line;
-  std::getline(in, line);
+  io::CsvReader csv(probe, "cannot read the probe's file");
+  io::CsvLine line;
+  if (!csv.header(line)) return;
+  const auto col = io::column_index(line.cells, "acceleration_m_per_s2");
+  if (!col) return;
   std::vector<double> acc;
   acc.reserve(s.steps / s.record_every + 2);
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string cell;
-    for (int c = 0; c < 4 && std::getline(ss, cell, ','); ++c)
-      if (c == 3) acc.push_back(std::strtod(cell.c_str(), nullptr));  // stod throws on subnormals
-  }
+  while (csv.next(line))
+    acc.push_back(*col < line.cells.size() ? io::parse_number(line.cells[*col]).value_or(0.0) : 0.0);
   const double dt = s.dt * static_cast<double>(s.record_every);
   if (acc.size() < static_cast<std::size_t>(0.2 / dt)) return;
   const auto spec = analysis::spectrogram(acc, dt, 0.0, 0.1, 0.5);

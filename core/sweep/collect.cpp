@@ -1,5 +1,6 @@
 #include "sweep/collect.hpp"
 
+#include "io/csv_reader.hpp"
 #include "io/gnuplot.hpp"
 #include "io/text.hpp"
 #include "sweep/store.hpp"
@@ -155,17 +156,19 @@ bool history_figure(const fs::path& dir, const fs::path& cases, const json& hist
   }
   if (shown.empty()) return false;
   // Column index and row count from the first case's file.
-  std::ifstream in(cases / shown.front()->info["id"].get<std::string>() / file);
-  std::string line, header;
+  const fs::path first = cases / shown.front()->info["id"].get<std::string>() / file;
+  std::vector<std::string> names;
+  std::string header;
   std::size_t data_rows = 0;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header.empty())
-      header = line;
-    else
-      ++data_rows;
+  if (fs::exists(first)) {
+    io::CsvReader csv(first, "cannot read the case's file");
+    io::CsvLine line;
+    if (csv.header(line)) {
+      names = line.cells;
+      header = line.text;
+    }
+    while (csv.next(line)) ++data_rows;
   }
-  const std::vector<std::string> names = io::split_csv(header);
   const auto it = std::find(names.begin(), names.end(), column);
   if (header.empty() || it == names.end()) {
     if (!quiet)
