@@ -24,15 +24,14 @@
 #include "diagnose/hidden_effect.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text.hpp"
+#include "parallel/parallel_for.hpp"
 #include "plugin/registry.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <mutex>
 #include <random>
 #include <sstream>
 #include <string>
@@ -171,8 +170,6 @@ int main(int argc, char** argv) {
       }
   std::vector<diagnose::TrialResult> results(work.size());
   std::vector<std::string> errors(work.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex print;
   // --out: every trial as it completes (flushed: a run stopped early keeps what it finished).
   std::ofstream csv;
   if (!out.empty()) {
@@ -196,34 +193,31 @@ int main(int argc, char** argv) {
   };
   std::fprintf(stderr, "bench_diagnose: %zu trials (%zu cases x %zu noise levels x %d draws) on %d jobs\n",
                work.size(), cases.size(), noises.size(), draws, jobs);
-  const auto worker = [&] {
-    for (std::size_t k; (k = next++) < work.size();) {
-      try {
-        const Case& c = cases[work[k].set];
-        diagnose::DiagnoseOptions options;
-        if (stated_noise) {
-          options.noise.stated_k = work[k].noise;
-          options.noise.force_stated = true;
+  parallel::parallel_for(
+      work.size(), static_cast<unsigned>(jobs),
+      [&](std::size_t k) {
+        try {
+          const Case& c = cases[work[k].set];
+          diagnose::DiagnoseOptions options;
+          if (stated_noise) {
+            options.noise.stated_k = work[k].noise;
+            options.noise.force_stated = true;
+          }
+          results[k] = diagnose::run_trial(c.effects, oracle ? 0.0 : work[k].noise, replicates, work[k].seed,
+                                           registry, options, c.design);
+          results[k].noise = work[k].noise;
+        } catch (const std::exception& e) {
+          errors[k] = e.what();
+          results[k].hidden = cases[work[k].set].effects;
+          results[k].design = cases[work[k].set].design;
+          results[k].noise = work[k].noise;
+          results[k].seed = work[k].seed;
         }
-        results[k] = diagnose::run_trial(c.effects, oracle ? 0.0 : work[k].noise, replicates, work[k].seed,
-                                         registry, options, c.design);
-        results[k].noise = work[k].noise;
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-        results[k].hidden = cases[work[k].set].effects;
-        results[k].design = cases[work[k].set].design;
-        results[k].noise = work[k].noise;
-        results[k].seed = work[k].seed;
-      }
-      const std::size_t n = ++done;
-      std::lock_guard lock(print);
-      if (csv.is_open()) csv_row(k);
-      std::fprintf(stderr, "\rbench_diagnose: %zu/%zu trials", n, work.size());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+      },
+      [&](std::size_t k, std::size_t n) {
+        if (csv.is_open()) csv_row(k);
+        std::fprintf(stderr, "\rbench_diagnose: %zu/%zu trials", n, work.size());
+      });
   std::fprintf(stderr, "\n");
 
   std::printf(

@@ -5,13 +5,13 @@
 #include "io/json_file.hpp"
 #include "io/text.hpp"
 #include "lab/harmonic_test.hpp"
+#include "parallel/parallel_for.hpp"
 #include "plugin/provenance.hpp"
 #include "scenario/reader.hpp"
 
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -22,12 +22,10 @@
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numeric>
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #ifndef TRACKDYN_VERSION
 #define TRACKDYN_VERSION "0.0.0"
@@ -43,37 +41,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kGolden = 0.38196601125010515;  // (3 - sqrt 5) / 2
 constexpr int kMaxRefinements = 200;
-
-/// Runs fn(0..n-1) on up to `jobs` threads; the first exception stops the others and is rethrown.
-/// SIGINT/SIGTERM (io/interrupt.hpp) stops at the next task.
-void parallel_for(std::size_t n, unsigned jobs, const std::function<void(std::size_t)>& fn) {
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::exception_ptr error;
-  std::mutex mutex;
-  auto worker = [&] {
-    for (;;) {
-      if (stop.load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      try {
-        io::throw_if_interrupted();
-        fn(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        stop.store(true);
-      }
-    }
-  };
-  if (jobs == 0) jobs = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t threads = std::min<std::size_t>(jobs, std::max<std::size_t>(n, 1));
-  std::vector<std::thread> pool;
-  for (std::size_t k = 1; k < threads; ++k) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 /// A CSV file with text and number cells (numbers as %.10g); throws naming the file on failure.
 class TextCsv {
@@ -259,11 +226,8 @@ std::vector<FrfCurve> compute_curves(const std::vector<FrfCurveSpec>& specs, con
                                      unsigned jobs, const std::function<void(const std::string&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  std::mutex report_mutex;
-  auto report = [&](const std::string& msg) {
-    if (!progress) return;
-    const std::lock_guard<std::mutex> lock(report_mutex);
-    progress(msg);
+  auto report = [&](const std::string& msg) {  // from parallel_for's progress: one at a time
+    if (progress) progress(msg);
   };
 
   std::vector<FrfCurve> curves(specs.size());
@@ -288,16 +252,23 @@ std::vector<FrfCurve> compute_curves(const std::vector<FrfCurveSpec>& specs, con
   }
   // The most expensive first, so the threads finish together.
   std::stable_sort(tasks.begin(), tasks.end(), [](const Task& x, const Task& y) { return x.cost > y.cost; });
-  std::vector<std::atomic<std::size_t>> remaining(curves.size());
-  for (std::size_t c = 0; c < curves.size(); ++c) remaining[c].store(curves[c].points.size());
-  parallel_for(tasks.size(), jobs, [&](std::size_t k) {
-    const Task& t = tasks[k];
-    FrfCurve& curve = curves[t.curve];
-    curve.points[t.point] = evaluate(curve.spec, curve.points[t.point].frequency, n);
-    if (remaining[t.curve].fetch_sub(1) == 1)
-      report("frf: " + curve_label(curve.spec) + ": " + std::to_string(curve.points.size()) +
-             " grid points done (" + io::number_text(elapsed(), 6) + " s)");
-  });
+  std::vector<std::size_t> remaining(curves.size());
+  for (std::size_t c = 0; c < curves.size(); ++c) remaining[c] = curves[c].points.size();
+  // SIGINT/SIGTERM (io/interrupt.hpp) stops at the next task.
+  parallel::parallel_for(
+      tasks.size(), jobs,
+      [&](std::size_t k) {
+        io::throw_if_interrupted();
+        const Task& t = tasks[k];
+        FrfCurve& curve = curves[t.curve];
+        curve.points[t.point] = evaluate(curve.spec, curve.points[t.point].frequency, n);
+      },
+      [&](std::size_t k, std::size_t) {
+        const FrfCurve& curve = curves[tasks[k].curve];
+        if (--remaining[tasks[k].curve] == 0)
+          report("frf: " + curve_label(curve.spec) + ": " + std::to_string(curve.points.size()) +
+                 " grid points done (" + io::number_text(elapsed(), 6) + " s)");
+      });
 
   // Peaks of every curve, refined in parallel (each refinement is sequential).
   struct PeakTask {
@@ -318,16 +289,23 @@ std::vector<FrfCurve> compute_curves(const std::vector<FrfCurveSpec>& specs, con
     };
     return weight(x) > weight(y);
   });
-  parallel_for(peak_tasks.size(), jobs, [&](std::size_t k) {
-    PeakTask& t = peak_tasks[k];
-    const FrfCurve& curve = curves[t.curve];
-    t.peak = refine_peak(
-        curve.points, t.index, [&](double f) { return evaluate(curve.spec, f, n); }, n.peak_resolution,
-        t.added);
-    report("frf: " + curve_label(curve.spec) + ": peak at " + io::number_text(t.peak.frequency, 6) +
-           " Hz, |H| = " + io::number_text(std::abs(t.peak.H), 6) + " m/N (" +
-           std::to_string(t.peak.evaluations) + " refinements, " + io::number_text(elapsed(), 6) + " s)");
-  });
+  parallel::parallel_for(
+      peak_tasks.size(), jobs,
+      [&](std::size_t k) {
+        io::throw_if_interrupted();
+        PeakTask& t = peak_tasks[k];
+        const FrfCurve& curve = curves[t.curve];
+        t.peak = refine_peak(
+            curve.points, t.index, [&](double f) { return evaluate(curve.spec, f, n); }, n.peak_resolution,
+            t.added);
+      },
+      [&](std::size_t k, std::size_t) {
+        const PeakTask& t = peak_tasks[k];
+        report("frf: " + curve_label(curves[t.curve].spec) + ": peak at " +
+               io::number_text(t.peak.frequency, 6) + " Hz, |H| = " + io::number_text(std::abs(t.peak.H), 6) +
+               " m/N (" + std::to_string(t.peak.evaluations) + " refinements, " +
+               io::number_text(elapsed(), 6) + " s)");
+      });
   for (auto& t : peak_tasks) {
     FrfCurve& curve = curves[t.curve];
     curve.peaks.push_back(t.peak);

@@ -10,6 +10,7 @@
 #include "io/json_file.hpp"
 #include "io/text.hpp"
 #include "model/build.hpp"
+#include "parallel/parallel_for.hpp"
 #include "plugin/provenance.hpp"
 #include "recorder/sleeper.hpp"
 #include "recorder/standard.hpp"
@@ -27,7 +28,6 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #ifndef TRACKDYN_VERSION
 #define TRACKDYN_VERSION "0.0.0"
@@ -218,39 +218,30 @@ StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
   result.metrics.resize(n);
   std::vector<std::exception_ptr> errors(n);
   std::mutex log_mutex;
-  unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
-  jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, n));
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> study_failed{false};  // one variant failed: stop the others (not a signal)
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      const auto& s = study.runs[i];
-      result.names[i] = s.name.empty() ? "run" : s.name;
-      try {
-        const fs::path dir = study.has_variants ? out.path() / s.name : out.path();
-        fs::create_directories(dir);
-        result.metrics[i] = run_one(s, dir, options, log_mutex, study_failed);
-      } catch (const engine::UnstableTimeStep& e) {  // an input error found when the track is assembled
-        errors[i] = std::make_exception_ptr(scenario::InputError(s.time_step_where + e.what()));
-        study_failed.store(true);
-      } catch (const engine::NumericalFailure& e) {
-        errors[i] = std::make_exception_ptr(name_law_and_variant(e, s));
-        study_failed.store(true);
-      } catch (const plugin::PluginError& e) {  // a plugin fault during the run: where the law is named
-        errors[i] = std::make_exception_ptr(plugin::PluginError(s.law_where + e.what()));
-        study_failed.store(true);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        study_failed.store(true);  // stop the other variants early: the study failed
-      }
+  // Every variant runs (a failed one stops the others through study_failed, not by an exception),
+  // so each error is kept with its variant and the first real one is reported below.
+  parallel::parallel_for(n, options.jobs, [&](std::size_t i) {
+    const auto& s = study.runs[i];
+    result.names[i] = s.name.empty() ? "run" : s.name;
+    try {
+      const fs::path dir = study.has_variants ? out.path() / s.name : out.path();
+      fs::create_directories(dir);
+      result.metrics[i] = run_one(s, dir, options, log_mutex, study_failed);
+    } catch (const engine::UnstableTimeStep& e) {  // an input error found when the track is assembled
+      errors[i] = std::make_exception_ptr(scenario::InputError(s.time_step_where + e.what()));
+      study_failed.store(true);
+    } catch (const engine::NumericalFailure& e) {
+      errors[i] = std::make_exception_ptr(name_law_and_variant(e, s));
+      study_failed.store(true);
+    } catch (const plugin::PluginError& e) {  // a plugin fault during the run: where the law is named
+      errors[i] = std::make_exception_ptr(plugin::PluginError(s.law_where + e.what()));
+      study_failed.store(true);
+    } catch (...) {
+      errors[i] = std::current_exception();
+      study_failed.store(true);  // stop the other variants early: the study failed
     }
-  };
-  std::vector<std::thread> threads;
-  for (unsigned k = 1; k < jobs; ++k) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  });
   // Report the first real error (a failure or a signal), not the stops it caused in the others.
   for (std::size_t i = 0; i < n; ++i) {
     if (!errors[i]) continue;

@@ -4,6 +4,7 @@
 
 #include "engine/simulation.hpp"
 #include "io/text.hpp"
+#include "parallel/parallel_for.hpp"
 #include "runner/run_study.hpp"
 #include "scenario/input_error.hpp"
 #include "sweep/collect.hpp"
@@ -15,11 +16,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <iostream>
-#include <mutex>
+#include <optional>
 #include <thread>
 
 #ifndef TRACKDYN_VERSION
@@ -96,40 +96,36 @@ Counts run_pool(const Definition& d, std::vector<std::size_t> todo, unsigned job
   std::sort(todo.begin(), todo.end(),
             [&](std::size_t a, std::size_t b) { return d.cases[a].cost > d.cases[b].cost; });
   Counts counts;
-  std::mutex mutex;
-  std::atomic<std::size_t> next{0};
+  std::vector<std::optional<Outcome>> outcomes(todo.size());  // none: not started (a signal came)
+  std::vector<std::string> errors(todo.size());
+  std::vector<double> seconds(todo.size(), 0.0);
   std::size_t done = 0;
-  auto worker = [&]() {
-    for (;;) {
-      if (io::interrupt_signal() != 0) return;
-      const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size()) return;
-      const Case& c = d.cases[todo[k]];
-      const auto t0 = std::chrono::steady_clock::now();
-      std::string error;
-      const Outcome o = run_case(d, c, store, rq.command_line, error);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::lock_guard<std::mutex> lock(mutex);
-      if (o == Outcome::interrupted) {
-        ++counts.interrupted;
-        continue;
-      }
-      ++done;
-      ++(o == Outcome::ok ? counts.run : counts.failed);
-      if (rq.quiet) continue;
-      if (o == Outcome::ok)
-        spdlog::info("sweep{}: {}/{} done ({} skipped): {} in {:.2f} s", who, done + skipped, total, skipped,
-                     describe(c), seconds);
-      else
-        spdlog::warn("sweep{}: {}/{} done ({} skipped): {} FAILED: {}", who, done + skipped, total, skipped,
-                     describe(c), error);
-    }
-  };
-  jobs = static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(jobs, todo.size())));
-  std::vector<std::thread> threads;
-  for (unsigned j = 1; j < jobs; ++j) threads.emplace_back(worker);
-  worker();
-  for (auto& t : threads) t.join();
+  parallel::parallel_for(
+      todo.size(), jobs,
+      [&](std::size_t k) {
+        if (io::interrupt_signal() != 0) return;  // the rest stay interrupted (not started)
+        const auto t0 = std::chrono::steady_clock::now();
+        outcomes[k] = run_case(d, d.cases[todo[k]], store, rq.command_line, errors[k]);
+        seconds[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      },
+      [&](std::size_t k, std::size_t) {
+        if (!outcomes[k]) return;
+        const Outcome o = *outcomes[k];
+        if (o == Outcome::interrupted) {
+          ++counts.interrupted;
+          return;
+        }
+        ++done;
+        ++(o == Outcome::ok ? counts.run : counts.failed);
+        if (rq.quiet) return;
+        const Case& c = d.cases[todo[k]];
+        if (o == Outcome::ok)
+          spdlog::info("sweep{}: {}/{} done ({} skipped): {} in {:.2f} s", who, done + skipped, total,
+                       skipped, describe(c), seconds[k]);
+        else
+          spdlog::warn("sweep{}: {}/{} done ({} skipped): {} FAILED: {}", who, done + skipped, total, skipped,
+                       describe(c), errors[k]);
+      });
   return counts;
 }
 
