@@ -6,6 +6,7 @@
 // median of the per-pair ratios. Each solve restores b first (a copy of n doubles, timed alone
 // and subtracted: repeated in-place solves would underflow). Not a test.
 //   bench_band_solve [PAIRS]     (default 21)
+#include "random/rng.hpp"
 #include "solver/spd_solver.hpp"
 #include "track/beam.hpp"
 
@@ -15,7 +16,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <random>
 #include <vector>
 
 using namespace trackdyn;
@@ -60,9 +60,8 @@ int main(int argc, char** argv) {
     fresh->factor(a);
     old->factor(a);
     std::vector<double> b0(n), x(n), y(n);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (auto& v : b0) v = u(rng);
+    random::Rng rng(3);
+    for (auto& v : b0) v = rng.uniform(-1.0, 1.0);
     x = b0;
     y = b0;
     fresh->solve_in_place(x);

@@ -26,13 +26,13 @@
 #include "io/text.hpp"
 #include "parallel/parallel_for.hpp"
 #include "plugin/registry.hpp"
+#include "random/rng.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -160,11 +160,11 @@ int main(int argc, char** argv) {
     unsigned long long seed;
   };
   std::vector<Job> work;
-  std::mt19937_64 g(master);
+  random::Rng g = random::Rng::unmixed(master);  // the trials' seeds
   for (std::size_t s = 0; s < cases.size(); ++s)
     for (double n : noises)
       for (int d = 0; d < draws; ++d) {
-        const unsigned long long seed = g() % 1000000;
+        const unsigned long long seed = g.bits() % 1000000;
         if (only.empty() || std::find(only.begin(), only.end(), label(cases[s].effects)) != only.end())
           work.push_back({s, n, seed});
       }

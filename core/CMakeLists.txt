@@ -68,6 +68,7 @@ add_library(trackdyn_core STATIC
   sweep/sweep_command.cpp
   io/csv_reader.cpp
   parallel/parallel_for.cpp
+  random/rng.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

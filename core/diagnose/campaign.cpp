@@ -6,6 +6,7 @@
 #include "lab/measured_histories.hpp"
 #include "lab/periodic_fit.hpp"
 #include "plugin/provenance.hpp"
+#include "random/rng.hpp"
 #include "scenario/reader.hpp"
 
 #include <algorithm>
@@ -16,7 +17,6 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,41 +35,8 @@ namespace {
 
 std::string full(double v) { return io::round_trip_text(v); }
 
-// SplitMix64 (Steele, Lea, Flood 2014): decorrelates seeds of the mt19937_64 streams.
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// Uniform and standard normal draws from mt19937_64 (fully specified by the standard) with our own
-// transforms, so a seed gives the same numbers with every standard library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : engine_(splitmix64(seed)) {}
-  double uniform() {  // (0, 1)
-    return (static_cast<double>(engine_() >> 11) + 0.5) * 0x1.0p-53;
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  double log_uniform(double lo, double hi) { return std::exp(uniform(std::log(lo), std::log(hi))); }
-  double sign() { return uniform() < 0.5 ? -1.0 : 1.0; }
-  double normal() {  // Box-Muller, both values used
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double r = std::sqrt(-2.0 * std::log(uniform())), phi = 2.0 * M_PI * uniform();
-    spare_ = r * std::sin(phi);
-    has_spare_ = true;
-    return r * std::cos(phi);
-  }
-
- private:
-  std::mt19937_64 engine_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
+using random::Rng;
+using random::splitmix64;
 
 // Stream tags: the baseline, the effects, the k/c noise and each record's noise draw from their
 // own streams, so changing one part of a campaign leaves the others' numbers as they were.

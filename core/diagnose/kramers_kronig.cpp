@@ -1,11 +1,12 @@
 #include "diagnose/kramers_kronig.hpp"
 
+#include "random/rng.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 
@@ -208,11 +209,10 @@ ConsistencyCheck storage_loss_consistency(std::span<const double> omega, std::sp
     c.predicted_rms += rel[i] * rel[i] / nd;
   }
   c.predicted_rms = std::sqrt(c.predicted_rms);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> normal;
+  random::Rng rng = random::Rng::unmixed(seed);
   std::vector<double> sum(n, 0.0), sum2(n, 0.0), perturbed(n);
   for (int k = 0; k < kBootstrap; ++k) {
-    for (std::size_t i = 0; i < n; ++i) perturbed[i] = fitted[i] * std::exp(sk * normal(rng));
+    for (std::size_t i = 0; i < n; ++i) perturbed[i] = fitted[i] * std::exp(sk * rng.normal());
     const RelaxationSpectrum s = fit_storage_spectrum(omega, perturbed, sigma_storage);
     for (std::size_t i = 0; i < n; ++i) {
       const double r = s.loss(omega[i]) / loss[i];

@@ -10,6 +10,7 @@
 #include "lab/measured_histories.hpp"
 #include "lab/measured_table.hpp"
 #include "plugin/provenance.hpp"
+#include "random/rng.hpp"
 #include "scenario/reader.hpp"
 
 #include <spdlog/spdlog.h>
@@ -24,7 +25,6 @@
 #include <iomanip>
 #include <limits>
 #include <map>
-#include <random>
 #include <set>
 #include <sstream>
 
@@ -402,14 +402,13 @@ struct NoiseStudy {
 
 NoiseStudy run_noise(const Setup& s, const lab::MeasuredTable& table, const FitOutcome& clean, bool quiet) {
   NoiseStudy ns;
-  std::mt19937_64 rng(s.noise_seed);
-  std::normal_distribution<double> z(0.0, 1.0);
+  random::Rng rng = random::Rng::unmixed(s.noise_seed);
   const auto& fr = s.fit.free;
   for (int d = 0; d < s.draws; ++d) {
     lab::MeasuredTable noisy = table;
     for (auto& p : noisy.points) {
-      p.k_eq *= 1.0 + s.noise * z(rng);
-      p.c_eq *= 1.0 + s.noise * z(rng);
+      p.k_eq *= 1.0 + s.noise * rng.normal();
+      p.c_eq *= 1.0 + s.noise * rng.normal();
     }
     try {
       const FitOutcome r = fit_law(s.fit, noisy);

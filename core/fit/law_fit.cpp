@@ -4,12 +4,12 @@
 #include <glog/logging.h>
 #include <boost/math/distributions/students_t.hpp>
 #include "io/interrupt.hpp"
+#include "random/rng.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <random>
 #include <stdexcept>
 
 namespace trackdyn::fit {
@@ -184,15 +184,14 @@ std::vector<std::vector<double>> start_points(const FitSetup& setup) {
     for (std::size_t i = 0; i < setup.free.size(); ++i)
       if (!setup.free[i].shift) start[i] = v[setup.free[i].index];
   };
-  std::mt19937_64 rng(setup.seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  random::Rng rng = random::Rng::unmixed(setup.seed);
   for (int s = 1; s < setup.starts; ++s) {
     std::vector<double> p;
     for (const auto& fp : setup.free) {
       const double a = std::abs(fp.initial) > 0 ? std::abs(fp.initial) : 1.0;
       double lo = std::max(fp.lower, fp.initial > 0 ? fp.initial / 10.0 : fp.initial - 10.0 * a);
       double hi = std::min(fp.upper, fp.initial > 0 ? fp.initial * 10.0 : fp.initial + 10.0 * a);
-      const double u = unit(rng);
+      const double u = rng.unit_rounded();
       double v = lo > 0.0 ? lo * std::pow(hi / lo, u) : lo + u * (hi - lo);
       p.push_back(std::clamp(v, fp.lower, fp.upper));
     }

@@ -1,6 +1,7 @@
 #include "irregularity/irregularity.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text.hpp"
+#include "random/rng.hpp"
 
 #include "scenario/input_error.hpp"
 
@@ -12,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <random>
 #include <stdexcept>
 
 namespace trackdyn::irregularity {
@@ -106,14 +106,14 @@ Profile random_profile(const Spectrum& s, const RandomOptions& o) {
   if (!(o.x_end > o.x_start)) throw std::invalid_argument("random profile: empty range");
   const double wmin = two_pi / o.lambda_max, wmax = two_pi / o.lambda_min;
   const double dw = (wmax - wmin) / static_cast<double>(o.harmonics);
-  std::mt19937_64 gen(o.seed);
+  random::Rng gen = random::Rng::unmixed(o.seed);
   std::vector<double> w(o.harmonics), a(o.harmonics), phi(o.harmonics);
   for (std::size_t k = 0; k < o.harmonics; ++k) {
     w[k] = wmin + (static_cast<double>(k) + 0.5) * dw;
     // the cell's exact share of the variance, int S over [w_k - dw/2, w_k + dw/2] (closed form)
     const double cell = primitive(s, w[k] + 0.5 * dw) - primitive(s, w[k] - 0.5 * dw);
     a[k] = o.scale * std::sqrt(2.0 * std::max(0.0, cell));
-    phi[k] = two_pi * static_cast<double>(gen() >> 11) * 0x1.0p-53;
+    phi[k] = two_pi * gen.unit();
   }
   Profile p;
   p.x0 = o.x_start;

@@ -2,6 +2,7 @@
 
 #include "io/fnv1a.hpp"
 #include "io/text.hpp"
+#include "random/rng.hpp"
 #include "scenario/reader.hpp"
 
 #include <algorithm>
@@ -9,7 +10,6 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <random>
 #include <regex>
 #include <sstream>
 
@@ -79,10 +79,6 @@ std::vector<std::string> key_parts(const Reader& axis, const std::string& key) {
   return parts;
 }
 
-/// 53 random bits as a double in [0, 1): the same numbers on every platform (the standard
-/// distributions are implementation-defined).
-double unit_draw(std::mt19937_64& g) { return static_cast<double>(g() >> 11) * 0x1.0p-53; }
-
 std::vector<ValueSource> listed_values(Reader& ar, const std::string& base) {
   const toml::node* n = ar.node("values");
   ar.consume("values");
@@ -140,14 +136,15 @@ std::vector<ValueSource> range_values(Reader& ar, const std::string& base) {
 
 std::vector<ValueSource> random_values(Reader& ar, const std::string& base, const std::string& key,
                                        std::size_t draws, std::int64_t seed) {
-  std::mt19937_64 g(static_cast<std::uint64_t>(seed) ^
-                    std::stoull(io::fnv1a64_hex(key), nullptr, 16));  // own stream per axis
+  random::Rng g =
+      random::Rng::unmixed(static_cast<std::uint64_t>(seed) ^
+                           std::stoull(io::fnv1a64_hex(key), nullptr, 16));  // own stream per axis
   std::vector<ValueSource> out;
   if (ar.has("values")) {
     const std::vector<ValueSource> list = listed_values(ar, base);
     for (std::size_t d = 0; d < draws; ++d)
-      out.push_back(list[std::min(
-          list.size() - 1, static_cast<std::size_t>(unit_draw(g) * static_cast<double>(list.size())))]);
+      out.push_back(list[std::min(list.size() - 1,
+                                  static_cast<std::size_t>(g.unit() * static_cast<double>(list.size())))]);
     return out;
   }
   const double lower = ar.real("lower", "the key's SI unit", "smallest value drawn", std::nullopt, -inf, inf);
@@ -158,7 +155,7 @@ std::vector<ValueSource> random_values(Reader& ar, const std::string& base, cons
                      "': need lower < upper" + (log ? " and lower > 0 (scale = \"log\")" : "") + ", found " +
                      io::number_text(lower) + " and " + io::number_text(upper));
   for (std::size_t d = 0; d < draws; ++d) {
-    const double u = unit_draw(g);
+    const double u = g.unit();
     const double v = log ? std::exp(std::log(lower) + u * (std::log(upper) - std::log(lower)))
                          : lower + u * (upper - lower);
     out.push_back(generated(base + ".lower", v, false));

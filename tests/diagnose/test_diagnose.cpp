@@ -4,12 +4,12 @@
 // both causes when two are hidden, and a held-out gain above the stated threshold.
 #include "diagnose/diagnose.hpp"
 #include "diagnose/hidden_effect.hpp"
+#include "random/rng.hpp"
 #include "support/diagnose_trials.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -27,8 +27,7 @@ struct Planted {
 template <class F>
 Planted planted(F effect, double sigma, int replicates, unsigned seed) {
   Planted p;
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, sigma);
+  random::Rng rng(seed);
   p.table.sample_length = 0.75;
   for (double P : {6e3, 20e3, 40e3, 55e3})
     for (double A : {1e3, 2.5e3, 5e3})
@@ -41,8 +40,8 @@ Planted planted(F effect, double sigma, int replicates, unsigned seed) {
           q.k_eq = 5e7;
           q.c_eq = 1e5;
           p.table.points.push_back(q);
-          p.rk.push_back(effect(f, P, A) + n(rng));
-          p.rc.push_back(n(rng));
+          p.rk.push_back(effect(f, P, A) + rng.normal(0.0, sigma));
+          p.rc.push_back(rng.normal(0.0, sigma));
         }
   return p;
 }

@@ -3,13 +3,13 @@
 // their two parts must come out consistent (deviation about the noise); a phase offset and a
 // rate-independent hysteresis (constant storage and loss) are not, and must be flagged.
 #include "diagnose/kramers_kronig.hpp"
+#include "random/rng.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <complex>
 #include <functional>
-#include <random>
 #include <vector>
 
 using namespace trackdyn;
@@ -32,12 +32,11 @@ struct Sweep {
 Sweep measure(const std::function<cplx(double)>& modulus, double noise, double phase_deg, unsigned seed) {
   Sweep s;
   s.omega = window();
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> n(0.0, noise);
+  random::Rng rng(seed);
   for (double w : s.omega) {
     const cplx K = modulus(w) * std::polar(1.0, phase_deg * M_PI / 180.0);
-    s.storage.push_back(K.real() * std::exp(n(rng)));
-    s.loss.push_back(K.imag() * std::exp(n(rng)));
+    s.storage.push_back(K.real() * std::exp(rng.normal(0.0, noise)));
+    s.loss.push_back(K.imag() * std::exp(rng.normal(0.0, noise)));
   }
   return s;
 }

@@ -6,6 +6,7 @@
 #include "fit/law_fit.hpp"
 #include "lab/measured_table.hpp"
 #include "lab/protocol.hpp"
+#include "random/rng.hpp"
 #include "support/message_checks.hpp"
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
@@ -15,7 +16,6 @@
 #include <tuple>
 
 #include <cmath>
-#include <random>
 #include <string>
 
 using namespace trackdyn;
@@ -130,15 +130,14 @@ TEST_CASE("fit: with 2 % relative noise the 95 % intervals cover the truth about
   auto setup = seed_setup(fit::Objective::relative, 1.0);
   setup.starts = 1;
   const auto clean = analytic_table(setup);
-  std::mt19937_64 rng(2024);
-  std::normal_distribution<double> z(0.0, 1.0);
+  random::Rng rng(2024);
   const int draws = 200;
   std::vector<int> covered(kTruth.size(), 0);
   for (int d = 0; d < draws; ++d) {
     auto noisy = clean;
     for (auto& p : noisy.points) {
-      p.k_eq *= 1.0 + 0.02 * z(rng);
-      p.c_eq *= 1.0 + 0.02 * z(rng);
+      p.k_eq *= 1.0 + 0.02 * rng.normal();
+      p.c_eq *= 1.0 + 0.02 * rng.normal();
     }
     const auto r = fit::fit_law(setup, noisy);
     for (std::size_t j = 0; j < kTruth.size(); ++j) {

@@ -6,6 +6,7 @@
 #include "io/fnv1a.hpp"
 #include "lab/harmonic_test.hpp"
 #include "lab/measured_histories.hpp"
+#include "random/rng.hpp"
 #include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
 #include "support/read_text.hpp"
@@ -25,7 +26,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -59,8 +59,7 @@ struct Synthetic {
   }
 
   void generate(std::vector<double>& t, std::vector<double>& f, std::vector<double>& u) const {
-    std::mt19937 gen(seed);
-    std::normal_distribution<double> noise(0.0, 1.0);
+    random::Rng gen(seed);
     const cd F3(60.0, -40.0), U3(3e-7, 1e-7);
     for (std::size_t i = 0; i < samples(); ++i) {
       const double ti = t0 + static_cast<double>(i) / rate;
@@ -72,8 +71,8 @@ struct Synthetic {
         fi -= 0.5 * A * std::exp(-(ti - t0));
       }
       t.push_back(ti);
-      f.push_back(fi + sigma_f * noise(gen));
-      u.push_back(ui + sigma_u * noise(gen));
+      f.push_back(fi + sigma_f * gen.normal());
+      u.push_back(ui + sigma_u * gen.normal());
     }
   }
 };

@@ -5,6 +5,7 @@
 //   backward error ||A x - b|| / (||A|| ||x|| + ||b||)  <= 1e-14 (any conditioning),
 //   max |x - x_ref| / max |x_ref|                       <= 1e-12 (well-conditioned systems),
 //   the two-right-hand-side overload                     == two single solves (bitwise).
+#include "random/rng.hpp"
 #include "solver/spd_solver.hpp"
 #include "support/band_systems.hpp"
 #include "support/compare.hpp"
@@ -12,7 +13,6 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -32,13 +32,12 @@ namespace {
 /// Symmetric band-3 matrix, off-diagonals uniform in (-1, 1), diagonal = dominance x the row's
 /// off-diagonal sum + 1e-3: SPD, with condition number ~ (dominance + 1) / (dominance - 1).
 solver::SymmetricBandMatrix random_band3(std::size_t n, double dominance, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  random::Rng rng(seed);
   solver::SymmetricBandMatrix a(n, 3);
   std::vector<double> sum(n, 0.0);
   for (std::size_t j = 0; j < n; ++j)
     for (std::size_t i = j + 1; i <= j + 3 && i < n; ++i) {
-      const double v = u(rng);
+      const double v = rng.uniform(-1.0, 1.0);
       a.add(i, j, v);
       sum[i] += std::abs(v);
       sum[j] += std::abs(v);
@@ -59,10 +58,9 @@ std::vector<double> lapack_solve(const solver::SymmetricBandMatrix& a, std::vect
 }
 
 std::vector<double> random_vector(std::size_t n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  random::Rng rng(seed);
   std::vector<double> b(n);
-  for (auto& v : b) v = u(rng);
+  for (auto& v : b) v = rng.uniform(-1.0, 1.0);
   return b;
 }
 

@@ -1,12 +1,12 @@
 // Banded (LAPACK + specialised substitution) and sparse (CHOLMOD) factorisations solve the same
 // SPD band systems; the band products agree with the reference product.
+#include "random/rng.hpp"
 #include "solver/spd_solver.hpp"
 #include "support/band_systems.hpp"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <random>
 #include <vector>
 
 using namespace trackdyn;
@@ -18,10 +18,9 @@ TEST_CASE("solver: banded and sparse Cholesky agree and solve to rounding") {
   for (std::size_t elements : {1u, 2u, 3u, 50u, 400u}) {
     for (double mf : {0.0, 1e10}) {
       const auto a = rail_like(elements, mf);
-      std::mt19937 rng(7);
-      std::uniform_real_distribution<double> dist(-1.0, 1.0);
+      random::Rng rng(7);
       std::vector<double> b(a.size());
-      for (auto& v : b) v = dist(rng);
+      for (auto& v : b) v = rng.uniform(-1.0, 1.0);
       auto banded = solver::make_spd_solver(solver::SolverKind::banded);
       auto sparse = solver::make_spd_solver(solver::SolverKind::sparse);
       banded->factor(a);

@@ -5,10 +5,10 @@
 
 #include "diagnose/hidden_effect.hpp"
 #include "plugin/registry.hpp"
+#include "random/rng.hpp"
 
 #include <doctest/doctest.h>
 
-#include <random>
 #include <string>
 #include <vector>
 
@@ -21,9 +21,9 @@ inline const plugin::Registry& diagnose_registry() {
 
 /// The draws: seeds picked by a seeded generator, so the test set is random but reproducible.
 inline std::vector<unsigned long long> trial_seeds(unsigned long long master, int count) {
-  std::mt19937_64 g(master);
+  random::Rng g = random::Rng::unmixed(master);
   std::vector<unsigned long long> out;
-  for (int i = 0; i < count; ++i) out.push_back(g() % 100000);
+  for (int i = 0; i < count; ++i) out.push_back(g.bits() % 100000);
   return out;
 }
 
