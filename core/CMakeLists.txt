@@ -69,6 +69,7 @@ add_library(trackdyn_core STATIC
   io/csv_reader.cpp
   parallel/parallel_for.cpp
   random/rng.cpp
+  solver/band_eigen.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

@@ -6,6 +6,7 @@
 #include "engine/step_failure.hpp"
 #include "foundation/law_host.hpp"
 #include "integrator/stability.hpp"
+#include "solver/band_eigen.hpp"
 #include "vehicle/static_state.hpp"
 
 #include <algorithm>
@@ -551,7 +552,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
 
   s.solver = solver::make_spd_solver(solver::SolverKind::banded);
   if (s.explicit_scheme) {
-    // Stability: omega_max^2 of (K + link and contact stiffness, M) by power iteration on M^-1 K.
+    // Stability: omega_max^2, the largest eigenvalue of (K + link stiffness) x = omega^2 M x (LAPACK,
+    // solver/band_eigen.hpp); a constrained DOF is an identity row of both (eigenvalue 1).
     auto Kt = s.K;
     add_links(Kt, true);
     auto Mf = s.M;
@@ -559,25 +561,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
       Kt.set_identity_row(d);
       Mf.set_identity_row(d);
     }
-    s.solver->factor(Mf);
     // (the links' damping and the foundation's are not in this bound; they are light on the seed)
-    std::vector<double> x(s.n), y(s.n);
-    for (std::size_t i = 0; i < s.n; ++i)
-      x[i] = (s.constrained[i] ? 0.0 : 1.0) * (1.0 + 0.37 * std::sin(1.7 * static_cast<double>(i)));
-    double lambda_max = 0.0;
-    for (int it = 0; it < 400; ++it) {
-      Kt.multiply(x, y);
-      for (auto d : s.constrained_list) y[d] = 0.0;
-      s.solver->solve_in_place(y);
-      double num = 0.0, den = 0.0, ymax = 0.0;
-      for (std::size_t i = 0; i < s.n; ++i) {
-        num += x[i] * y[i];
-        den += x[i] * x[i];
-        ymax = std::max(ymax, std::abs(y[i]));
-      }
-      lambda_max = std::max(lambda_max, num / den);
-      for (std::size_t i = 0; i < s.n; ++i) x[i] = y[i] / ymax;
-    }
+    const double lambda_max = solver::max_generalized_eigenvalue(Kt, Mf);
     double kc = 0.0;  // the contact: the wheel mass on its linearised contact stiffness
     for (std::size_t j = 0; j < s.nc; ++j) {
       const auto d = static_cast<Eigen::Index>(s.contact_dof[j]);
@@ -588,7 +573,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
               : setup_.contact.evaluate(std::pow(q / setup_.contact.evaluate(1.0).force, 2.0 / 3.0)).tangent;
       kc = std::max(kc, k / s.Mv(d, d));
     }
-    // Power iteration approaches omega_max^2 from below: 5 % margin on omega. Rayleigh damping
+    // A 5 % margin on omega for what the bound leaves out (the links' and the foundation's damping,
+    // the contact stiffness's change with the load). Rayleigh damping
     // (alpha M + beta K on the rail) gives a mode omega the damping ratio (alpha/omega + beta omega)/2,
     // which lowers the limit; the binding mode is found among 200 frequencies up to omega_max.
     const double omega_max = 1.05 * std::sqrt(std::max(lambda_max, kc));
