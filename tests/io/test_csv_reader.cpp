@@ -12,7 +12,7 @@
 
 using namespace trackdyn;
 
-TEST_CASE("csv reader: a cell is a number only when the whole cell is one; subnormals are numbers") {
+TEST_CASE("csv reader: a cell is a number only when the whole cell is one, and subnormals are numbers") {
   // 4.9e-324 is the smallest subnormal double (2^-1074): std::stod throws on it (ERANGE), the
   // reader keeps it. A decimal comma, a unit after the value or an empty cell is not a number.
   CHECK(io::parse_number("1.5e3") == 1500.0);
@@ -27,7 +27,7 @@ TEST_CASE("csv reader: a cell is a number only when the whole cell is one; subno
   CHECK(std::isinf(*io::parse_number("inf")));  // a number, refused as non-finite by the callers
 }
 
-TEST_CASE("csv reader: lines keep their numbers in the file; comments, blank lines and CR are skipped") {
+TEST_CASE("csv reader: lines keep their numbers in the file while comments, blank lines and CR are skipped") {
   // Line 1 comment, 2 header, 3 blank, 4 data, 5 comment, 6 data (CRLF): data on lines 4 and 6.
   testing::TempDir dir;
   const auto file = dir.write("t.csv", "# a comment\r\ntime_s, force_N\r\n\r\n0, 1.5\r\n# again\r\n1,2\r\n");
