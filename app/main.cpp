@@ -118,9 +118,15 @@ int cmd_spectrogram(const std::string& file, const std::string& column, double w
                                "'");
   if (!time_col) throw scenario::InputError(csv.at(line.number) + "no column 'time_s'");
   std::vector<double> t, x;
+  const std::size_t width = line.cells.size();
   while (csv.next(line)) {
+    if (line.cells.size() != width)
+      throw scenario::InputError(
+          csv.at(line.number) + "expected " + std::to_string(width) + " values, found " +
+          std::to_string(line.cells.size()) +
+          (line.cells.size() > width ? " (a decimal comma? use '.' for decimals)" : " (a truncated line?)"));
     for (const std::size_t c : {*time_col, *col}) {
-      const std::string cell = c < line.cells.size() ? line.cells[c] : "";
+      const std::string& cell = line.cells[c];
       const auto v = io::parse_number(cell);
       if (!v)
         throw scenario::InputError(csv.at(line.number) + "column '" + (c == *col ? column : "time_s") +
@@ -128,7 +134,9 @@ int cmd_spectrogram(const std::string& file, const std::string& column, double w
       (c == *col ? x : t).push_back(*v);
     }
   }
-  if (t.size() < 3) throw std::runtime_error(file + ": too few rows");
+  if (t.size() < 3)
+    throw scenario::InputError(file + ": " + std::to_string(t.size()) +
+                               " rows; a spectrogram needs at least 3 (and a window's worth)");
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   const auto spec = analysis::spectrogram(x, dt, t.front(), window, overlap);
   analysis::write_spectrogram_csv(spec, out, fmax);
