@@ -22,6 +22,7 @@
 #include "recorder/recorder.hpp"
 #include "scenario/reader.hpp"
 #include "scenario/scenario.hpp"
+#include "support/compare.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -138,22 +139,14 @@ inline Trace run_scenario(const std::string& file, const std::string& variant,
   return trace;
 }
 
-inline double max_abs(const std::vector<double>& x) {
-  double m = 0.0;
-  for (const double v : x) m = std::max(m, std::abs(v));
-  return m;
-}
+using testing::max_abs;
 inline double peak_error(const std::vector<double>& x, const std::vector<double>& ref) {
   return std::abs(max_abs(x) - max_abs(ref)) / max_abs(ref);
 }
+/// The normalised RMS difference of x from ref (support/compare.hpp): a trace of another length
+/// than its reference (a run that stopped early) is +infinity, so the row fails.
 inline double nrms(const std::vector<double>& x, const std::vector<double>& ref) {
-  double d = 0.0, r = 0.0;
-  const std::size_t n = std::min(x.size(), ref.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    d += (x[i] - ref[i]) * (x[i] - ref[i]);
-    r += ref[i] * ref[i];
-  }
-  return std::sqrt(d / r);
+  return testing::nrms_diff(ref, x);
 }
 /// The samples i with keep(i).
 inline std::vector<double> pick(const std::vector<double>& x, const std::function<bool(std::size_t)>& keep) {

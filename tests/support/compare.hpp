@@ -33,4 +33,18 @@ inline double max_rel_diff(const std::vector<double>& reference, const std::vect
   return d / max_abs(reference);
 }
 
+/// sqrt(sum_i (x_i - reference_i)^2 / sum_i reference_i^2), the normalised RMS difference;
+/// +infinity when the lengths differ, either trace is empty, or the reference is zero while x is
+/// not (0 for two zero traces).
+inline double nrms_diff(const std::vector<double>& reference, const std::vector<double>& x) {
+  if (reference.size() != x.size() || reference.empty()) return std::numeric_limits<double>::infinity();
+  double d = 0.0, r = 0.0;
+  for (std::size_t i = 0; i < reference.size(); ++i) {
+    d += (x[i] - reference[i]) * (x[i] - reference[i]);
+    r += reference[i] * reference[i];
+  }
+  if (d == 0.0) return 0.0;
+  return r > 0.0 ? std::sqrt(d / r) : std::numeric_limits<double>::infinity();
+}
+
 }  // namespace trackdyn::testing
