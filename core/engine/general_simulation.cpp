@@ -524,13 +524,7 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.contact_rail_w.assign(s.nc, 0.0);
   s.irr.assign(s.nc, 0.0);
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
-  if (!setup_.contact_irregularity.empty()) {
-    if (setup_.contact_irregularity.size() != s.nc)
-      throw std::invalid_argument("simulation: one irregularity series per contact point needed");
-    for (const auto& r : setup_.contact_irregularity)
-      if (r.size() < setup_.steps + 1)
-        throw std::invalid_argument("simulation: irregularity series too short");
-  }
+  check_contact_irregularity(setup_, s.nc);
 
   s.node_force.assign(s.nodes, 0.0);
   if (ds) {

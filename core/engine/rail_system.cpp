@@ -72,6 +72,19 @@ RailPoint rail_point(const TrackModel& tm, double x, std::span<const char> const
   return pt;
 }
 
+void check_contact_irregularity(const SimulationSetup& setup, std::size_t contacts) {
+  if (setup.contact_irregularity.empty()) return;
+  if (setup.contact_irregularity.size() != contacts)
+    throw std::invalid_argument("simulation: contact_irregularity has " +
+                                std::to_string(setup.contact_irregularity.size()) +
+                                " contacts, the vehicle " + std::to_string(contacts));
+  for (const auto& r : setup.contact_irregularity)
+    if (r.size() != setup.steps + 1)
+      throw std::invalid_argument(
+          "simulation: contact_irregularity needs steps + 1 = " + std::to_string(setup.steps + 1) +
+          " samples per contact, one has " + std::to_string(r.size()));
+}
+
 void check_forces(const SimulationSetup& setup) {
   for (const auto& f : setup.forces) {
     if (f.force.size() != setup.steps + 1)

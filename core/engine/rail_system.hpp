@@ -41,4 +41,9 @@ void foundation_at_nodes(const TrackModel& track, std::vector<double>& k, std::v
 /// std::invalid_argument otherwise.
 void check_forces(const SimulationSetup& setup);
 
+/// Checks the setup's contact irregularity (none, or one series of exactly steps + 1 samples per
+/// contact of a vehicle with `contacts` contacts); throws std::invalid_argument otherwise. Both
+/// engines call it, so they accept the same series.
+void check_contact_irregularity(const SimulationSetup& setup, std::size_t contacts);
+
 }  // namespace trackdyn::engine

@@ -619,16 +619,9 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.contact_position.assign(s.nc, 0.0);
   s.contact_rail_w.assign(s.nc, 0.0);
   s.rough.assign(s.nc, 0.0);
-  if (!setup_.contact_irregularity.empty()) {
-    if (setup_.contact_irregularity.size() != s.nc)
-      throw std::invalid_argument("simulation: contact_irregularity has " +
-                                  std::to_string(setup_.contact_irregularity.size()) +
-                                  " contacts, the vehicle " + std::to_string(s.nc));
-    for (const auto& r : setup_.contact_irregularity)
-      if (r.size() != setup_.steps + 1)
-        throw std::invalid_argument("simulation: contact_irregularity needs steps + 1 samples per contact");
+  check_contact_irregularity(setup_, s.nc);
+  if (!setup_.contact_irregularity.empty())
     for (std::size_t j = 0; j < s.nc; ++j) s.rough[j] = setup_.contact_irregularity[j][0];
-  }
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
   check_forces(setup_);
   s.force_position.assign(setup_.forces.size(), 0.0);

@@ -220,3 +220,26 @@ TEST_CASE("general engine: reproduces the fast engine with a half car on an irre
   CHECK(dw < 1e-6);
   CHECK(dz < 1e-6);
 }
+
+TEST_CASE("general engine: both engines accept the same contact irregularity and refuse the same") {
+  // One series of steps + 1 samples per contact (the seed's single wheel) runs in both; a series one
+  // sample longer is refused by both, with the counts (the general engine used to accept it).
+  auto s = seed_setup(40.0, 0.1, 2e-5, false, 0.002);
+  s.contact_irregularity.assign(1, std::vector<double>(s.steps + 2, 0.0));
+  std::string fast_error, general_error;
+  try {
+    engine::Simulation sim(s);
+  } catch (const std::invalid_argument& e) {
+    fast_error = e.what();
+  }
+  try {
+    engine::GeneralSimulation sim(s);
+  } catch (const std::invalid_argument& e) {
+    general_error = e.what();
+  }
+  CHECK(fast_error.find("needs steps + 1 = " + std::to_string(s.steps + 1)) != std::string::npos);
+  CHECK(general_error == fast_error);
+  s.contact_irregularity.assign(1, std::vector<double>(s.steps + 1, 0.0));
+  CHECK_NOTHROW(engine::Simulation{s});
+  CHECK_NOTHROW(engine::GeneralSimulation{s});
+}
