@@ -544,7 +544,7 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.force_point_n = s.force_point;
   s.initial_state(setup_, s0);
 
-  s.solver = solver::make_spd_solver(solver::SolverKind::banded);
+  s.solver = solver::make_spd_solver(setup_.solver.linear_solver);  // the scenario's linear_solver
   if (s.explicit_scheme) {
     // Stability: omega_max^2, the largest eigenvalue of (K + link stiffness) x = omega^2 M x (LAPACK,
     // solver/band_eigen.hpp); a constrained DOF is an identity row of both (eigenvalue 1).

@@ -830,6 +830,20 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
                          {"modified", "full"}, "modified") == "full";
   s.sparse_solver = r.word("linear_solver", "banded LAPACK or general sparse CHOLMOD", {"banded", "sparse"},
                            "banded") == "sparse";
+  // Full Newton (the tangent refactorised every iteration) exists on the fast engine only; the
+  // general engine (a discrete track, or a scheme other than Newmark) iterates with its fixed
+  // matrix, so the key would do nothing there.
+  const bool general =
+      s.foundation == FoundationType::discrete || s.scheme.kind != integrator::SchemeKind::newmark;
+  if (s.full_newton && general)
+    throw InputError(
+        r.where("newton") +
+        "key 'integrator.newton' = \"full\": full Newton runs only for Newmark on a "
+        "continuous or nodal foundation; " +
+        (s.foundation == FoundationType::discrete ? std::string("a discrete track")
+                                                  : std::string("this scheme")) +
+        " runs on the general engine, which iterates with a fixed matrix (modified Newton): remove "
+        "the key or set \"modified\"");
   s.max_deflection = r.real("max_deflection", "m",
                             "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
   r.finish({"scheme", "time_step", "duration", "beta", "gamma", "alpha", "rho_inf", "zhai_psi", "zhai_phi",

@@ -196,6 +196,16 @@ TEST_CASE("general engine: a pad at every node on rigid sleepers is the nodal fo
   MESSAGE("pads at every node vs nodal foundation: contact force " << df << ", deflection " << dw);
   CHECK(df < 1e-4);
   CHECK(dw < 1e-4);
+  // The scenario's linear_solver reaches the general engine: CHOLMOD's sparse Cholesky solves the
+  // same SPD systems as the banded LAPACK one, to rounding (the discrete track's DOF numbering
+  // leaves the system banded, so both apply).
+  auto sparse = disc;
+  sparse.solver.linear_solver = solver::SolverKind::sparse;
+  const auto gs = run_trace(sparse, 6.0);
+  const double ds_f = max_rel_diff(gen.contact_force, gs.contact_force);
+  MESSAGE("discrete track, sparse against banded solver: contact force " << ds_f);
+  CHECK(ds_f < 1e-9);
+  CHECK(ds_f > 0.0);  // a different factorisation (the key is not ignored): not bit-identical
 }
 
 TEST_CASE("general engine: reproduces the fast engine with a half car on an irregular non-linear track") {
