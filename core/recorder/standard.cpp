@@ -119,9 +119,10 @@ void FoundationRecorder::record(const StepView& v) {
   csv_.row(row_);
 }
 
-SummaryRecorder::SummaryRecorder(double rail_length, double duration, double dt)
-    : xm_(0.5 * rail_length), duration_(duration), dt_(dt) {
-  entry_a_.reserve(static_cast<std::size_t>(duration / 3.0 / dt) + 2);
+SummaryRecorder::SummaryRecorder(double rail_length, double duration, double dt,
+                                 const SummaryWindows& windows)
+    : xm_(0.5 * rail_length), duration_(duration), dt_(dt), windows_(windows) {
+  entry_a_.reserve(static_cast<std::size_t>(windows.entry_fraction * duration / dt) + 2);
 }
 
 void SummaryRecorder::record(const StepView& v) {
@@ -129,12 +130,12 @@ void SummaryRecorder::record(const StepView& v) {
   const double acc = v.rail_field(v.a, xm_);
   max_w_ = std::max(max_w_, w);
   if (arrival_ < 0.0 && std::abs(acc) > 1e-3) arrival_ = v.time;
-  const double t_entry = duration_ / 3.0;
+  const double t_entry = windows_.entry_fraction * duration_;
   if (v.time <= t_entry + 0.5 * dt_) {
     entry_a_.push_back(acc);
     max_a_entry_ = std::max(max_a_entry_, std::abs(acc));
   }
-  if (v.time >= 2.0 * t_entry - 0.5 * dt_) {
+  if (v.time >= windows_.exit_fraction * duration_ - 0.5 * dt_) {
     sum_a2_exit_ += acc * acc;
     ++n_exit_;
   }
@@ -144,11 +145,12 @@ void SummaryRecorder::record(const StepView& v) {
     const double xw = wheel ? v.contact_position[0] : v.load_position[0];
     const bool on_rail = xw >= 0.0 && xw <= v.mesh->length;
     const double w_under = wheel ? v.contact_rail_deflection[0] : (on_rail ? v.rail_field(v.u, xw) : 0.0);
-    if (std::abs(xw - xm_) <= 14.0) {
+    if (std::abs(xw - xm_) <= windows_.contact_half_width) {
       sum_contact_w_ += w_under;
       ++n_contact_;
     }
-    if (std::abs(xw - xm_) <= 5.6) max_a_passage_ = std::max(max_a_passage_, std::abs(acc));
+    if (std::abs(xw - xm_) <= windows_.passage_half_width)
+      max_a_passage_ = std::max(max_a_passage_, std::abs(acc));
     const double z = wheel ? v.z[v.contact_dof[0]] : w_under;
     if (v.time >= 0.05 - 0.5 * dt_ && v.time <= t_entry - 0.01 + 0.5 * dt_) {
       if (wheel_t0_ < 0.0) wheel_t0_ = v.time;

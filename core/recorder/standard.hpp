@@ -16,6 +16,7 @@
 
 #include "io/csv_writer.hpp"
 #include "recorder/recorder.hpp"
+#include "recorder/summary_windows.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -91,28 +92,33 @@ class FoundationRecorder final : public Recorder {
   std::vector<double> row_;
 };
 
-/// Summary metrics about the rail's mid-span (x_m = L/2) and wheel 0:
+/// Summary metrics about the rail's mid-span (x_m = L/2) and wheel 0, in the windows W
+/// (recorder/summary_windows.hpp; the defaults, the seed study's, in brackets):
 ///   max_midspan_deflection_m                   max w(x_m, t)
-///   mean_contact_deflection_m                  mean rail w under the wheel while |x_w - x_m| <= 14 m
-///   max_midspan_acceleration_passage_m_per_s2  max |a(x_m)| while |x_w - x_m| <= 5.6 m
+///   mean_contact_deflection_m                  mean rail w under the wheel while |x_w - x_m| <=
+///                                              W.contact_half_width [14 m]
+///   max_midspan_acceleration_passage_m_per_s2  max |a(x_m)| while |x_w - x_m| <= W.passage_half_width
+///                                              [5.6 m]
 ///   entry_arrival_time_s                       first t with |a(x_m)| > 1e-3 m/s^2
-///   entry_frequency_Hz                         dominant frequency of a(x_m) in [0, T/3]
+///   entry_frequency_Hz                         dominant frequency of a(x_m) in [0, e T]
 ///   wheelset_frequency_Hz                      dominant frequency of the detrended wheel
-///                                              displacement in [0.05 s, T/3 - 0.01 s]
-///   max_midspan_acceleration_entry_m_per_s2    max |a(x_m)| in [0, T/3] (entry transient)
-///   rms_midspan_acceleration_exit_m_per_s2     rms of a(x_m) in [2T/3, T] (what is left of it)
+///                                              displacement in [0.05 s, e T - 0.01 s]
+///   max_midspan_acceleration_entry_m_per_s2    max |a(x_m)| in [0, e T] (entry transient)
+///   rms_midspan_acceleration_exit_m_per_s2     rms of a(x_m) in [x T, T] (what is left of it)
+/// with e = W.entry_fraction [1/3], x = W.exit_fraction [2/3] and T the duration.
 /// plus max/min contact force (over the samples with the wheel on the rail [0, L]: a wheel that has
 /// left it carries nothing) and max wheel displacement. Without wheels (point forces only) the
 /// wheel metrics are those of force 0: the rail deflection under it (mean_contact_deflection_m,
 /// max_wheelset_displacement_m) and its magnitude (max/min contact force).
 class SummaryRecorder final : public Recorder {
  public:
-  SummaryRecorder(double rail_length, double duration, double dt);
+  SummaryRecorder(double rail_length, double duration, double dt, const SummaryWindows& windows = {});
   void record(const StepView& view) override;
   [[nodiscard]] nlohmann::json metrics() const;
 
  private:
   double xm_, duration_, dt_;
+  SummaryWindows windows_;
   double max_w_ = -1e300, sum_contact_w_ = 0.0, max_a_passage_ = 0.0, arrival_ = -1.0;
   double max_fc_ = 0.0, min_fc_ = 1e300, max_z_ = -1e300;
   double max_a_entry_ = 0.0, sum_a2_exit_ = 0.0;

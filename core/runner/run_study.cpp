@@ -113,7 +113,8 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
           owned.emplace_back(std::make_unique<recorder::SleeperRecorder>(dir, "", 0.0, s.record_every))
               .get()));
   }
-  auto summary_owned = std::make_unique<recorder::SummaryRecorder>(s.length, s.duration, s.dt);
+  auto summary_owned =
+      std::make_unique<recorder::SummaryRecorder>(s.length, s.duration, s.dt, s.summary_windows);
   recorder::SummaryRecorder* summary = summary_owned.get();
   owned.push_back(std::move(summary_owned));
   std::vector<recorder::Recorder*> recorders;

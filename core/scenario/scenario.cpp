@@ -893,7 +893,28 @@ void read_output(Reader& root, Scenario& s) {
   s.foundation_forces = r.flag("foundation_forces", "write foundation_forces.csv (all nodes)", false);
   s.foundation_every = static_cast<std::size_t>(
       r.integer("foundation_every", "steps between foundation_forces.csv rows", 100, 1, 1000000));
-  r.finish({"probes", "record_every", "foundation_forces", "foundation_every"});
+  s.summary_windows = {};
+  if (auto w = r.table("summary", false, "the measurement windows of summary.json")) {
+    auto& sw = s.summary_windows;
+    sw.contact_half_width = w->real("contact_window", "m",
+                                    "mean rail deflection under wheel 0 while it is this close to mid-span",
+                                    sw.contact_half_width, 0.0, inf);
+    sw.passage_half_width = w->real("passage_window", "m",
+                                    "largest mid-span acceleration while wheel 0 is this close to mid-span",
+                                    sw.passage_half_width, 0.0, inf);
+    sw.entry_fraction = w->real("entry_fraction", "-", "entry window [0, entry_fraction x duration]",
+                                sw.entry_fraction, 1e-6, 1.0);
+    sw.exit_fraction = w->real("exit_fraction", "-", "exit window [exit_fraction x duration, duration]",
+                               sw.exit_fraction, 0.0, 1.0 - 1e-6);
+    if (sw.exit_fraction < sw.entry_fraction)
+      throw InputError(w->where("exit_fraction") + "key '" + w->path("exit_fraction") +
+                       "': " + io::number_text(sw.exit_fraction, 4) +
+                       " starts the exit window before the entry window ends (" +
+                       io::number_text(sw.entry_fraction, 4) + "); allowed: exit_fraction >= entry_fraction");
+    w->finish({"contact_window", "passage_window", "entry_fraction", "exit_fraction"});
+    r.resolved["summary"] = w->resolved;
+  }
+  r.finish({"probes", "record_every", "foundation_forces", "foundation_every", "summary"});
   root.resolved["output"] = r.resolved;
 }
 
@@ -1451,7 +1472,9 @@ std::string describe_keys() {
               half_waves (1), velocity_amplitude (m/s, 0), or file (CSV x_m,deflection_m[,slope_rad]
               [,velocity_m_per_s] covering [0, length]; continuous or nodal foundations)
 [output]      [[output.probes]] name, position (m); record_every (1); foundation_forces (false);
-              foundation_every (100); point forces write force_<i>.csv
+              foundation_every (100); point forces write force_<i>.csv;
+              [output.summary] the windows of summary.json: contact_window (m, 14), passage_window
+              (m, 5.6), entry_fraction (1/3), exit_fraction (2/3) (the seed study's)
 [[variants]]  name (required) + any keys above, overriding the base scenario
 [sweep]       (`trackdyn sweep FILE --out DIR`; `trackdyn run` refuses a file with [sweep])
               mode ("grid" | "zip" | "random", "grid"); random: draws (required), seed (1)

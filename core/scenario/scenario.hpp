@@ -9,6 +9,7 @@
 #include "integrator/scheme.hpp"
 #include "irregularity/irregularity.hpp"
 #include "plugin/registry.hpp"
+#include "recorder/summary_windows.hpp"
 #include "scenario/input_error.hpp"
 #include "temperature/shift_keys.hpp"
 #include "track/beam.hpp"
@@ -140,6 +141,7 @@ struct Scenario {
   std::size_t record_every = 1;
   bool foundation_forces = false;  ///< write foundation_forces.csv (all nodes, decimated)
   std::size_t foundation_every = 100;
+  recorder::SummaryWindows summary_windows;  ///< [output.summary]; absent: the seed study's windows
 
   nlohmann::json resolved;                   ///< the scenario with defaults, as read
   std::map<std::string, std::string> units;  ///< unit of every real value read, by key path

@@ -68,3 +68,21 @@ TEST_CASE("summary: point forces report force 0 as the wheel") {
   CHECK(m["max_wheelset_displacement_m"] == doctest::Approx(1e-3).epsilon(1e-12));
   CHECK(m["mean_contact_deflection_m"] == doctest::Approx(1e-3).epsilon(1e-12));
 }
+
+TEST_CASE("summary: the contact window is an option, the seed's 14 m by default") {
+  // The rail deflection under the wheel is 1 mm at x = 1 m (4 m from mid-span) and 3 mm at 4 m
+  // (1 m from it): the default 14 m window averages both (2 mm), a 2 m window only the second.
+  View s;
+  const auto run = [&](const recorder::SummaryWindows& w) {
+    recorder::SummaryRecorder summary(10.0, 0.05, 0.01, w);
+    s.w[0] = 1e-3;
+    summary.record(s.view(0, 1.0, 50e3));
+    s.w[0] = 3e-3;
+    summary.record(s.view(1, 4.0, 50e3));
+    return summary.metrics()["mean_contact_deflection_m"].get<double>();
+  };
+  CHECK(run({}) == doctest::Approx(2e-3).epsilon(1e-12));
+  recorder::SummaryWindows narrow;
+  narrow.contact_half_width = 2.0;
+  CHECK(run(narrow) == doctest::Approx(3e-3).epsilon(1e-12));
+}
