@@ -110,18 +110,17 @@ int cmd_spectrogram(const std::string& file, const std::string& column, double w
                     double fmax, const std::string& out) {
   io::CsvReader csv(file, "cannot read the signal: the file could not be opened");
   io::CsvLine line;
-  if (!csv.header(line)) throw scenario::InputError(file + ": no header line");
+  if (!csv.header(line)) throw input::InputError(file + ": no header line");
   const auto col = io::column_index(line.cells, column);
   const auto time_col = io::column_index(line.cells, "time_s");
   if (!col)
-    throw scenario::InputError(csv.at(line.number) + "no column '" + column + "' in header '" + line.text +
-                               "'");
-  if (!time_col) throw scenario::InputError(csv.at(line.number) + "no column 'time_s'");
+    throw input::InputError(csv.at(line.number) + "no column '" + column + "' in header '" + line.text + "'");
+  if (!time_col) throw input::InputError(csv.at(line.number) + "no column 'time_s'");
   std::vector<double> t, x;
   const std::size_t width = line.cells.size();
   while (csv.next(line)) {
     if (line.cells.size() != width)
-      throw scenario::InputError(
+      throw input::InputError(
           csv.at(line.number) + "expected " + std::to_string(width) + " values, found " +
           std::to_string(line.cells.size()) +
           (line.cells.size() > width ? " (a decimal comma? use '.' for decimals)" : " (a truncated line?)"));
@@ -129,14 +128,14 @@ int cmd_spectrogram(const std::string& file, const std::string& column, double w
       const std::string& cell = line.cells[c];
       const auto v = io::parse_number(cell);
       if (!v)
-        throw scenario::InputError(csv.at(line.number) + "column '" + (c == *col ? column : "time_s") +
-                                   "': not a number: '" + cell + "'");
+        throw input::InputError(csv.at(line.number) + "column '" + (c == *col ? column : "time_s") +
+                                "': not a number: '" + cell + "'");
       (c == *col ? x : t).push_back(*v);
     }
   }
   if (t.size() < 3)
-    throw scenario::InputError(file + ": " + std::to_string(t.size()) +
-                               " rows; a spectrogram needs at least 3 (and a window's worth)");
+    throw input::InputError(file + ": " + std::to_string(t.size()) +
+                            " rows; a spectrogram needs at least 3 (and a window's worth)");
   const double dt = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   const auto spec = analysis::spectrogram(x, dt, t.front(), window, overlap);
   analysis::write_spectrogram_csv(spec, out, fmax);
@@ -376,14 +375,14 @@ int main(int argc, char** argv) {
       try {
         sp = irregularity::spectrum(irr_spectrum);
       } catch (const std::invalid_argument& e) {
-        throw scenario::InputError(std::string("irregularity --spectrum: ") + e.what());
+        throw input::InputError(std::string("irregularity --spectrum: ") + e.what());
       }
       if (!(irr_o.x_end > irr_o.x_start))
-        throw scenario::InputError("irregularity: --to must be larger than --from");
+        throw input::InputError("irregularity: --to must be larger than --from");
       if (!irrc->count("--wavelength-min")) irr_o.lambda_min = sp.lambda_min;
       if (!irrc->count("--wavelength-max")) irr_o.lambda_max = sp.lambda_max;
       if (!(irr_o.lambda_max > irr_o.lambda_min && irr_o.lambda_min > 0.0))
-        throw scenario::InputError("irregularity: need 0 < --wavelength-min < --wavelength-max");
+        throw input::InputError("irregularity: need 0 < --wavelength-min < --wavelength-max");
       const auto p = irregularity::random_profile(sp, irr_o);
       irregularity::Profile rows;
       rows.x0 = irr_o.x_start;
@@ -421,7 +420,7 @@ int main(int argc, char** argv) {
     if (*sweepc && !sweep_collect.empty()) {
       if (!sweep_file.empty() || sweepc->count("--out") || sweepc->count("--shard") ||
           sweepc->count("--jobs"))
-        throw scenario::InputError(
+        throw input::InputError(
             "sweep --collect DIR takes no FILE, --out, --shard or --jobs: it summarises the cases found in "
             "DIR");
       return sweep::run_collect(sweep_collect, !sweep_no_figure, sweep_rq.quiet);
@@ -429,7 +428,7 @@ int main(int argc, char** argv) {
     const plugin::Registry registry(plugin::Registry::default_folders(extra));
     if (*sweepc) {
       if (sweep_file.empty() || sweep_rq.out.empty())
-        throw scenario::InputError(
+        throw input::InputError(
             "sweep: give the scenario FILE and --out DIR (or --collect DIR to summarise)");
       io::install_interrupt_handlers();
       sweep_rq.file = sweep_file;
@@ -503,7 +502,7 @@ int main(int argc, char** argv) {
       if (!quiet) spdlog::info("results in {}", out_dir);
       return 0;
     }
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const plugin::PluginError& e) {

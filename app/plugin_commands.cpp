@@ -1,7 +1,7 @@
 #include "plugin_commands.hpp"
 
+#include "input/input_error.hpp"
 #include "io/text.hpp"
-#include "scenario/input_error.hpp"
 #include "template_files.hpp"
 
 #include <trackdyn/sdk/contract.hpp>
@@ -68,12 +68,12 @@ void new_plugin_project(const std::string& name, const fs::path& dir, const std:
                               std::isdigit(static_cast<unsigned char>(c)) || c == '_';
                      });
   if (!valid)
-    throw scenario::InputError(
+    throw input::InputError(
         "plugins new: '" + name +
         "' is not a law name: use lower-case letters, digits and '_', starting with a letter");
   std::error_code ec;
   if (fs::exists(dir, ec))
-    throw scenario::InputError("plugins new: '" + dir.string() + "' exists; name a new folder with --dir");
+    throw input::InputError("plugins new: '" + dir.string() + "' exists; name a new folder with --dir");
   // The files: the template's, or (--from) the example's source, README and scenarios with the
   // template's CMakeLists.txt.
   std::vector<std::pair<std::string, std::string>> files;
@@ -90,9 +90,9 @@ void new_plugin_project(const std::string& name, const fs::path& dir, const std:
       for (const auto& entry : fs::directory_iterator(examples_folder(), ec))
         if (fs::is_regular_file(entry.path() / (entry.path().filename().string() + ".cpp"), ec))
           available += " " + entry.path().filename().string();
-      throw scenario::InputError(
-          "plugins new --from " + from + ": no example law '" + from + "' in " + examples_folder().string() +
-          " (available:" + (available.empty() ? std::string(" none") : available) + ")");
+      throw input::InputError("plugins new --from " + from + ": no example law '" + from + "' in " +
+                              examples_folder().string() +
+                              " (available:" + (available.empty() ? std::string(" none") : available) + ")");
     }
     const auto renamed = [&](std::string text) {
       replace_all(text, "trackdyn." + from, "example." + name);
@@ -137,32 +137,32 @@ int check_plugin_law(const plugin::Registry& registry, const std::string& name, 
     std::size_t k = 0;
     while (k < schema.size() && key != schema[k].name) ++k;
     if (eq == std::string::npos || k == schema.size())
-      throw scenario::InputError("--set '" + setting + "': expected KEY=VALUE with KEY a parameter of law '" +
-                                 name + "' (see `trackdyn plugins describe " + name + "`)");
+      throw input::InputError("--set '" + setting + "': expected KEY=VALUE with KEY a parameter of law '" +
+                              name + "' (see `trackdyn plugins describe " + name + "`)");
     if (schema[k].kind == TD_PARAM_CHOICE) {
       const auto words = io::split(schema[k].choices ? schema[k].choices : "", '|');
       const auto it = std::find(words.begin(), words.end(), value);
       if (it == words.end())
-        throw scenario::InputError("--set " + key + ": '" + value + "' is not one of " + schema[k].choices);
+        throw input::InputError("--set " + key + ": '" + value + "' is not one of " + schema[k].choices);
       values[k] = static_cast<double>(it - words.begin());
     } else {
       char* end = nullptr;
       values[k] = std::strtod(value.c_str(), &end);
       if (value.empty() || *end != '\0' || !std::isfinite(values[k]) || values[k] < schema[k].lower ||
           values[k] > schema[k].upper)
-        throw scenario::InputError("--set " + key + ": '" + value + "' is not a number in [" +
-                                   std::to_string(schema[k].lower) + ", " + std::to_string(schema[k].upper) +
-                                   "] " + schema[k].unit);
+        throw input::InputError("--set " + key + ": '" + value + "' is not a number in [" +
+                                std::to_string(schema[k].lower) + ", " + std::to_string(schema[k].upper) +
+                                "] " + schema[k].unit);
     }
     given[k] = true;
   }
   for (std::size_t k = 0; k < schema.size(); ++k)
     if (schema[k].required && !given[k])
-      throw scenario::InputError("law '" + name + "' needs a value for '" + schema[k].name + "' (" +
-                                 schema[k].unit + "): --set " + schema[k].name + "=VALUE");
+      throw input::InputError("law '" + name + "' needs a value for '" + schema[k].name + "' (" +
+                              schema[k].unit + "): --set " + schema[k].name + "=VALUE");
   if (const auto violated = law.violated_relation(values))
-    throw scenario::InputError("plugins check " + name + ": the values given " + *violated +
-                               " (change them with --set)");
+    throw input::InputError("plugins check " + name + ": the values given " + *violated +
+                            " (change them with --set)");
   sdk::ContractOptions options;
   const double us = request.u_scale;
   options.u_scale = us;

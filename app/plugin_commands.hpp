@@ -16,7 +16,7 @@ namespace trackdyn::app {
 /// ([a-z][a-z0-9_]*). With `from` (a built-in law, e.g. "bouc_wen"): its source and README from the
 /// installed examples (share/trackdyn/examples/<law>/, or plugins/<law>/ of the source tree) with
 /// the law renamed to `name` and its plugin id to "example.<name>", the template's CMakeLists.txt,
-/// and the law's lab protocol and passage when it has them. Throws scenario::InputError for a bad
+/// and the law's lab protocol and passage when it has them. Throws input::InputError for a bad
 /// name, an existing folder or an unknown example.
 void new_plugin_project(const std::string& name, const std::filesystem::path& dir,
                         const std::string& from = "");
@@ -39,7 +39,7 @@ struct CheckRequest {
 };
 
 /// Run sdk::check_law on the law `name` with its defaults overridden by the request's settings.
-/// Values outside the schema or violating a relation are refused (scenario::InputError). Prints the
+/// Values outside the schema or violating a relation are refused (input::InputError). Prints the
 /// notes and failures; returns 0 when the law passes, 3 when a check fails.
 int check_plugin_law(const plugin::Registry& registry, const std::string& name, const CheckRequest& request);
 

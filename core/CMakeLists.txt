@@ -19,8 +19,8 @@ add_library(trackdyn_core STATIC
   engine/general_simulation.cpp
   engine/rail_system.cpp
   engine/static_equilibrium.cpp
-  scenario/input_error.cpp
-  scenario/reader.cpp
+  input/input_error.cpp
+  input/reader.cpp
   scenario/scenario.cpp
   model/build.cpp
   irregularity/irregularity.cpp
@@ -87,7 +87,7 @@ set(TRACKDYN_READER_COVERAGE_FLAGS "" CACHE STRING
     "Extra compile flags for the reader sources only (the fuzzers' coverage)")
 if(TRACKDYN_READER_COVERAGE_FLAGS)
   separate_arguments(_td_cov UNIX_COMMAND "${TRACKDYN_READER_COVERAGE_FLAGS}")
-  file(GLOB _td_reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
+  file(GLOB _td_reader_sources ${CMAKE_CURRENT_SOURCE_DIR}/scenario/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/input/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/*.cpp
        ${CMAKE_CURRENT_SOURCE_DIR}/plugin/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lab/measured_*.cpp)
   set_source_files_properties(${_td_reader_sources} PROPERTIES COMPILE_OPTIONS "${_td_cov}")
 endif()

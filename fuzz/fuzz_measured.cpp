@@ -2,13 +2,13 @@
 // 0 a measured table (comma- or tab-separated, SI or DMA headers), 1 a time-history record, 2 an
 // index (.toml: a tables index or a histories index, through read_measured_data) beside a fixed
 // table t.tsv and a fixed history h.csv it may name. Every input must either read or be refused
-// with scenario::InputError; anything else (a crash, a sanitizer report, another exception) is a bug.
+// with input::InputError; anything else (a crash, a sanitizer report, another exception) is a bug.
 //   build-fuzz/fuzz/fuzz_measured fuzz/corpus/measured -max_total_time=60
 #include "fuzz_file.hpp"
+#include "input/input_error.hpp"
 #include "lab/measured_data.hpp"
 #include "lab/measured_histories.hpp"
 #include "lab/measured_table.hpp"
-#include "scenario/input_error.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -50,7 +50,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)trackdyn::lab::read_history(file.path());
     else
       (void)trackdyn::lab::read_measured_data(file.path());
-  } catch (const trackdyn::scenario::InputError&) {
+  } catch (const trackdyn::input::InputError&) {
   }
   return 0;
 }

@@ -1,5 +1,6 @@
 #include "diagnose/campaign.hpp"
 
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/json_file.hpp"
 #include "io/text.hpp"
@@ -7,7 +8,6 @@
 #include "lab/periodic_fit.hpp"
 #include "plugin/provenance.hpp"
 #include "random/rng.hpp"
-#include "scenario/reader.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -27,7 +27,7 @@
 namespace trackdyn::diagnose {
 
 namespace fs = std::filesystem;
-using scenario::InputError;
+using input::InputError;
 
 namespace {
 
@@ -448,7 +448,7 @@ scenario::LawChoice instantiate(const TruthLaw& truth, const plugin::Registry& r
   toml::table t;
   t.insert("law", truth.law);
   t.insert("parameters", std::move(params));
-  scenario::Reader r({&t}, "truth", "truth law '" + truth.law + "'");
+  input::Reader r({&t}, "truth", "truth law '" + truth.law + "'");
   r.expect({"law", "parameters"});
   scenario::LawChoice choice = scenario::read_law(r, registry);
   r.finish({"law", "parameters"});

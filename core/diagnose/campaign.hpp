@@ -51,7 +51,7 @@
 //     points). Below |dx_c| = 0.2 (< 11 %) it is not reliably detectable at 3 % noise without
 //     replicates (bench/bench_diagnose measured 1 in 3 at |dx_c| ~ 0.16), so the draw starts there.
 //   - several: zener_extended with all of them.
-// zener_extended is a separate plugin; a campaign that needs it fails (scenario::InputError naming
+// zener_extended is a separate plugin; a campaign that needs it fails (input::InputError naming
 // the law and what is there) when it is not built.
 #pragma once
 
@@ -163,7 +163,7 @@ struct TruthLaw {
 [[nodiscard]] std::vector<std::pair<std::string, ParameterValue>> law_parameters(
     const plugin::LawInstance& instance);
 
-/// The truth's law validated against its schema and instantiated (errors: scenario::InputError,
+/// The truth's law validated against its schema and instantiated (errors: input::InputError,
 /// plugin::PluginError for a law that is not there).
 [[nodiscard]] scenario::LawChoice instantiate(const TruthLaw& truth, const plugin::Registry& registry);
 
@@ -190,7 +190,7 @@ struct Campaign {
 /// Called after each bench test: (tests done, tests in all, the test).
 using CampaignProgress = std::function<void(std::size_t, std::size_t, const lab::HarmonicTest&)>;
 
-/// Run the truth on the bench and measure it. Throws scenario::InputError (a protocol or noise
+/// Run the truth on the bench and measure it. Throws input::InputError (a protocol or noise
 /// out of range, replicates of a noise-free campaign), plugin::PluginError, std::runtime_error
 /// (a bench test that fails or does not reach steady state).
 [[nodiscard]] Campaign make_campaign(const TruthLaw& truth, const CampaignProtocol& protocol,

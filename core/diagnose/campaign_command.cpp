@@ -1,7 +1,7 @@
 #include "diagnose/campaign_command.hpp"
 
+#include "input/reader.hpp"
 #include "io/fnv1a.hpp"
-#include "scenario/reader.hpp"
 
 #include <iostream>
 #include <limits>
@@ -9,14 +9,14 @@
 namespace trackdyn::diagnose {
 
 namespace fs = std::filesystem;
-using scenario::InputError;
+using input::InputError;
 
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr long long kMaxSeed = 1LL << 62;
 
-std::vector<Effect> read_effects(scenario::Reader& draw) {
+std::vector<Effect> read_effects(input::Reader& draw) {
   draw.consume("effects");
   std::vector<Effect> out;
   const toml::node* n = draw.node("effects");
@@ -27,22 +27,22 @@ std::vector<Effect> read_effects(scenario::Reader& draw) {
   if (arr == nullptr)
     throw InputError(draw.where("effects") + "key '" + draw.path("effects") +
                      "': expected a list of effects (" + allowed + "; [] for none), found " +
-                     scenario::type_name(*n));
+                     input::type_name(*n));
   nlohmann::json resolved = nlohmann::json::array();
   for (const auto& item : *arr) {
     const auto* s = item.as_string();
     const std::optional<Effect> e = s ? parse_effect(s->get()) : std::nullopt;
     if (!e) {
-      const std::string found = s ? "\"" + s->get() + "\"" : scenario::type_name(item);
-      std::string guess = s ? scenario::closest(s->get(), effect_names()) : "";
+      const std::string found = s ? "\"" + s->get() + "\"" : input::type_name(item);
+      std::string guess = s ? input::closest(s->get(), effect_names()) : "";
       for (const auto& name : effect_names())  // "amplitude" for "amplitude_dependence"
         if (s && guess.empty() && !s->get().empty() && name.rfind(s->get(), 0) == 0) guess = name;
-      throw InputError(scenario::where(item, draw.file()) + "key '" + draw.path("effects") + "': " + found +
+      throw InputError(input::where(item, draw.file()) + "key '" + draw.path("effects") + "': " + found +
                        " is not an effect; use any of " + allowed +
                        (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)"));
     }
     if (std::find(out.begin(), out.end(), *e) != out.end())
-      throw InputError(scenario::where(item, draw.file()) + "key '" + draw.path("effects") + "': \"" +
+      throw InputError(input::where(item, draw.file()) + "key '" + draw.path("effects") + "': \"" +
                        to_string(*e) + "\" is listed twice");
     out.push_back(*e);
     resolved.push_back(to_string(*e));
@@ -51,10 +51,10 @@ std::vector<Effect> read_effects(scenario::Reader& draw) {
   return out;
 }
 
-void read_protocol(scenario::Reader& root, CampaignProtocol& p) {
+void read_protocol(input::Reader& root, CampaignProtocol& p) {
   static const toml::table empty;
   auto opt = root.table("protocol", false, "the test matrix and the bench numerics");
-  scenario::Reader r = opt ? *opt : scenario::Reader({&empty}, "protocol", root.file());
+  input::Reader r = opt ? *opt : input::Reader({&empty}, "protocol", root.file());
   const std::vector<std::string> keys{"design",     "sample_length", "preloads",        "frequencies",
                                       "amplitudes", "temperatures",  "control",         "jitter",
                                       "cycles",     "settle_cycles", "steps_per_cycle", "steady_tolerance",
@@ -126,10 +126,10 @@ void read_protocol(scenario::Reader& root, CampaignProtocol& p) {
   root.resolved["protocol"] = r.resolved;
 }
 
-void read_noise(scenario::Reader& root, CampaignNoise& n) {
+void read_noise(input::Reader& root, CampaignNoise& n) {
   static const toml::table empty;
   auto opt = root.table("noise", false, "the measurement noise");
-  scenario::Reader r = opt ? *opt : scenario::Reader({&empty}, "noise", root.file());
+  input::Reader r = opt ? *opt : input::Reader({&empty}, "noise", root.file());
   const std::vector<std::string> keys{"relative", "absolute_k", "absolute_c", "signal", "replicates", "seed"};
   r.expect(keys);
   const CampaignNoise d;
@@ -156,11 +156,11 @@ void read_noise(scenario::Reader& root, CampaignNoise& n) {
 
 CampaignInput load_campaign_input(const fs::path& file, const plugin::Registry& registry) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "campaign");
+  toml::table doc = input::parse_toml_file(file, "campaign");
   CampaignInput in;
   in.file = file;
   const std::vector<std::string> root_keys{"description", "truth", "draw", "protocol", "noise", "output"};
-  scenario::Reader root({&doc}, "", f);
+  input::Reader root({&doc}, "", f);
   root.expect(root_keys);
   root.text("description", "free text", "", false);
   if (root.has("truth") && root.has("draw"))
@@ -202,7 +202,7 @@ CampaignInput load_campaign_input(const fs::path& file, const plugin::Registry& 
   }
   static const toml::table empty;
   auto opt = root.table("output", false, "what is written");
-  scenario::Reader out = opt ? *opt : scenario::Reader({&empty}, "output", f);
+  input::Reader out = opt ? *opt : input::Reader({&empty}, "output", f);
   out.expect({"histories"});
   in.histories = out.flag("histories", "also write histories/ (index.toml + one CSV per row)", false);
   out.finish({"histories"});

@@ -14,7 +14,7 @@
 //                noise on the histories, x each signal's amplitude), replicates (1), seed (1)
 //   [output]     histories (false): also DIR/histories/ (index.toml + one CSV per row)
 //
-// Errors name file:line:column, the key, the value and the allowed range (scenario::InputError,
+// Errors name file:line:column, the key, the value and the allowed range (input::InputError,
 // exit code 2); nothing is written on any error. Progress goes to stderr unless quiet.
 #pragma once
 

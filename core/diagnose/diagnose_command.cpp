@@ -4,6 +4,8 @@
 #include "diagnose/diagnose_figures.hpp"
 #include "diagnose/kramers_kronig.hpp"
 #include "fit/law_fit.hpp"
+#include "input/input_error.hpp"
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
@@ -16,8 +18,6 @@
 #include "lab/periodic_fit.hpp"
 #include "plugin/provenance.hpp"
 #include "runner/run_study.hpp"
-#include "scenario/input_error.hpp"
-#include "scenario/reader.hpp"
 #include "scenario/scenario.hpp"
 
 #include <spdlog/spdlog.h>
@@ -63,23 +63,22 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
   const auto command_line_noise = [&] {
     if (!rq.stated_noise) return;
     if (!(*rq.stated_noise >= 1e-6 && *rq.stated_noise <= 1.0))
-      throw scenario::InputError(
-          "--noise " + io::number_text(*rq.stated_noise) +
-          ": the instrument's relative precision must lie in [1e-06, 1] (0.01 is 1 %)");
+      throw input::InputError("--noise " + io::number_text(*rq.stated_noise) +
+                              ": the instrument's relative precision must lie in [1e-06, 1] (0.01 is 1 %)");
     o.noise.stated_k = o.noise.stated_c = *rq.stated_noise;
   };
   if (!rq.config) {
     command_line_noise();
     return o;
   }
-  const toml::table doc = scenario::parse_toml_file(*rq.config, "diagnose configuration");
+  const toml::table doc = input::parse_toml_file(*rq.config, "diagnose configuration");
   const std::string file = rq.config->string();
-  scenario::Reader root({&doc}, "", file);
+  input::Reader root({&doc}, "", file);
   root.expect({"description", "diagnose", "baseline"});
   root.text("description", "free text", "", false);
   static const toml::table empty;
   auto dt = root.table("diagnose", false, "decision thresholds");
-  scenario::Reader d = dt ? *dt : scenario::Reader({&empty}, "diagnose", file);
+  input::Reader d = dt ? *dt : input::Reader({&empty}, "diagnose", file);
   o.alpha = d.real("alpha", "1", "significance of a residual test", 1e-2, 1e-12, 0.5);
   o.min_gain = d.real("min_gain", "1", "held-out error reduction needed to name a cause", 0.10, 0.0, 0.99);
   o.min_delta_bic = d.real("min_delta_bic", "1", "BIC reduction needed to name a cause", 10.0, 0.0, 1e6);
@@ -101,7 +100,7 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
   o.noise.force_stated =
       d.flag("use_stated_noise", "use the stated precision even where the data give one", false);
   if (o.noise.force_stated && !o.noise.stated_k)
-    throw scenario::InputError(
+    throw input::InputError(
         file + ": [diagnose] use_stated_noise = true needs noise (or noise_k, or --noise) to be given");
   if (auto gt = d.table("grouping", false, "tolerances that group measured conditions into levels")) {
     o.grouping.frequency =
@@ -126,17 +125,17 @@ DiagnoseOptions read_options(const DiagnoseRequest& rq, const plugin::Registry& 
         if (spec.kind == TD_PARAM_REAL) names.emplace_back(spec.name);
       const toml::array* list = bt->node("free") ? bt->node("free")->as_array() : nullptr;
       if (!list || list->empty())
-        throw scenario::InputError(bt->where("free") + "key '" + bt->path("free") +
-                                   "': a non-empty list of parameter names of '" + rq.law +
-                                   "' (real parameters)");
+        throw input::InputError(bt->where("free") + "key '" + bt->path("free") +
+                                "': a non-empty list of parameter names of '" + rq.law +
+                                "' (real parameters)");
       for (const auto& item : *list) {
         const auto* w = item.as_string();
         const std::string name = w ? w->get() : "";
         if (std::find(names.begin(), names.end(), name) == names.end()) {
-          const std::string guess = scenario::closest(name, names);
-          throw scenario::InputError(bt->where("free") + "key '" + bt->path("free") + "': '" + name +
-                                     "' is not a real parameter of '" + rq.law + "'" +
-                                     (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
+          const std::string guess = input::closest(name, names);
+          throw input::InputError(bt->where("free") + "key '" + bt->path("free") + "': '" + name +
+                                  "' is not a real parameter of '" + rq.law + "'" +
+                                  (guess.empty() ? "" : " (did you mean '" + guess + "'?)"));
         }
         o.baseline_free.push_back(name);
       }
@@ -666,11 +665,10 @@ Passage run_passage(const fs::path& dir, const fs::path& scenario_file, const Di
   // Validate the user's scenario first, so its errors point at its own lines.
   const scenario::Study user = scenario::load_study(scenario_file, reg);
   if (user.has_variants)
-    throw scenario::InputError(
-        scenario_file.string() +
-        ": --scenario needs a single scenario (this one has [[variants]]); the diagnosis "
-        "runs it with the baseline and with the extended law as two variants");
-  toml::table doc = scenario::parse_toml_file(scenario_file, "scenario");
+    throw input::InputError(scenario_file.string() +
+                            ": --scenario needs a single scenario (this one has [[variants]]); the diagnosis "
+                            "runs it with the baseline and with the extended law as two variants");
+  toml::table doc = input::parse_toml_file(scenario_file, "scenario");
   const toml::table foundation = doc["foundation"].as_table() ? *doc["foundation"].as_table() : toml::table{};
   const ModelFit& ext = *d.extended;
   {
@@ -965,13 +963,13 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   try {
     (void)registry.find(rq.law);  // an unknown baseline law is an input error before any work
   } catch (const plugin::PluginError& e) {
-    throw scenario::InputError(std::string("--law: ") + e.what());
+    throw input::InputError(std::string("--law: ") + e.what());
   }
   nlohmann::json resolved;
   DiagnoseOptions options = read_options(rq, registry, resolved);
   if (!rq.quiet) options.progress = [](const std::string& s) { spdlog::info("{}", s); };
   if (rq.scenario && !fs::exists(*rq.scenario))
-    throw scenario::InputError(rq.scenario->string() + ": cannot read scenario: no such file");
+    throw input::InputError(rq.scenario->string() + ": cannot read scenario: no such file");
 
   std::optional<lab::ExtractedHistories> histories;
   lab::MeasuredTable table;
@@ -986,7 +984,7 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   try {
     d = diagnose(table, registry, options);
   } catch (const std::invalid_argument& e) {
-    throw scenario::InputError(rq.data.string() + ": " + e.what());
+    throw input::InputError(rq.data.string() + ": " + e.what());
   }
 
   io::AtomicDirectory dir(rq.out);

@@ -55,7 +55,7 @@ struct DiagnoseSummary {
   double gain = 0.0;                ///< relative held-out error reduction of the primary cause
 };
 
-/// Everything; input errors throw scenario::InputError, plugin problems plugin::PluginError,
+/// Everything; input errors throw input::InputError, plugin problems plugin::PluginError,
 /// numerical failures std::runtime_error. Nothing is left in `out` on failure.
 DiagnoseSummary run_diagnose(const DiagnoseRequest& request, const plugin::Registry& registry);
 

@@ -1,6 +1,7 @@
 #include "fit/fit_command.hpp"
 
 #include "fit/law_fit.hpp"
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
 #include "io/gnuplot.hpp"
@@ -11,7 +12,6 @@
 #include "lab/measured_table.hpp"
 #include "plugin/provenance.hpp"
 #include "random/rng.hpp"
-#include "scenario/reader.hpp"
 
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
@@ -61,15 +61,15 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   toml::table doc;
   std::string file = "command line";
   if (rq.config) {
-    doc = scenario::parse_toml_file(*rq.config, "fit configuration");
+    doc = input::parse_toml_file(*rq.config, "fit configuration");
     file = rq.config->string();
   }
   s.source = file;
-  scenario::Reader root({&doc}, "", file);
+  input::Reader root({&doc}, "", file);
   root.expect({"description", "fit", "bench", "noise"});
   root.text("description", "free text", "", false);
   auto fit_t = root.table("fit", false, "the identification");
-  scenario::Reader fr = fit_t ? *fit_t : scenario::Reader({&empty}, "fit", file);
+  input::Reader fr = fit_t ? *fit_t : input::Reader({&empty}, "fit", file);
   fr.expect({"law", "objective", "damping_weight", "model", "starts", "seed", "confidence", "max_iterations",
              "parameters", "free"});
 
@@ -78,17 +78,17 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   if (fr.has("law")) {
     const std::string cfg = fr.text("law", "law plugin name", std::nullopt, true);
     if (!law_name.empty() && cfg != law_name)
-      throw scenario::InputError(fr.where("law") + "key 'fit.law': the configuration names law '" + cfg +
-                                 "' but --law gives '" + law_name + "'; drop one of them");
+      throw input::InputError(fr.where("law") + "key 'fit.law': the configuration names law '" + cfg +
+                              "' but --law gives '" + law_name + "'; drop one of them");
     law_name = cfg;
   }
   if (law_name.empty())
-    throw scenario::InputError(file + ": no law to fit: give --law NAME or [fit] law = \"NAME\"");
+    throw input::InputError(file + ": no law to fit: give --law NAME or [fit] law = \"NAME\"");
   const plugin::Law* law = nullptr;
   try {
     law = &registry.find(law_name);
   } catch (const plugin::PluginError& e) {
-    throw scenario::InputError((fr.has("law") ? fr.where("law") : file + ": ") + e.what());
+    throw input::InputError((fr.has("law") ? fr.where("law") : file + ": ") + e.what());
   }
   s.fit.law = law;
   s.law_where =
@@ -98,7 +98,7 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
       "objective", "eq2: the paper's eq. (2) in MN units; relative: relative errors; log: ln(model/measured)",
       {"eq2", "relative", "log"}, "eq2"));
   if (objective != "eq2" && objective != "relative" && objective != "log")
-    throw scenario::InputError("--objective: '" + objective + "' is not one of eq2, relative, log");
+    throw input::InputError("--objective: '" + objective + "' is not one of eq2, relative, log");
   s.fit.objective = objective == "eq2"        ? Objective::eq2
                     : objective == "relative" ? Objective::relative
                                               : Objective::log;
@@ -108,14 +108,14 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
       rq.model.value_or(fr.word("model", "analytic K* of the law, the virtual lab bench, or auto",
                                 {"auto", "analytic", "bench"}, "auto"));
   if (model != "auto" && model != "analytic" && model != "bench")
-    throw scenario::InputError("--model: '" + model + "' is not one of auto, analytic, bench");
+    throw input::InputError("--model: '" + model + "' is not one of auto, analytic, bench");
   if (model == "analytic" && !law->has_complex_stiffness())
-    throw scenario::InputError(fr.where("model") + "key 'fit.model': law '" + law_name +
-                               "' has no analytic complex stiffness; use \"bench\" or \"auto\"");
+    throw input::InputError(fr.where("model") + "key 'fit.model': law '" + law_name +
+                            "' has no analytic complex stiffness; use \"bench\" or \"auto\"");
   s.fit.model = model == "bench" || (model == "auto" && !law->has_complex_stiffness()) ? ModelKind::bench
                                                                                        : ModelKind::analytic;
   s.fit.starts = rq.starts.value_or(static_cast<int>(fr.integer("starts", "optimiser starts", 6, 1, 1000)));
-  if (s.fit.starts < 1) throw scenario::InputError("--starts: must be at least 1");
+  if (s.fit.starts < 1) throw input::InputError("--starts: must be at least 1");
   s.fit.seed =
       static_cast<unsigned long long>(fr.integer("seed", "random seed of the starts", 1, 0, 1LL << 62));
   s.fit.confidence = fr.real("confidence", "1", "confidence level of the intervals", 0.95, 0.5, 0.9999);
@@ -127,10 +127,10 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   std::vector<std::string> names;
   for (const auto& spec : schema) names.emplace_back(spec.name);
   auto fixed_t = fr.table("parameters", false, "fixed parameter values");
-  scenario::Reader fixed = fixed_t ? *fixed_t : scenario::Reader({&empty}, "fit.parameters", file);
+  input::Reader fixed = fixed_t ? *fixed_t : input::Reader({&empty}, "fit.parameters", file);
   fixed.expect(names);
   auto free_t = fr.table("free", false, "free parameters and their initial values");
-  scenario::Reader freer = free_t ? *free_t : scenario::Reader({&empty}, "fit.free", file);
+  input::Reader freer = free_t ? *free_t : input::Reader({&empty}, "fit.free", file);
   freer.expect(names);
   std::vector<double> ks, cs;
   for (const auto& p : table.points) ks.push_back(p.k_eq), cs.push_back(p.c_eq);
@@ -138,25 +138,25 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   for (const auto& spec : schema) {
     const std::string name = spec.name;
     if (fixed.has(name) && freer.has(name))
-      throw scenario::InputError(freer.where(name) + "key 'fit.free." + name +
-                                 "': the parameter is also fixed in [fit.parameters]; keep one");
+      throw input::InputError(freer.where(name) + "key 'fit.free." + name +
+                              "': the parameter is also fixed in [fit.parameters]; keep one");
     if (spec.kind == TD_PARAM_CHOICE && freer.has(name))
-      throw scenario::InputError(freer.where(name) + "key 'fit.free." + name + "': '" + name +
-                                 "' is a choice (" + spec.choices +
-                                 "), it cannot be fitted; set it in [fit.parameters]");
+      throw input::InputError(freer.where(name) + "key 'fit.free." + name + "': '" + name +
+                              "' is a choice (" + spec.choices +
+                              "), it cannot be fitted; set it in [fit.parameters]");
   }
   s.fit.values.resize(schema.size());
   for (std::size_t k = 0; k < schema.size(); ++k) {
     const auto& spec = schema[k];
     const std::string name = spec.name;
     if (fixed.has(name) && freer.has(name))
-      throw scenario::InputError(freer.where(name) + "key 'fit.free." + name +
-                                 "': the parameter is also fixed in [fit.parameters]; keep one");
+      throw input::InputError(freer.where(name) + "key 'fit.free." + name +
+                              "': the parameter is also fixed in [fit.parameters]; keep one");
     if (spec.kind == TD_PARAM_CHOICE) {
       if (freer.has(name))
-        throw scenario::InputError(freer.where(name) + "key 'fit.free." + name + "': '" + name +
-                                   "' is a choice (" + spec.choices +
-                                   "), it cannot be fitted; set it in [fit.parameters]");
+        throw input::InputError(freer.where(name) + "key 'fit.free." + name + "': '" + name +
+                                "' is a choice (" + spec.choices +
+                                "), it cannot be fitted; set it in [fit.parameters]");
       const auto words = io::split(spec.choices ? spec.choices : "", '|');
       const std::string w =
           fixed.word(name, spec.doc, words, words[static_cast<std::size_t>(spec.default_value)]);
@@ -197,10 +197,9 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
         fp.upper = sub->real("upper", spec.unit, "upper bound", spec.upper, spec.lower, spec.upper);
         sub->finish({"initial", "lower", "upper"});
         if (!(fp.lower < fp.upper) || fp.initial < fp.lower || fp.initial > fp.upper)
-          throw scenario::InputError(freer.where(name) + "key 'fit.free." + name +
-                                     "': need lower < upper and " + "lower <= initial <= upper (got " +
-                                     io::number_text(fp.lower) + ", " + io::number_text(fp.initial) + ", " +
-                                     io::number_text(fp.upper) + ")");
+          throw input::InputError(freer.where(name) + "key 'fit.free." + name + "': need lower < upper and " +
+                                  "lower <= initial <= upper (got " + io::number_text(fp.lower) + ", " +
+                                  io::number_text(fp.initial) + ", " + io::number_text(fp.upper) + ")");
       } else {
         fp.initial = freer.real(name, spec.unit, spec.doc, std::nullopt, spec.lower, spec.upper);
       }
@@ -211,7 +210,7 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   fixed.finish(names);
   freer.finish(names);
   if (s.fit.free.empty())
-    throw scenario::InputError(
+    throw input::InputError(
         file + ": every parameter of law '" + law_name +
         "' is fixed: leave at least one out of [fit.parameters] (or list it in [fit.free])");
   fr.resolved["law"] = law_name;
@@ -221,7 +220,7 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   root.resolved["fit"] = fr.resolved;
 
   auto bench_t = root.table("bench", false, "numerics of the bench model");
-  scenario::Reader br = bench_t ? *bench_t : scenario::Reader({&empty}, "bench", file);
+  input::Reader br = bench_t ? *bench_t : input::Reader({&empty}, "bench", file);
   auto& b = s.fit.bench;
   b.cycles = static_cast<int>(br.integer("cycles", "measured cycles", 4, 1, 1000));
   b.settle_cycles = static_cast<int>(br.integer("settle_cycles", "cycles before measuring", 6, 0, 10000));
@@ -233,7 +232,7 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
   root.resolved["bench"] = br.resolved;
 
   auto noise_t = root.table("noise", false, "noise study");
-  scenario::Reader nr = noise_t ? *noise_t : scenario::Reader({&empty}, "noise", file);
+  input::Reader nr = noise_t ? *noise_t : input::Reader({&empty}, "noise", file);
   s.noise =
       nr.real("relative", "1", "relative noise (standard deviation) added to k_eq and c_eq", 0.0, 0.0, 0.5);
   s.draws = static_cast<int>(nr.integer("draws", "noisy copies refitted", 200, 2, 100000));
@@ -241,11 +240,11 @@ Setup make_setup(const FitRequest& rq, const plugin::Registry& registry, const l
       static_cast<unsigned long long>(nr.integer("seed", "random seed of the noise", 7, 0, 1LL << 62));
   nr.finish({"relative", "draws", "seed"});
   if (rq.noise) {
-    if (!(*rq.noise >= 0.0 && *rq.noise <= 0.5)) throw scenario::InputError("--noise: must be in [0, 0.5]");
+    if (!(*rq.noise >= 0.0 && *rq.noise <= 0.5)) throw input::InputError("--noise: must be in [0, 0.5]");
     s.noise = *rq.noise;
   }
   if (rq.draws) {
-    if (*rq.draws < 2) throw scenario::InputError("--draws: must be at least 2");
+    if (*rq.draws < 2) throw input::InputError("--draws: must be at least 2");
     s.draws = *rq.draws;
   }
   nr.resolved["relative"] = s.noise;
@@ -491,16 +490,16 @@ FitSummary run_fit(const FitRequest& rq, const plugin::Registry& registry) {
     std::string names;
     for (const auto& fp : s.fit.free)
       names += (names.empty() ? "" : ", ") + std::string(s.fit.law->schema()[fp.index].name);
-    throw scenario::InputError(rq.data.string() + ": " + std::to_string(table.points.size()) +
-                               " point(s) give " + std::to_string(2 * table.points.size()) +
-                               " residuals, too few for the " + std::to_string(s.fit.free.size()) +
-                               " free parameters (" + names +
-                               "): add data, or fix parameters in [fit.parameters] of a --config file");
+    throw input::InputError(rq.data.string() + ": " + std::to_string(table.points.size()) +
+                            " point(s) give " + std::to_string(2 * table.points.size()) +
+                            " residuals, too few for the " + std::to_string(s.fit.free.size()) +
+                            " free parameters (" + names +
+                            "): add data, or fix parameters in [fit.parameters] of a --config file");
   }
   if (s.fit.model == ModelKind::bench)
     for (const auto& p : table.points)
       if (!p.amplitude)
-        throw scenario::InputError(
+        throw input::InputError(
             rq.data.string() + ":" + std::to_string(p.row) +
             ": the bench model needs the test amplitude (an amplitude_N or amplitude_m column)");
   if (!rq.quiet)

@@ -53,7 +53,7 @@ struct FitSummary {
   std::size_t points = 0;
 };
 
-/// Everything; input errors throw scenario::InputError (file:line:column), plugin problems
+/// Everything; input errors throw input::InputError (file:line:column), plugin problems
 /// plugin::PluginError, fit failures std::runtime_error. Nothing is left in `out` on failure.
 FitSummary run_fit(const FitRequest& request, const plugin::Registry& registry);
 

@@ -1,7 +1,7 @@
 #include "io/csv_reader.hpp"
 
+#include "input/input_error.hpp"
 #include "io/text.hpp"
-#include "scenario/input_error.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -19,7 +19,7 @@ std::optional<double> parse_number(std::string_view cell) {
 
 CsvReader::CsvReader(const std::filesystem::path& file, std::string_view unreadable)
     : file_(file.string()), in_(file) {
-  if (!in_) throw scenario::InputError(file_ + ": " + std::string(unreadable));
+  if (!in_) throw input::InputError(file_ + ": " + std::string(unreadable));
 }
 
 std::string CsvReader::at(std::size_t line) const { return file_ + ":" + std::to_string(line) + ": "; }

@@ -31,7 +31,7 @@ struct CsvLine {
 /// Reads `file` line by line (a '\r' before the newline is dropped). Owns its stream; not copyable.
 class CsvReader {
  public:
-  /// Opens `file`; `unreadable` is the message thrown (scenario::InputError) when it cannot be
+  /// Opens `file`; `unreadable` is the message thrown (input::InputError) when it cannot be
   /// opened, "FILE: " + unreadable.
   CsvReader(const std::filesystem::path& file, std::string_view unreadable);
   CsvReader(const CsvReader&) = delete;

@@ -1,8 +1,8 @@
 #include "io/numeric_csv.hpp"
 
+#include "input/input_error.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text.hpp"
-#include "scenario/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,21 +20,21 @@ std::map<std::string, std::vector<double>> read_numeric_csv(const std::filesyste
   for (const auto& c : optional) allowed += "[," + c + "]";
   CsvLine line;
   if (!csv.header(line))
-    throw scenario::InputError(f + ": the " + what + " has no header line (expected " + allowed + ")");
+    throw input::InputError(f + ": the " + what + " has no header line (expected " + allowed + ")");
   const std::vector<std::string> header = line.cells;
   const std::string at_header = csv.at(line.number);
   for (const auto& h : header)
     if (std::find(required.begin(), required.end(), h) == required.end() &&
         std::find(optional.begin(), optional.end(), h) == optional.end())
-      throw scenario::InputError(at_header + "column '" + h + "' is not one of the " + what + "'s columns " +
-                                 allowed + " (SI units, named as listed)");
+      throw input::InputError(at_header + "column '" + h + "' is not one of the " + what + "'s columns " +
+                              allowed + " (SI units, named as listed)");
   for (const auto& r : required)
     if (std::find(header.begin(), header.end(), r) == header.end())
-      throw scenario::InputError(at_header + "the " + what + " needs a column '" + r +
-                                 "' (columns: " + allowed + ")");
+      throw input::InputError(at_header + "the " + what + " needs a column '" + r + "' (columns: " + allowed +
+                              ")");
   std::map<std::string, std::vector<double>> out;
   for (const auto& h : header) {
-    if (out.count(h)) throw scenario::InputError(at_header + "column '" + h + "' appears twice");
+    if (out.count(h)) throw input::InputError(at_header + "column '" + h + "' appears twice");
     out[h];
   }
   const std::string& key = required.front();
@@ -42,25 +42,24 @@ std::map<std::string, std::vector<double>> read_numeric_csv(const std::filesyste
     const auto& cells = line.cells;
     const std::string at = csv.at(line.number);
     if (cells.size() != header.size())
-      throw scenario::InputError(at + std::to_string(cells.size()) + " values, expected " +
-                                 std::to_string(header.size()) + " (" + allowed + ")");
+      throw input::InputError(at + std::to_string(cells.size()) + " values, expected " +
+                              std::to_string(header.size()) + " (" + allowed + ")");
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const auto v = parse_number(cells[c]);
-      if (!v)
-        throw scenario::InputError(at + "column '" + header[c] + "': '" + cells[c] + "' is not a number");
+      if (!v) throw input::InputError(at + "column '" + header[c] + "': '" + cells[c] + "' is not a number");
       if (!std::isfinite(*v))
-        throw scenario::InputError(at + "column '" + header[c] + "': '" + cells[c] + "' is not finite");
+        throw input::InputError(at + "column '" + header[c] + "': '" + cells[c] + "' is not finite");
       auto& col = out[header[c]];
       if (header[c] == key && !col.empty() && !(*v > col.back()))
-        throw scenario::InputError(at + "column '" + key + "': " + cells[c] +
-                                   " does not increase (previous row " + number_text(col.back()) +
-                                   "); the values must be strictly increasing");
+        throw input::InputError(at + "column '" + key + "': " + cells[c] +
+                                " does not increase (previous row " + number_text(col.back()) +
+                                "); the values must be strictly increasing");
       col.push_back(*v);
     }
   }
   if (out[key].size() < min_rows)
-    throw scenario::InputError(f + ": the " + what + " has " + std::to_string(out[key].size()) +
-                               " rows; at least " + std::to_string(min_rows) + " are needed");
+    throw input::InputError(f + ": the " + what + " has " + std::to_string(out[key].size()) +
+                            " rows; at least " + std::to_string(min_rows) + " are needed");
   return out;
 }
 

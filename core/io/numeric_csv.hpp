@@ -13,7 +13,7 @@ namespace trackdyn::io {
 /// Columns by name. `required` must all be present (the first of them is the increasing key),
 /// `optional` may be; any other column is refused, as are non-numeric or non-finite cells, rows of
 /// the wrong width, a key that does not increase and fewer than `min_rows` rows. Errors are
-/// scenario::InputError "FILE:LINE: ..." naming the column and the fix; `what` names the file's
+/// input::InputError "FILE:LINE: ..." naming the column and the fix; `what` names the file's
 /// purpose ("force signal").
 [[nodiscard]] std::map<std::string, std::vector<double>> read_numeric_csv(
     const std::filesystem::path& file, const std::vector<std::string>& required,

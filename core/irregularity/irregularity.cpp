@@ -3,7 +3,7 @@
 #include "io/text.hpp"
 #include "random/rng.hpp"
 
-#include "scenario/input_error.hpp"
+#include "input/input_error.hpp"
 
 #include <unsupported/Eigen/FFT>
 
@@ -134,35 +134,35 @@ Profile read_measured(const std::filesystem::path& file, double lambda_min, doub
   io::CsvReader csv(file, "cannot read measured irregularity: the file could not be opened");
   const std::string& f = csv.file();
   io::CsvLine line;
-  if (!csv.header(line)) throw scenario::InputError(f + ": empty irregularity file (no header line)");
+  if (!csv.header(line)) throw input::InputError(f + ": empty irregularity file (no header line)");
   if (line.cells != std::vector<std::string>{"x_m", "irregularity_m"})
-    throw scenario::InputError(csv.at(line.number) + "header is '" + line.text +
-                               "', expected 'x_m,irregularity_m'");
+    throw input::InputError(csv.at(line.number) + "header is '" + line.text +
+                            "', expected 'x_m,irregularity_m'");
   std::vector<double> xs, rs;
   while (csv.next(line)) {
     const std::string at = csv.at(line.number);
     if (line.cells.size() != 2)
-      throw scenario::InputError(at + "expected 2 values 'x_m,irregularity_m', found '" + line.text + "'");
+      throw input::InputError(at + "expected 2 values 'x_m,irregularity_m', found '" + line.text + "'");
     double v[2];
     const char* names[2] = {"x_m", "irregularity_m"};
     for (std::size_t c = 0; c < 2; ++c) {
       const auto n = io::parse_number(line.cells[c]);
       if (!n)
-        throw scenario::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not a number");
+        throw input::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not a number");
       if (!std::isfinite(*n))
-        throw scenario::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not finite");
+        throw input::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not finite");
       v[c] = *n;
     }
     if (!xs.empty() && !(v[0] > xs.back()))
-      throw scenario::InputError(at + "column 'x_m': " + io::number_text(v[0], 6) +
-                                 " m does not increase (previous row " + io::number_text(xs.back(), 6) +
-                                 " m); positions must be strictly increasing");
+      throw input::InputError(at + "column 'x_m': " + io::number_text(v[0], 6) +
+                              " m does not increase (previous row " + io::number_text(xs.back(), 6) +
+                              " m); positions must be strictly increasing");
     xs.push_back(v[0]);
     rs.push_back(v[1]);
   }
   if (xs.size() < 2)
-    throw scenario::InputError(f + ": the irregularity file needs at least 2 data rows, found " +
-                               std::to_string(xs.size()));
+    throw input::InputError(f + ": the irregularity file needs at least 2 data rows, found " +
+                            std::to_string(xs.size()));
   Profile p;
   p.x0 = xs.front();
   const std::size_t n = xs.size();

@@ -112,7 +112,7 @@ struct RandomOptions {
 
 /// A measured profile, CSV with header `x_m,irregularity_m`, strictly increasing finite x and
 /// finite values, at least 2 rows; '#' comment and blank lines are skipped (io/csv_reader.hpp).
-/// Throws scenario::InputError "FILE:LINE: ..." (LINE: the line in the file).
+/// Throws input::InputError "FILE:LINE: ..." (LINE: the line in the file).
 /// Resampled by linear interpolation onto a uniform grid of the mean spacing; when
 /// lambda_max > lambda_min > 0 it is band-pass filtered to [lambda_min, lambda_max] (mean
 /// removed, FFT bins outside the band set to zero; the ends wrap, so keep a margin).

@@ -1,5 +1,6 @@
 #include "lab/frf.hpp"
 
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
@@ -7,7 +8,6 @@
 #include "lab/harmonic_test.hpp"
 #include "parallel/parallel_for.hpp"
 #include "plugin/provenance.hpp"
-#include "scenario/reader.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -331,18 +331,18 @@ std::vector<double> frequency_grid(const FrfCase& c) {
 
 FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "frf input");
+  toml::table doc = input::parse_toml_file(file, "frf input");
   FrfProtocol p;
   p.file = file;
   static const toml::table empty;
-  scenario::Reader root({&doc}, "", f);
+  input::Reader root({&doc}, "", f);
   root.text("description", "free text", "", false);
 
   auto sample = root.table("sample", false, "the sample: a rigid mass on 1 m of the law");
-  scenario::Reader sr = sample ? *sample : scenario::Reader({&empty}, "sample", f);
+  input::Reader sr = sample ? *sample : input::Reader({&empty}, "sample", f);
   FrfNumerics& n = p.numerics;
   if (sr.has("length"))
-    throw scenario::InputError(
+    throw input::InputError(
         sr.where("length") +
         "key 'sample.length': the frf sample is fixed at 1 m (per-unit-length receptance); "
         "remove the key");
@@ -352,7 +352,7 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
   root.resolved["sample"]["length"] = 1.0;
 
   auto numerics = root.table("numerics", false, "time integration, steady state and peak refinement");
-  scenario::Reader nr = numerics ? *numerics : scenario::Reader({&empty}, "numerics", f);
+  input::Reader nr = numerics ? *numerics : input::Reader({&empty}, "numerics", f);
   n.steps_per_cycle =
       static_cast<int>(nr.integer("steps_per_cycle", "time steps per cycle", 200, 200, 100000));
   n.steady_tolerance = nr.real("steady_tolerance", "-",
@@ -378,7 +378,7 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
                         "");
   auto cases = root.tables("cases");
   if (cases.empty())
-    throw scenario::InputError(root.where("cases") + "key 'cases': expected at least one [[cases]] table");
+    throw input::InputError(root.where("cases") + "key 'cases': expected at least one [[cases]] table");
   root.resolved["cases"] = nlohmann::json::array();
   std::set<std::string> names;
   for (auto& cr : cases) {
@@ -386,8 +386,8 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
     FrfCase c;
     c.name = cr.text("name", "case name (for the output's `case` column)", std::nullopt, true);
     if (!names.insert(c.name).second)
-      throw scenario::InputError(cr.where("name") + "key '" + cr.path("name") + "': case name \"" + c.name +
-                                 "\" is used twice; names must be unique");
+      throw input::InputError(cr.where("name") + "key '" + cr.path("name") + "': case name \"" + c.name +
+                              "\" is used twice; names must be unique");
     c.law = scenario::read_law(cr, registry);
     c.preloads = cr.reals("preloads", "N", "static preload on the sample", 0.0, 1e9);
     c.amplitude = cr.real("amplitude", "N", "harmonic force amplitude", 1e3, 1e-9, 1e9);
@@ -395,15 +395,15 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
     c.frequency_max = cr.real("frequency_max", "Hz", "last grid frequency", std::nullopt, 0.0, 1e4);
     c.frequency_step = cr.real("frequency_step", "Hz", "grid step", std::nullopt, 1e-6, 1e4);
     if (c.frequency_max < c.frequency_min)
-      throw scenario::InputError(cr.where("frequency_max") + "key '" + cr.path("frequency_max") +
-                                 "': value " + io::number_text(c.frequency_max, 6) +
-                                 " Hz is below frequency_min = " + io::number_text(c.frequency_min, 6) +
-                                 " Hz; allowed [" + io::number_text(c.frequency_min, 6) + ", 10000] Hz");
+      throw input::InputError(cr.where("frequency_max") + "key '" + cr.path("frequency_max") + "': value " +
+                              io::number_text(c.frequency_max, 6) +
+                              " Hz is below frequency_min = " + io::number_text(c.frequency_min, 6) +
+                              " Hz; allowed [" + io::number_text(c.frequency_min, 6) + ", 10000] Hz");
     if ((c.frequency_max - c.frequency_min) / c.frequency_step > 1e5)
-      throw scenario::InputError(cr.where("frequency_step") + "key '" + cr.path("frequency_step") +
-                                 "': value " + io::number_text(c.frequency_step, 6) +
-                                 " Hz gives more than 100000 grid points; allowed >= " +
-                                 io::number_text((c.frequency_max - c.frequency_min) / 1e5, 6) + " Hz");
+      throw input::InputError(cr.where("frequency_step") + "key '" + cr.path("frequency_step") + "': value " +
+                              io::number_text(c.frequency_step, 6) +
+                              " Hz gives more than 100000 grid points; allowed >= " +
+                              io::number_text((c.frequency_max - c.frequency_min) / 1e5, 6) + " Hz");
     if (cr.has("settle_time"))
       c.settle_time =
           cr.real("settle_time", "s", "harmonic forcing before measuring", std::nullopt, 0.0, 1e5);
@@ -411,13 +411,13 @@ FrfProtocol load_frf(const fs::path& file, const plugin::Registry& registry) {
     c.analytic = cr.flag("analytic", "compute the linearised analytic curve (if the law has K*)", true);
     const bool has_k = c.law.instance->law().has_complex_stiffness();
     if (!c.time_domain && !(c.analytic && has_k))
-      throw scenario::InputError(
-          cr.where("time_domain") + "key '" + cr.path("time_domain") + "': false leaves nothing to compute" +
-          (c.analytic ? " (law '" + c.law.name + "' has no complex stiffness K*)" : "") +
-          "; set time_domain = true");
+      throw input::InputError(cr.where("time_domain") + "key '" + cr.path("time_domain") +
+                              "': false leaves nothing to compute" +
+                              (c.analytic ? " (law '" + c.law.name + "' has no complex stiffness K*)" : "") +
+                              "; set time_domain = true");
     if (c.time_domain && !(c.frequency_max > 0.0))
-      throw scenario::InputError(cr.where("frequency_max") + "key '" + cr.path("frequency_max") +
-                                 "': value 0 Hz leaves the time-domain curve empty; allowed (0, 10000] Hz");
+      throw input::InputError(cr.where("frequency_max") + "key '" + cr.path("frequency_max") +
+                              "': value 0 Hz leaves the time-domain curve empty; allowed (0, 10000] Hz");
     cr.finish(case_keys);
     root.resolved["cases"].push_back(cr.resolved);
     p.cases.push_back(std::move(c));

@@ -163,7 +163,7 @@ struct FrfProtocol {
   nlohmann::json resolved;
 };
 
-/// Parse and validate; every error is a scenario::InputError naming file:line:column and key.
+/// Parse and validate; every error is a input::InputError naming file:line:column and key.
 [[nodiscard]] FrfProtocol load_frf(const std::filesystem::path& file, const plugin::Registry& registry);
 
 /// The grid of a case: frequency_min + k step, k = 0, 1, ... up to frequency_max (Hz).

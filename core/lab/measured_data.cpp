@@ -16,7 +16,7 @@
 namespace trackdyn::lab {
 
 namespace fs = std::filesystem;
-using scenario::InputError;
+using input::InputError;
 
 namespace {
 
@@ -27,7 +27,7 @@ std::string lower(std::string s) {
 
 }  // namespace
 
-double index_quantity(scenario::Reader& r, std::string_view key, Dimension dimension, int power,
+double index_quantity(input::Reader& r, std::string_view key, Dimension dimension, int power,
                       std::string_view doc, std::optional<double> fallback, double lower, double upper) {
   const std::string si = std::string(si_unit(dimension)) + (power == 2 ? "^2" : "");
   const toml::node* n = r.node(key);
@@ -64,9 +64,9 @@ double index_quantity(scenario::Reader& r, std::string_view key, Dimension dimen
 
 MeasuredTable read_tables_index(const fs::path& file) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "tables index");
+  toml::table doc = input::parse_toml_file(file, "tables index");
   constexpr double inf = std::numeric_limits<double>::infinity();
-  scenario::Reader root({&doc}, "", f);
+  input::Reader root({&doc}, "", f);
   const std::vector<std::string> root_keys{"description", "measured", "table"};
   root.expect(root_keys);
   root.text("description", "free text", "", false);
@@ -89,16 +89,16 @@ MeasuredTable read_tables_index(const fs::path& file) {
       if (!t)
         throw InputError(m->where("units") +
                          "key 'measured.units': expected a table { \"column header\" = \"unit\" }, found " +
-                         scenario::type_name(*u));
+                         input::type_name(*u));
       nlohmann::json resolved = nlohmann::json::object();
       for (const auto& [k, v] : *t) {
         const std::string header(k.str());
-        const std::string at = scenario::where(v, f);
+        const std::string at = input::where(v, f);
         if (!v.is_string())
           throw InputError(at + "key 'measured.units.\"" + header +
                            "\"': expected a unit (a string such as "
                            "\"MPa\"), found " +
-                           scenario::type_name(v));
+                           input::type_name(v));
         decl.units[header] = v.as_string()->get();
         decl.units_at[header] = at;
         resolved[header] = v.as_string()->get();
@@ -162,7 +162,7 @@ MeasuredTable read_tables_index(const fs::path& file) {
   std::map<std::tuple<double, double, double, double, double, double>, std::pair<std::size_t, std::size_t>>
       rows;
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    scenario::Reader& r = entries[i];
+    input::Reader& r = entries[i];
     r.expect(table_keys);
     const std::string entry =
         r.text("file", "a measured table (.csv/.tsv/.txt), relative to the index", std::nullopt, false);
@@ -247,14 +247,14 @@ MeasuredTable read_tables_index(const fs::path& file) {
 
 bool is_histories_index(const fs::path& file) {
   if (lower(file.extension().string()) != ".toml") return false;
-  return scenario::parse_toml_file(file, "measured-data index").contains("test");
+  return input::parse_toml_file(file, "measured-data index").contains("test");
 }
 
 MeasuredTable read_measured_data(const fs::path& file) {
   const std::string ext = lower(file.extension().string());
   if (ext == ".csv" || ext == ".tsv" || ext == ".txt") return read_measured_table(file);
   if (ext == ".toml") {
-    const toml::table doc = scenario::parse_toml_file(file, "measured-data index");
+    const toml::table doc = input::parse_toml_file(file, "measured-data index");
     const bool tests = doc.contains("test"), tables = doc.contains("table");
     if (tests && tables)
       throw InputError(file.string() +

@@ -28,9 +28,9 @@
 // `modulus_unit` overrides the plausibility bounds of its column (kept, with a warning).
 #pragma once
 
+#include "input/reader.hpp"
 #include "lab/measured_columns.hpp"
 #include "lab/measured_table.hpp"
-#include "scenario/reader.hpp"
 
 #include <filesystem>
 #include <optional>
@@ -49,13 +49,13 @@ namespace trackdyn::lab {
 
 /// Whether `file` is a time-histories index (a ".toml" with [[test]] entries, for
 /// extract_histories): a caller that also wants the histories (loops) asks this first. Throws
-/// scenario::InputError on a TOML syntax error.
+/// input::InputError on a TOML syntax error.
 [[nodiscard]] bool is_histories_index(const std::filesystem::path& file);
 
 /// A value of an index with a dimension: a number in SI, or a string "value unit" in any unit of
 /// `dimension` (power 2: an area, "mm^2" = (mm)^2), within [lower, upper] (SI). Absent: `fallback`
 /// when given, else a missing-key error. Recorded in r.resolved as the SI value.
-[[nodiscard]] double index_quantity(scenario::Reader& r, std::string_view key, Dimension dimension, int power,
+[[nodiscard]] double index_quantity(input::Reader& r, std::string_view key, Dimension dimension, int power,
                                     std::string_view doc, std::optional<double> fallback, double lower,
                                     double upper);
 

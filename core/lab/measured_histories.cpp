@@ -1,5 +1,6 @@
 #include "lab/measured_histories.hpp"
 
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_reader.hpp"
 #include "io/fnv1a.hpp"
@@ -7,7 +8,6 @@
 #include "io/json_file.hpp"
 #include "io/text.hpp"
 #include "lab/measured_columns.hpp"
-#include "scenario/reader.hpp"
 
 #include <algorithm>
 #include <array>
@@ -27,7 +27,7 @@
 namespace trackdyn::lab {
 
 namespace fs = std::filesystem;
-using scenario::InputError;
+using input::InputError;
 
 namespace {
 
@@ -96,12 +96,12 @@ const char* kAllowed =
 
 HistoryIndex load_history_index(const fs::path& file) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "histories index");
+  toml::table doc = input::parse_toml_file(file, "histories index");
   constexpr double inf = std::numeric_limits<double>::infinity();
   HistoryIndex idx;
   idx.file = file;
   const std::vector<std::string> root_keys{"description", "measured", "test"};
-  scenario::Reader root({&doc}, "", f);
+  input::Reader root({&doc}, "", f);
   root.expect(root_keys);
   root.text("description", "free text", "", false);
   if (!root.has("measured"))
@@ -155,7 +155,7 @@ HistoryIndex load_history_index(const fs::path& file) {
         "no [[test]] entries: add one [[test]] table (file = \"...\", frequency = ...) per history");
   root.resolved["test"] = nlohmann::json::array();
   for (std::size_t i = 0; i < entries.size(); ++i) {
-    scenario::Reader& r = entries[i];
+    input::Reader& r = entries[i];
     r.expect(test_keys);
     HistoryTest t;
     t.index = i + 1;
@@ -276,7 +276,7 @@ History read_history(const fs::path& file) {
                        "' holds ';': the separator is ',' or a tab; " + kAllowed);
     const HeaderCell hc = parse_header_cell(cell, Context::history);
     if (!hc.column) {
-      const std::string guess = scenario::closest(cell, si_column_names(Context::history));
+      const std::string guess = input::closest(cell, si_column_names(Context::history));
       throw InputError(at(f, header_row) + "unknown column '" + cell + "'" +
                        (guess.empty() ? "" : " (did you mean '" + guess + "'?)") + "; " + kAllowed);
     }

@@ -70,7 +70,7 @@
 // nominal_amplitude). A measured value more than 5 % off its label (the preload: off by more than
 // 5 % of the larger of the label and |F1|) is recorded as a warning.
 //
-// Every error is a scenario::InputError naming the file and line (index: file:line:column, key,
+// Every error is a input::InputError naming the file and line (index: file:line:column, key,
 // value, allowed range, "did you mean"; history: file:line, the column and the fix): non-numeric,
 // NaN/Inf, missing, unknown or repeated columns, a unit that is not known, non-increasing time,
 // too few samples, a record or time window shorter than one cycle (after skip_cycles), fewer
@@ -159,7 +159,7 @@ struct WindowOptions {
   int harmonics = 9;               ///< of the per-cycle fits
 };
 
-/// Select the window of `history` for `test`; throws scenario::InputError naming the history
+/// Select the window of `history` for `test`; throws input::InputError naming the history
 /// file:line and the index entry when the record is too short or too coarsely sampled.
 [[nodiscard]] HistoryWindow select_window(const History& history, const HistoryTest& test,
                                           const WindowOptions& options = {});

@@ -1,9 +1,9 @@
 #include "lab/measured_table.hpp"
 
+#include "input/input_error.hpp"
 #include "io/csv_reader.hpp"
 #include "io/text.hpp"
 #include "lab/measured_columns.hpp"
-#include "scenario/input_error.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +29,7 @@ std::pair<std::optional<double>, std::optional<double>> measured_over_label(std:
   return {nominal, nominal};
 }
 
-using scenario::InputError;
+using input::InputError;
 using Q = Quantity;
 using D = Dimension;
 
@@ -213,12 +213,12 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
                        "' holds ';': the separator is ',' or a tab (a decimal comma is not read: use '.')");
     HeaderCell cell = parse_header_cell(h, Context::table);
     if (!cell.column) {
-      std::string guess = scenario::closest(h, si_column_names(Context::table));
+      std::string guess = input::closest(h, si_column_names(Context::table));
       if (guess.empty()) {
         std::vector<std::string> names;
         for (const auto& n : column_names())
           if (n.context == Context::table) names.emplace_back(n.name);
-        guess = scenario::closest(normalise_name(h), names);
+        guess = input::closest(normalise_name(h), names);
       }
       std::string allowed;
       for (const auto& k : si_column_names(Context::table)) allowed += (allowed.empty() ? "" : ", ") + k;

@@ -39,7 +39,7 @@
 // labelled value; `nominal_preload` / `nominal_amplitude` hold the labels (preload_N, amplitude_N,
 // nominal_* columns, or an index's declaration) when the table gives both.
 //
-// Errors (scenario::InputError) name file:line, the column, the value and the fix: an empty
+// Errors (input::InputError) name file:line, the column, the value and the fix: an empty
 // file, a missing, unknown or repeated column (with "did you mean"), a unit that is not known or
 // not stated where it must be (a modulus column whose unit is neither in its header nor declared
 // is refused: moduli are never guessed), non-numeric, NaN/Inf, a non-positive frequency,
@@ -114,7 +114,7 @@ struct TableDeclarations {
   std::string temperature_at, preload_at;
 };
 
-/// Read and validate a table; throws scenario::InputError with file:row and the fix.
+/// Read and validate a table; throws input::InputError with file:row and the fix.
 [[nodiscard]] MeasuredTable read_measured_table(const std::filesystem::path& file,
                                                 const TableDeclarations& declarations = {});
 

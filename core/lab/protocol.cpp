@@ -1,10 +1,10 @@
 #include "lab/protocol.hpp"
 
+#include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
 #include "io/json_file.hpp"
 #include "plugin/provenance.hpp"
-#include "scenario/reader.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -23,11 +23,11 @@ namespace fs = std::filesystem;
 
 LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& registry) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "lab protocol");
+  toml::table doc = input::parse_toml_file(file, "lab protocol");
   constexpr double inf = std::numeric_limits<double>::infinity();
   LabProtocol p;
   p.file = file;
-  scenario::Reader root({&doc}, "", f);
+  input::Reader root({&doc}, "", f);
   root.text("description", "free text", "", false);
   auto law = root.table("law", true, "the law under test: law = NAME and [law.parameters]");
   law->expect({"law", "parameters", "temperature"});
@@ -37,7 +37,7 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
 
   static const toml::table empty;
   auto sample = root.table("sample", false, "the sample");
-  scenario::Reader sr = sample ? *sample : scenario::Reader({&empty}, "sample", f);
+  input::Reader sr = sample ? *sample : input::Reader({&empty}, "sample", f);
   p.base.sample_length = sr.real("length", "m", "sample length", 0.75, 1e-6, 1e3);
   p.base.mass = sr.real("mass", "kg", "rigid mass on the sample", 0.0, 0.0, inf);
   if (p.law.temperature) {
@@ -66,8 +66,8 @@ LabProtocol load_lab_protocol(const fs::path& file, const plugin::Registry& regi
                  "steps_per_cycle", "preload_ramp", "preload_hold"});
   for (double a : p.amplitudes)
     if (!(a > 0.0))
-      throw scenario::InputError(proto->where("amplitudes") +
-                                 "key 'protocol.amplitudes': an amplitude must be > 0");
+      throw input::InputError(proto->where("amplitudes") +
+                              "key 'protocol.amplitudes': an amplitude must be > 0");
   root.resolved["protocol"] = proto->resolved;
   root.finish({"description", "law", "sample", "protocol"});
   p.resolved = root.resolved;

@@ -230,7 +230,7 @@ StudyResult run_study(const scenario::Study& study, const RunOptions& options) {
       fs::create_directories(dir);
       result.metrics[i] = run_one(s, dir, options, log_mutex, study_failed);
     } catch (const engine::UnstableTimeStep& e) {  // an input error found when the track is assembled
-      errors[i] = std::make_exception_ptr(scenario::InputError(s.time_step_where + e.what()));
+      errors[i] = std::make_exception_ptr(input::InputError(s.time_step_where + e.what()));
       study_failed.store(true);
     } catch (const engine::NumericalFailure& e) {
       errors[i] = std::make_exception_ptr(name_law_and_variant(e, s));

@@ -1,11 +1,10 @@
 #include "scenario/scenario.hpp"
 
+#include "input/reader.hpp"
 #include "integrator/schemes.hpp"
 #include "io/fnv1a.hpp"
 #include "io/numeric_csv.hpp"
 #include "io/text.hpp"
-
-#include "scenario/reader.hpp"
 #include "vehicle/half_car.hpp"
 #include "vehicle/static_state.hpp"
 
@@ -18,6 +17,11 @@
 #include <stdexcept>
 
 namespace trackdyn::scenario {
+
+using input::closest;
+using input::InputError;
+using input::parse_toml_file;
+using input::where;
 
 namespace {
 

@@ -6,11 +6,11 @@
 #pragma once
 
 #include "contact/contact_law.hpp"
+#include "input/input_error.hpp"
 #include "integrator/scheme.hpp"
 #include "irregularity/irregularity.hpp"
 #include "plugin/registry.hpp"
 #include "recorder/summary_windows.hpp"
-#include "scenario/input_error.hpp"
 #include "temperature/shift_keys.hpp"
 #include "track/beam.hpp"
 #include "vehicle/force_signal.hpp"
@@ -183,7 +183,12 @@ struct Study {
   std::vector<Scenario> runs;  ///< one per variant, or the single scenario
 };
 
+}  // namespace trackdyn::scenario
+namespace trackdyn::input {
 class Reader;
+}
+namespace trackdyn::scenario {
+using input::Reader;
 
 /// A law named in a table (`law = "NAME"` + `[...parameters]`), validated against its schema
 /// and instantiated; errors point at the table's keys. Shared by scenarios and lab protocols.

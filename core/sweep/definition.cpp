@@ -1,9 +1,9 @@
 #include "sweep/definition.hpp"
 
+#include "input/reader.hpp"
 #include "io/fnv1a.hpp"
 #include "io/text.hpp"
 #include "random/rng.hpp"
-#include "scenario/reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,8 +16,8 @@
 namespace trackdyn::sweep {
 
 namespace fs = std::filesystem;
-using scenario::InputError;
-using scenario::Reader;
+using input::InputError;
+using input::Reader;
 
 namespace {
 
@@ -183,9 +183,9 @@ AxisValues read_axis(Reader& ar, std::size_t i, Mode mode, std::size_t draws, st
       if (std::find(variants.begin(), variants.end(), name) == variants.end()) {
         std::string list;
         for (const auto& v : variants) list += (list.empty() ? "\"" : ", \"") + v + "\"";
-        const std::string guess = scenario::closest(name, variants);
-        throw InputError(scenario::where(item, ar.file()) + "key '" + ar.path("variants") +
-                         "': " + (item.is_string() ? "\"" + name + "\"" : scenario::type_name(item)) +
+        const std::string guess = input::closest(name, variants);
+        throw InputError(input::where(item, ar.file()) + "key '" + ar.path("variants") +
+                         "': " + (item.is_string() ? "\"" + name + "\"" : input::type_name(item)) +
                          " is not a variant of this file" +
                          (guess.empty() ? "" : " (did you mean \"" + guess + "\"?)") +
                          (variants.empty() ? "; the file has no [[variants]]" : "; its variants: " + list));
@@ -298,7 +298,7 @@ std::string unit_suffix(const std::string& unit) {
 
 Definition load_definition(const fs::path& file, const plugin::Registry& registry) {
   const std::string f = file.string();
-  toml::table doc = scenario::parse_toml_file(file, "scenario");
+  toml::table doc = input::parse_toml_file(file, "scenario");
   Definition d;
   d.file = file;
   d.file_hash = io::fnv1a64_file_hex(file);
@@ -308,7 +308,7 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
     throw InputError(f +
                      ": no [sweep] table: a sweep file is a scenario plus [sweep] with [[sweep.axes]] "
                      "(see `trackdyn scenario-keys`); run a plain scenario with `trackdyn run`");
-  if (!sn->is_table()) throw InputError(scenario::where(*sn, f) + "key 'sweep': expected a table ([sweep])");
+  if (!sn->is_table()) throw InputError(input::where(*sn, f) + "key 'sweep': expected a table ([sweep])");
   Reader sw({sn->as_table()}, "sweep", f);
   const std::string mode = sw.word("mode", "how axes combine", {"grid", "zip", "random"}, "grid");
   d.mode = mode == "zip" ? Mode::zip : mode == "random" ? Mode::random : Mode::grid;
@@ -351,7 +351,7 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
       std::smatch m;
       const std::string text = item.is_string() ? item.as_string()->get() : "";
       if (!std::regex_match(text, m, spec))
-        throw InputError(scenario::where(item, f) +
+        throw InputError(input::where(item, f) +
                          "key 'sweep.history': expected \"FILE:COLUMN\" of a case's CSV, e.g. "
                          "\"probe_midspan.csv:deflection_m\" or \"wheelset_0.csv:contact_force_N\"");
       d.history.push_back({m[1], m[2]});
@@ -402,7 +402,7 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
       cs.axes = nlohmann::json::object();
       for (std::size_t k = 0; k < applied.size(); ++k)
         cs.axes[applied[k]->axis.key] = applied[k]->values[picks[k]].json;
-      toml::table fresh = scenario::parse_toml_file(file, "scenario");
+      toml::table fresh = input::parse_toml_file(file, "scenario");
       const toml::table layer = override_layer(fresh, applied, picks);
       try {
         cs.scenario = scenario::load_case(fresh, file, variant, layer, registry);
@@ -440,7 +440,7 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
   for (const toml::node* n : history_case_nodes) {
     const auto v = n->value<std::int64_t>();
     if (!n->is_integer() || *v < 1 || static_cast<std::size_t>(*v) > d.cases.size())
-      throw InputError(scenario::where(*n, f) + "key 'sweep.history_cases': expected a case number in [1, " +
+      throw InputError(input::where(*n, f) + "key 'sweep.history_cases': expected a case number in [1, " +
                        std::to_string(d.cases.size()) + "] (a row of summary.csv)");
     d.history_cases.push_back(static_cast<std::size_t>(*v));
   }

@@ -74,7 +74,7 @@ struct Definition {
 };
 
 /// Parse the file, validate [sweep] and load every case (laws instantiated). Throws
-/// scenario::InputError for a bad [sweep] table, and for case errors when no case of some
+/// input::InputError for a bad [sweep] table, and for case errors when no case of some
 /// variant loads (its first error: a wrong key path, say); otherwise a case that does not load
 /// (one bad value) keeps its error in Case::error and the others run.
 [[nodiscard]] Definition load_definition(const std::filesystem::path& file, const plugin::Registry& registry);

@@ -1,6 +1,6 @@
 #include "sweep/schedule.hpp"
 
-#include "scenario/input_error.hpp"
+#include "input/input_error.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -9,7 +9,7 @@
 
 namespace trackdyn::sweep {
 
-using scenario::InputError;
+using input::InputError;
 
 Shard parse_shard(const std::string& text) {
   static const std::regex form("([0-9]{1,9})/([0-9]{1,9})");

@@ -13,12 +13,12 @@ struct Shard {
   std::string source;  ///< "--shard" or "SLURM_ARRAY_TASK_ID"
 };
 
-/// Parse "I/N" (from --shard). Throws scenario::InputError with the expected form.
+/// Parse "I/N" (from --shard). Throws input::InputError with the expected form.
 [[nodiscard]] Shard parse_shard(const std::string& text);
 
 /// The shard of a Slurm job array task, when SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT are
 /// set: index = (ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP + 1 (MIN 0 and STEP 1 when
-/// unset). Throws scenario::InputError when the variables are inconsistent.
+/// unset). Throws input::InputError when the variables are inconsistent.
 [[nodiscard]] std::optional<Shard> shard_from_environment();
 
 /// Split items into `parts` lists of similar total cost (longest processing time first: each

@@ -3,10 +3,10 @@
 #include "io/interrupt.hpp"
 
 #include "engine/simulation.hpp"
+#include "input/input_error.hpp"
 #include "io/text.hpp"
 #include "parallel/parallel_for.hpp"
 #include "runner/run_study.hpp"
-#include "scenario/input_error.hpp"
 #include "sweep/collect.hpp"
 #include "sweep/definition.hpp"
 #include "sweep/mpi_world.hpp"
@@ -73,7 +73,7 @@ Outcome run_case(const Definition& d, const Case& c, const Store& store, const s
     if (io::interrupt_signal() != 0) return Outcome::interrupted;
     error = e.what();
     const char* kind = dynamic_cast<const engine::NumericalFailure*>(&e) ? "numerical"
-                       : dynamic_cast<const scenario::InputError*>(&e)   ? "input"
+                       : dynamic_cast<const input::InputError*>(&e)      ? "input"
                                                                          : "runtime";
     store.record_failure(c.id, {{"id", c.id},
                                 {"case", c.number},
@@ -253,7 +253,7 @@ int run_sweep(const SweepRequest& rq, const plugin::Registry& registry) {
   const World world;
   try {
     return sweep_on(world, rq, registry);
-  } catch (const scenario::InputError&) {
+  } catch (const input::InputError&) {
     if (world.rank() != 0) return 2;  // every rank reads the same file: rank 0 reports it
     throw;
   } catch (const std::exception& e) {

@@ -15,7 +15,7 @@
 //
 // Exit codes (returned): 0 every case ok; 1 a case failed, cases are still missing (collect, or
 // an interrupted run: rerun the command to resume) or a runtime error; 2 input errors (thrown
-// as scenario::InputError before anything is written).
+// as input::InputError before anything is written).
 #pragma once
 
 #include "plugin/registry.hpp"

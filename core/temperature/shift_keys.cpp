@@ -8,7 +8,7 @@
 
 namespace trackdyn::temperature {
 
-std::optional<Setting> read_setting(scenario::Reader& law_table) {
+std::optional<Setting> read_setting(input::Reader& law_table) {
   auto t = law_table.table("temperature", false, "the support's temperature and the time-temperature shift");
   if (!t) return std::nullopt;
   Setting s;
@@ -25,11 +25,11 @@ std::optional<Setting> read_setting(scenario::Reader& law_table) {
     s.shift.c2 = t->real("C2", "K", "WLF constant C2", std::nullopt, 1e-6, 1e4);
     known.insert(known.end(), {"C1", "C2"});
     if (!(s.value - s.shift.reference > -s.shift.c2))
-      throw scenario::InputError(t->where("value") + "key '" + t->path("value") +
-                                 "' = " + io::number_text(s.value) +
-                                 " deg C: the WLF shift diverges at T <= reference - C2 = " +
-                                 io::number_text(s.shift.reference - s.shift.c2) +
-                                 " deg C; a temperature above that, or another shift (arrhenius)");
+      throw input::InputError(t->where("value") + "key '" + t->path("value") +
+                              "' = " + io::number_text(s.value) +
+                              " deg C: the WLF shift diverges at T <= reference - C2 = " +
+                              io::number_text(s.shift.reference - s.shift.c2) +
+                              " deg C; a temperature above that, or another shift (arrhenius)");
   } else if (s.shift.horizontal == Horizontal::arrhenius) {
     s.shift.activation_energy =
         t->real("activation_energy", "J/mol", "Arrhenius activation energy E_a", std::nullopt, 1e-3, 1e7);

@@ -16,7 +16,7 @@
 // that diverges at `value` (value <= reference - C2) is refused at `value`.
 #pragma once
 
-#include "scenario/reader.hpp"
+#include "input/reader.hpp"
 #include "temperature/shift.hpp"
 
 #include <optional>
@@ -32,7 +32,7 @@ struct Setting {
 };
 
 /// Read `law_table`'s optional `temperature` sub-table; nullopt when absent.
-[[nodiscard]] std::optional<Setting> read_setting(scenario::Reader& law_table);
+[[nodiscard]] std::optional<Setting> read_setting(input::Reader& law_table);
 
 /// The TOML text of a `temperature` table for `setting` (keys as above), without the header.
 [[nodiscard]] std::string setting_toml(const Setting& setting);

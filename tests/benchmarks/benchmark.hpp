@@ -16,11 +16,11 @@
 #pragma once
 
 #include "engine/simulation.hpp"
+#include "input/reader.hpp"
 #include "io/json_file.hpp"
 #include "model/build.hpp"
 #include "plugin/registry.hpp"
 #include "recorder/recorder.hpp"
-#include "scenario/reader.hpp"
 #include "scenario/scenario.hpp"
 #include "support/compare.hpp"
 
@@ -121,7 +121,7 @@ class TraceRecorder final : public recorder::Recorder {
 inline Trace run_scenario(const std::string& file, const std::string& variant,
                           const std::string& overrides = "", const std::vector<double>& extra_probes = {}) {
   const fs::path path = source(file);
-  const toml::table doc = scenario::parse_toml_file(path, "scenario");
+  const toml::table doc = input::parse_toml_file(path, "scenario");
   const toml::table over = toml::parse(overrides);
   const scenario::Scenario s = scenario::load_case(doc, path, variant, over, registry());
   engine::SimulationSetup setup = model::build_setup(s);

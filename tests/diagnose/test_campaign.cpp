@@ -4,9 +4,9 @@
 // and no output folder.
 #include "diagnose/campaign.hpp"
 #include "diagnose/campaign_command.hpp"
+#include "input/reader.hpp"
 #include "lab/measured_histories.hpp"
 #include "lab/measured_table.hpp"
-#include "scenario/reader.hpp"
 #include "support/message_checks.hpp"
 #include "support/read_text.hpp"
 #include "support/setups.hpp"
@@ -204,8 +204,8 @@ TEST_CASE("campaign: the written table, truth.toml and run.json read back") {
     CHECK_CONTAINS(csv, "truth drawn with seed 4, noise seed 9");
     CHECK_CONTAINS(csv, "\nfrequency_Hz,preload_N,amplitude_N,k_eq_N_per_m2,c_eq_Ns_per_m2\n");
     // truth.toml: a scenario [foundation] block that gives the same law and values.
-    const toml::table doc = scenario::parse_toml_file(out / "truth.toml", "truth");
-    scenario::Reader root({&doc}, "", (out / "truth.toml").string());
+    const toml::table doc = input::parse_toml_file(out / "truth.toml", "truth");
+    input::Reader root({&doc}, "", (out / "truth.toml").string());
     auto f = root.table("foundation", true, "");
     CHECK(f->word("type", "", {"nodal"}, std::nullopt) == "nodal");
     const auto choice = scenario::read_law(*f, reg);
@@ -337,16 +337,16 @@ TEST_CASE("campaign: a truth needing a law that is not there, or bad noise, is a
   const auto& reg = testing::builtin_registry();
   diagnose::TruthLaw t;
   t.law = "no_such_law";
-  CHECK_THROWS_AS((void)diagnose::instantiate(t, reg), scenario::InputError);
+  CHECK_THROWS_AS((void)diagnose::instantiate(t, reg), input::InputError);
   t = diagnose::draw_truth({}, 1);
   t.parameters.emplace_back("k1_0", 1.0);
   CHECK_THROWS_WITH_AS((void)diagnose::instantiate(t, reg), doctest::Contains("given twice"),
-                       scenario::InputError);
+                       input::InputError);
   const auto p = small_protocol({6e3}, {1.0}, {1e3});
   diagnose::CampaignNoise n = no_noise();
   n.replicates = 2;  // identical rows: a measured table refuses them
   CHECK_THROWS_WITH_AS((void)diagnose::make_campaign(diagnose::draw_truth({}, 1), p, n, reg),
-                       doctest::Contains("identical rows"), scenario::InputError);
+                       doctest::Contains("identical rows"), input::InputError);
 }
 
 TEST_CASE("campaign command: bad input names file:line:column, the key and the range, nothing is written") {
@@ -389,7 +389,7 @@ TEST_CASE("campaign command: bad input names file:line:column, the key and the r
     std::string message;
     try {
       (void)diagnose::run_campaign_command(rq, reg);
-    } catch (const scenario::InputError& e) {
+    } catch (const input::InputError& e) {
       message = e.what();
     }
     CHECK_CONTAINS(message, c.expected);

@@ -229,7 +229,7 @@ TEST_CASE("fit: configuration mistakes name file:line:column and leave no result
     try {
       (void)fit::run_fit(rq, testing::builtin_registry());
       FAIL("the configuration must be refused");
-    } catch (const scenario::InputError& e) {
+    } catch (const input::InputError& e) {
       CHECK_CONTAINS(std::string(e.what()), cfg.string() + cases[i].where);
       CHECK_CONTAINS(std::string(e.what()), cases[i].what);
     }

@@ -1,7 +1,7 @@
 // The one CSV reader (io/csv_reader.hpp): numbers of a cell, line numbers of the file as written
 // (comments and blank lines counted), the separator, and the message of a file that cannot be read.
+#include "input/input_error.hpp"
 #include "io/csv_reader.hpp"
-#include "scenario/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 #include <doctest/doctest.h>
@@ -68,5 +68,5 @@ TEST_CASE("csv reader: a file that cannot be opened is an input error naming the
   CHECK_THROWS_WITH_AS(
       io::CsvReader(missing, "cannot read the force signal: the file could not be opened"),
       (missing.string() + ": cannot read the force signal: the file could not be opened").c_str(),
-      scenario::InputError);
+      input::InputError);
 }

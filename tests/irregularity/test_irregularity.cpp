@@ -1,7 +1,7 @@
 // Irregularities: spectra and the random profile generator (PSD per band, RMS, seeds), defect
 // shapes, measured files, and their samples at the contacts.
+#include "input/input_error.hpp"
 #include "irregularity/irregularity.hpp"
-#include "scenario/input_error.hpp"
 #include "support/temp_dir.hpp"
 
 #include <doctest/doctest.h>
@@ -282,7 +282,7 @@ TEST_CASE("irregularity: a bad measured file gives one message with file and row
     write_file(f, text);
     try {
       (void)irr::read_measured(f);
-    } catch (const scenario::InputError& e) {
+    } catch (const input::InputError& e) {
       return std::string(e.what());
     }
     return std::string("no error");

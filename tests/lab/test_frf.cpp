@@ -227,7 +227,7 @@ parameters = { k = 5e7 }
   try {
     (void)lab::load_frf(bad, registry);
     FAIL("a case with nothing to compute must be refused");
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     CHECK_STARTS_WITH(e.what(), bad.string() + ":10:15:");
     CHECK_CONTAINS(e.what(),
                    "key 'cases[0].time_domain': false leaves nothing to compute (law 'test_spring' has "
@@ -250,7 +250,7 @@ TEST_CASE("frf: bad input names file:line:column, the key, the value and the all
     try {
       (void)lab::load_frf(file, testing::builtin_registry());
       FAIL("bad input accepted: " << to);
-    } catch (const scenario::InputError& e) {
+    } catch (const input::InputError& e) {
       CHECK_STARTS_WITH(e.what(), file.string() + ":" + std::to_string(line) + ":");
       CHECK_CONTAINS(e.what(), key);
       CHECK_CONTAINS(e.what(), what);

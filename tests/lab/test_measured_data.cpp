@@ -1,8 +1,8 @@
 // Tables indexes (one file per isotherm) and the measured-data dispatch: the NIST DMA set reads to
 // its raw values, a declared specimen turns moduli into the stiffness K = M A / t, and every
 // malformed index is refused with file:line:column, the key and the fix.
+#include "input/input_error.hpp"
 #include "lab/measured_data.hpp"
-#include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
 #include "support/temp_dir.hpp"
 

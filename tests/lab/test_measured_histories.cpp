@@ -3,11 +3,11 @@
 // bound, the extract output reads back as a measured table, a bench record reduces to the
 // bench's own numbers, and every malformed file is refused with file:line and the fix.
 #include "foundation/law_host.hpp"
+#include "input/input_error.hpp"
 #include "io/fnv1a.hpp"
 #include "lab/harmonic_test.hpp"
 #include "lab/measured_histories.hpp"
 #include "random/rng.hpp"
-#include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
 #include "support/read_text.hpp"
 #include "support/setups.hpp"

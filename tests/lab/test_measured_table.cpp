@@ -1,7 +1,7 @@
 // Measured lab tables: the documented format is read and converted to per unit length; every
 // malformed file is refused with file:row, the column and the fix.
+#include "input/input_error.hpp"
 #include "lab/measured_table.hpp"
-#include "scenario/input_error.hpp"
 #include "support/message_checks.hpp"
 #include "support/temp_dir.hpp"
 
@@ -17,7 +17,7 @@ std::string error_of(const testing::TempDir& dir, const std::string& text) {
   const auto file = dir.write("t.csv", text);
   try {
     (void)lab::read_measured_table(file);
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     return e.what();
   }
   return "(no error)";
@@ -161,7 +161,7 @@ TEST_CASE("lab: E' with tan delta, and the further modulus columns of a DMA expo
     (void)lab::read_measured_table(
         dir.write("c.csv", "Frequency (Hz),E' (MPa),E'' (MPa),tan delta\n2,8,6,0.75\n5,8,6,0.9\n"));
     FAIL("accepted");
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     const std::string m = e.what();
     CHECK_CONTAINS(m, "c.csv:3: column 'tan delta': 0.9 disagrees with 0.75 from 'E' (MPa)' + 'E'' (MPa)'");
     CHECK_CONTAINS(m, "the columns do not describe the same test");

@@ -66,7 +66,7 @@ TEST_CASE("lab: a bad protocol names file:line:column and writes nothing") {
   try {
     (void)lab::load_lab_protocol(file, testing::builtin_registry());
     FAIL("a negative frequency must be refused");
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     const std::string what = e.what();
     CHECK(what.rfind(file.string() + ":", 0) == 0);
     CHECK(what.find("key 'protocol.frequencies'") != std::string::npos);

@@ -6,9 +6,9 @@
 #include "support/message_checks.hpp"
 #include "support/temp_dir.hpp"
 
+#include "input/input_error.hpp"
 #include "lab/protocol.hpp"
 #include "plugin/registry.hpp"
-#include "scenario/input_error.hpp"
 
 #include <trackdyn/sdk/schema_checks.hpp>
 
@@ -116,7 +116,7 @@ TEST_CASE("relations: a lab protocol with violating values is refused at its par
   try {
     (void)trackdyn::lab::load_lab_protocol(file, builtin());
     FAIL("a violated relation was accepted");
-  } catch (const trackdyn::scenario::InputError& e) {
+  } catch (const trackdyn::input::InputError& e) {
     const std::string m = e.what();
     CHECK_CONTAINS(m, "lab.toml:3:1: key 'law.parameters'");
     CHECK_CONTAINS(m, "relation 'gamma <= beta' does not hold: beta = 3000 1/m^n, gamma = 5000 1/m^n");

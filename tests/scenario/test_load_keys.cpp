@@ -33,7 +33,7 @@ scenario::Scenario load(testing::TempDir& dir, const std::string& text) {
 std::string error_of(testing::TempDir& dir, const std::string& text) {
   try {
     (void)load(dir, text);
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     return e.what();
   }
   return "";

@@ -8,9 +8,9 @@
 
 #include "support/temp_dir.hpp"
 
+#include "input/input_error.hpp"
 #include "io/text.hpp"
 #include "plugin/registry.hpp"
-#include "scenario/input_error.hpp"
 #include "scenario/scenario.hpp"
 
 #include <unistd.h>
@@ -24,9 +24,9 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using trackdyn::input::InputError;
 using trackdyn::plugin::Registry;
 using trackdyn::scenario::FoundationType;
-using trackdyn::scenario::InputError;
 using trackdyn::scenario::load_study;
 using trackdyn::scenario::Study;
 

@@ -6,16 +6,16 @@
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
+#include "input/input_error.hpp"
 #include "plugin/registry.hpp"
-#include "scenario/input_error.hpp"
 #include "scenario/scenario.hpp"
 
 #include <filesystem>
 #include <string>
 
 namespace fs = std::filesystem;
+using trackdyn::input::InputError;
 using trackdyn::integrator::SchemeKind;
-using trackdyn::scenario::InputError;
 using trackdyn::scenario::load_study;
 
 namespace {

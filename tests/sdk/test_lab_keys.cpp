@@ -5,10 +5,10 @@
 
 #include "support/temp_dir.hpp"
 
+#include "input/input_error.hpp"
 #include "lab/frf.hpp"
 #include "lab/protocol.hpp"
 #include "plugin/registry.hpp"
-#include "scenario/input_error.hpp"
 
 #include <fstream>
 #include <map>
@@ -66,7 +66,7 @@ std::set<std::string> allowed(const std::string& text, const std::string& table,
       (void)trackdyn::lab::load_frf(file, registry);
     else
       (void)trackdyn::lab::load_lab_protocol(file, registry);
-  } catch (const trackdyn::scenario::InputError& e) {
+  } catch (const trackdyn::input::InputError& e) {
     message = e.what();
   }
   const auto pos = message.find("allowed here: ");

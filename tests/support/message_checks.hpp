@@ -1,7 +1,7 @@
 // Assertions on message text shared by the bad-input tests.
 #pragma once
 
-#include "scenario/input_error.hpp"
+#include "input/input_error.hpp"
 
 #include <doctest/doctest.h>
 
@@ -27,11 +27,11 @@
 
 namespace trackdyn::testing {
 
-/// The message of the scenario::InputError that `f` throws, or "(no error)".
+/// The message of the input::InputError that `f` throws, or "(no error)".
 inline std::string error_of(const std::function<void()>& f) {
   try {
     f();
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     return e.what();
   }
   return "(no error)";

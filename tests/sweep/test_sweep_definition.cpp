@@ -7,8 +7,8 @@
 #include "support/setups.hpp"
 #include "support/temp_dir.hpp"
 
+#include "input/input_error.hpp"
 #include "plugin/registry.hpp"
-#include "scenario/input_error.hpp"
 #include "scenario/scenario.hpp"
 #include "sweep/definition.hpp"
 #include "sweep/schedule.hpp"
@@ -22,8 +22,8 @@
 #include <vector>
 
 namespace fs = std::filesystem;
+using trackdyn::input::InputError;
 using trackdyn::plugin::Registry;
-using trackdyn::scenario::InputError;
 using namespace trackdyn::sweep;
 
 #include "support/message_checks.hpp"

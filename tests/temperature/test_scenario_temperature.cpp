@@ -120,7 +120,7 @@ C2 = 101.6
     (void)scenario::load_study(dir.write("bad.toml", scenario_text(80e6, 2e4, bad)),
                                testing::builtin_registry());
     FAIL("accepted");
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     const std::string m = e.what();
     CHECK(m.find("bad.toml:12:") != std::string::npos);
     CHECK(m.find("foundation.temperature.value") != std::string::npos);
@@ -180,7 +180,7 @@ TEST_CASE("temperature scenario: a zone of another law under a foundation at a t
   try {
     (void)scenario::load_study(dir.write("other_law.toml", text), testing::builtin_registry());
     FAIL("accepted");
-  } catch (const scenario::InputError& e) {
+  } catch (const input::InputError& e) {
     const std::string m = e.what();
     CHECK(m.find("other_law.toml:19:") != std::string::npos);
     CHECK(m.find("law 'cubic' in a zone of a foundation at a temperature") != std::string::npos);

@@ -6,7 +6,7 @@
 // positions are those of the original file.
 #pragma once
 
-#include "scenario/input_error.hpp"
+#include "input/input_error.hpp"
 
 #include <toml++/toml.h>
 #include <nlohmann/json.hpp>
@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-namespace trackdyn::scenario {
+namespace trackdyn::input {
 
 class Reader {
  public:
@@ -103,4 +103,4 @@ class Reader {
 [[nodiscard]] std::string where(const toml::node& node, const std::string& fallback_file);
 [[nodiscard]] std::string type_name(const toml::node& node);
 
-}  // namespace trackdyn::scenario
+}  // namespace trackdyn::input

@@ -1,4 +1,4 @@
-#include "scenario/reader.hpp"
+#include "input/reader.hpp"
 #include "io/text.hpp"
 
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <regex>
 #include <sstream>
 
-namespace trackdyn::scenario {
+namespace trackdyn::input {
 
 std::string where(const toml::node& node, const std::string& fallback_file) {
   const auto& src = node.source();
@@ -75,12 +75,12 @@ bool Reader::has(std::string_view key) const { return node(key) != nullptr; }
 
 std::string Reader::where_table() const {
   for (const auto* t : layers_)
-    if (t->source().begin.line > 0) return scenario::where(*t, file_);
+    if (t->source().begin.line > 0) return input::where(*t, file_);
   return location(file_, 0, 0);
 }
 
 std::string Reader::where(std::string_view key) const {
-  if (const toml::node* n = node(key)) return scenario::where(*n, file_);
+  if (const toml::node* n = node(key)) return input::where(*n, file_);
   return where_table();
 }
 
@@ -100,7 +100,7 @@ void Reader::missing(std::string_view key, const std::string& what, const std::s
         const std::string at = ks.begin.line > 0
                                    ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
                                               static_cast<long>(ks.begin.column))
-                                   : scenario::where(v, file_);
+                                   : input::where(v, file_);
         throw InputError(at + "unknown key '" + path(name) + "' (did you mean '" + std::string(key) +
                          "'?); " + label + " '" + path(key) + "'" + suffix + " is required: " + what);
       }
@@ -154,11 +154,11 @@ std::vector<double> Reader::reals(std::string_view key, std::string_view unit, s
   std::vector<double> out;
   for (const auto& item : *arr) {
     if (!item.is_number())
-      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': expected a number, found " +
+      throw InputError(input::where(item, file_) + "key '" + path(key) + "': expected a number, found " +
                        type_name(item) + " " + render(item));
     const double v = item.value<double>().value_or(0.0);
     if (!std::isfinite(v) || v < lower || v > upper)
-      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "': value " + io::number_text(v) +
+      throw InputError(input::where(item, file_) + "key '" + path(key) + "': value " + io::number_text(v) +
                        " " + std::string(unit) + " is outside the allowed range " + range);
     out.push_back(v);
   }
@@ -277,7 +277,7 @@ std::vector<Reader> Reader::tables(std::string_view key) {
   std::size_t i = 0;
   for (const auto& item : *arr) {
     if (!item.is_table())
-      throw InputError(scenario::where(item, file_) + "key '" + path(key) + "[" + std::to_string(i) +
+      throw InputError(input::where(item, file_) + "key '" + path(key) + "[" + std::to_string(i) +
                        "]': expected a table, found " + type_name(item));
     out.emplace_back(std::vector<const toml::table*>{item.as_table()},
                      path(key) + "[" + std::to_string(i) + "]", file_);
@@ -309,7 +309,7 @@ void Reader::finish(const std::vector<std::string>& known) {
       const std::string at = ks.begin.line > 0
                                  ? location(ks.path ? *ks.path : file_, static_cast<long>(ks.begin.line),
                                             static_cast<long>(ks.begin.column))
-                                 : scenario::where(v, file_);
+                                 : input::where(v, file_);
       throw InputError(at + "unknown key '" + path(key) + "'" +
                        (guess.empty() ? "" : " (did you mean '" + guess + "'?)") +
                        "; allowed here: " + allowed);
@@ -334,4 +334,4 @@ toml::table parse_toml_file(const std::filesystem::path& file, std::string_view 
   }
 }
 
-}  // namespace trackdyn::scenario
+}  // namespace trackdyn::input

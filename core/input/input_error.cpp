@@ -1,9 +1,9 @@
-#include "scenario/input_error.hpp"
+#include "input/input_error.hpp"
 
 #include <algorithm>
 #include <numeric>
 
-namespace trackdyn::scenario {
+namespace trackdyn::input {
 
 std::string location(const std::string& file, long line, long column) {
   if (line <= 0) return file + ": ";
@@ -35,4 +35,4 @@ std::string closest(std::string_view word, const std::vector<std::string>& candi
   return best;
 }
 
-}  // namespace trackdyn::scenario
+}  // namespace trackdyn::input

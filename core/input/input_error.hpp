@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace trackdyn::scenario {
+namespace trackdyn::input {
 
 class InputError : public std::runtime_error {
  public:
@@ -22,4 +22,4 @@ class InputError : public std::runtime_error {
 /// The closest candidate (distance <= max(2, |word|/3)), or "".
 [[nodiscard]] std::string closest(std::string_view word, const std::vector<std::string>& candidates);
 
-}  // namespace trackdyn::scenario
+}  // namespace trackdyn::input
