@@ -10,7 +10,6 @@ add_library(trackdyn_core STATIC
   track/beam.cpp
   plugin/registry.cpp
   foundation/law_host.cpp
-  integrator/newmark.cpp
   integrator/schemes.cpp
   integrator/stability.cpp
   integrator/linear_stepper.cpp
@@ -19,6 +18,7 @@ add_library(trackdyn_core STATIC
   engine/general_simulation.cpp
   engine/rail_system.cpp
   engine/static_equilibrium.cpp
+  engine/contact_coupling.cpp
   input/input_error.cpp
   input/reader.cpp
   scenario/scenario.cpp

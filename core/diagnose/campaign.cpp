@@ -76,7 +76,8 @@ double berg_storage_ratio(double r) {
   return 2.0 / (M_PI * r) * integral;
 }
 
-double median(std::vector<double> v) {
+/// The upper median (the middle element; for an even count the larger of the two middle ones).
+double upper_median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
@@ -95,7 +96,7 @@ struct Friction {
 // amplitude (middle preload, geometric mean frequency); the baseline's parallel spring gives up
 // that share, so the level stays.
 Friction size_friction(Zener& z, double share, double x2, const CampaignProtocol& p, double P0) {
-  const double P = median(p.preloads), w = 2.0 * M_PI * geometric_mean(p.frequencies);
+  const double P = upper_median(p.preloads), w = 2.0 * M_PI * geometric_mean(p.frequencies);
   const double g = std::pow(1.0 + P / P0, z.x);
   const double A = *std::min_element(p.amplitudes.begin(), p.amplitudes.end());
   const std::complex<double> K = z.K(w);
@@ -113,7 +114,7 @@ struct IwanSize {
   double k = 0.0, delta = 0.0;
 };
 IwanSize size_iwan(Zener& z, double share, double slip, const CampaignProtocol& p, double P0) {
-  const double P = median(p.preloads), w = 2.0 * M_PI * geometric_mean(p.frequencies);
+  const double P = upper_median(p.preloads), w = 2.0 * M_PI * geometric_mean(p.frequencies);
   const double g = std::pow(1.0 + P / P0, z.x);
   const std::complex<double> K = z.K(w);
   const double a = p.control == lab::Control::force

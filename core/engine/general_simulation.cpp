@@ -1,10 +1,12 @@
 #include "engine/general_simulation.hpp"
 
+#include "engine/contact_coupling.hpp"
 #include "engine/flush_denormals.hpp"
 #include "engine/rail_system.hpp"
 #include "engine/static_equilibrium.hpp"
 #include "engine/step_failure.hpp"
 #include "foundation/law_host.hpp"
+#include "integrator/schemes.hpp"
 #include "integrator/stability.hpp"
 #include "solver/band_eigen.hpp"
 #include "vehicle/static_state.hpp"
@@ -79,16 +81,19 @@ struct GeneralSimulation::Impl {
   std::vector<LinkGroup> groups;
   // scheme
   bool explicit_scheme = false;
-  double a0 = 0, a1 = 0, a2 = 0, a3 = 0, a4 = 0, a5 = 0, mu = 1, cf = 0, cma = 0;
+  // The scheme's coefficients, from the tested source (integrator/schemes.hpp): the implicit
+  // family's, or Zhai's for the first step (no a_{n-1}) and the later ones.
+  integrator::ImplicitCoefficients ic;
+  integrator::ZhaiCoefficients zhai_first, zhai_later;
   double psi = 0.5, phi = 0.5, dt_critical = 0.0;
   // state
   std::vector<double> u, v, a, a_prev, uk, d0, hm, hc, w, rhs, fn, vbase;
   std::vector<double> ur, vr, ar;  // rail DOFs gathered for the recorders
   // vehicle
-  Eigen::MatrixXd Mv, Cv, Kv, Avv_inv, Mv_inv, H, G, S;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::MatrixXd Mv, Cv, Kv, Avv_inv, Mv_inv;
   Eigen::VectorXd Q, z, zd, zdd, zdd_prev, zk, z_new, zfree, rv, tmp_v, hmv, hcv;
-  Eigen::VectorXd lambda, lambda_n, bvec, cvec, kt, fc, delta, w0;
+  Eigen::VectorXd lambda_n;  // the contact forces of t_n (the weighted schemes' old forces)
+  ContactCoupling coupling;  // the lambda solve (engine/contact_coupling.hpp)
   // contacts
   std::vector<vehicle::ContactPoint> points;
   std::vector<std::size_t> contact_dof;
@@ -110,6 +115,10 @@ struct GeneralSimulation::Impl {
     const auto& b = bidx[j];
     return s[0] * x[b[0]] + s[1] * x[b[1]] + s[2] * x[b[2]] + s[3] * x[b[3]];
   }
+  /// B_j . x for every contact into `out` (0 off the rail: B_j is zero there).
+  void rail_at_contacts(std::span<const double> x, std::span<double> out) const {
+    for (std::size_t j = 0; j < nc; ++j) out[j] = on_rail[j] ? dot_B(j, x) : 0.0;
+  }
   double rel(const std::vector<double>& x, std::size_t p, std::size_t q) const {
     return q == ground ? x[p] : x[p] - x[q];
   }
@@ -121,7 +130,8 @@ struct GeneralSimulation::Impl {
       auto hv = g.host.v();
       for (std::size_t k = 0; k < g.p.size(); ++k) {
         hu[k] = rel(x, g.p[k], g.q[k]) - g.gap[k];
-        hv[k] = vel ? rel(*vel, g.p[k], g.q[k]) : a1 * rel(x, g.p[k], g.q[k]) + rel(vbase, g.p[k], g.q[k]);
+        hv[k] = vel ? rel(*vel, g.p[k], g.q[k])
+                    : ic.damping * rel(x, g.p[k], g.q[k]) + rel(vbase, g.p[k], g.q[k]);
       }
       const int32_t st = g.host.evaluate(dt);
       if (st != TD_OK) {
@@ -235,12 +245,10 @@ struct GeneralSimulation::Impl {
     // The links at the initial state: their forces (f_n, the step-0 view) and tangents.
     LinkGroup* failed = nullptr;
     if (evaluate(u, &v, su.dt, failed) != TD_OK)
-      throw NumericalFailure(failed->where + "law '" + failed->host.law().law().name() +
-                                 "' failed at the initial state (t = 0): " + failed->host.message(),
-                             0.0, 0);
+      throw failure::law_failed_at_start(failed->host, failed->where, "at the initial state");
     for (auto& g : groups)
       for (std::size_t k = 0; k < g.p.size(); ++k)
-        g.kref[k] = std::max(0.0, g.host.dfdu()[k] + (explicit_scheme ? 0.0 : a1) * g.host.dfdv()[k]);
+        g.kref[k] = std::max(0.0, g.host.dfdu()[k] + (explicit_scheme ? 0.0 : ic.damping) * g.host.dfdv()[k]);
     std::fill(fn.begin(), fn.end(), 0.0);
     add_link_forces(nullptr, fn);
     for (auto& x : fn) x = -x;
@@ -297,21 +305,18 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.explicit_scheme = sc.kind == integrator::SchemeKind::zhai;
   s.psi = sc.zhai_psi;
   s.phi = sc.zhai_phi;
-  {
-    // Newmark's constants with the setup's beta/gamma for a plain Newmark choice.
-    const bool plain = sc.kind == integrator::SchemeKind::newmark;
-    const double beta = plain ? setup_.newmark_beta : sc.beta,
-                 gamma = plain ? setup_.newmark_gamma : sc.gamma;
-    const double am = plain ? 0.0 : sc.alpha_m, af = plain ? 0.0 : sc.alpha_f;
-    s.a0 = 1.0 / (beta * dt * dt);
-    s.a1 = gamma / (beta * dt);
-    s.a2 = 1.0 / (beta * dt);
-    s.a3 = 1.0 / (2.0 * beta) - 1.0;
-    s.a4 = gamma / beta - 1.0;
-    s.a5 = 0.5 * dt * (gamma / beta - 2.0);
-    s.mu = (1.0 - am) / (1.0 - af);
-    s.cf = af / (1.0 - af);
-    s.cma = am / (1.0 - af);
+  if (s.explicit_scheme) {
+    s.zhai_first = integrator::zhai_coefficients(sc, dt, true);
+    s.zhai_later = integrator::zhai_coefficients(sc, dt, false);
+  } else {
+    // A plain Newmark choice takes the setup's beta/gamma.
+    integrator::SchemeChoice choice = sc;
+    if (sc.kind == integrator::SchemeKind::newmark) {
+      choice.beta = setup_.newmark_beta;
+      choice.gamma = setup_.newmark_gamma;
+      choice.alpha_m = choice.alpha_f = 0.0;
+    }
+    s.ic = integrator::implicit_coefficients(choice, dt);
   }
 
   // ---- DOF numbering: per node (w, theta), then the sleeper (and ballast block) at that node ---
@@ -455,13 +460,11 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   for (auto& g : s.groups) {
     std::fill(g.host.u().begin(), g.host.u().end(), 0.0);
     std::fill(g.host.v().begin(), g.host.v().end(), 0.0);
-    if (g.host.evaluate(dt) != TD_OK)
-      throw NumericalFailure(
-          g.where + "law '" + g.host.law().law().name() + "' failed at rest (t = 0): " + g.host.message(),
-          0.0, 0);
+    if (g.host.evaluate(dt) != TD_OK) throw failure::law_failed_at_start(g.host, g.where, "at rest");
     g.kref.resize(g.p.size());
     for (std::size_t k = 0; k < g.p.size(); ++k)
-      g.kref[k] = std::max(0.0, g.host.dfdu()[k] + (s.explicit_scheme ? 0.0 : s.a1) * g.host.dfdv()[k]);
+      g.kref[k] =
+          std::max(0.0, g.host.dfdu()[k] + (s.explicit_scheme ? 0.0 : s.ic.damping) * g.host.dfdv()[k]);
   }
   auto add_links = [&](solver::SymmetricBandMatrix& m, bool stiffness_only) {
     for (const auto& g : s.groups)
@@ -494,8 +497,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.zdd_prev = s.zdd;
   for (auto* vec : {&s.zk, &s.z_new, &s.zfree, &s.rv, &s.tmp_v, &s.hmv, &s.hcv})
     *vec = Eigen::VectorXd::Zero(nvi);
-  s.Avv_inv =
-      s.nv ? Eigen::MatrixXd((s.Kv + s.mu * s.a0 * s.Mv + s.a1 * s.Cv).inverse()) : Eigen::MatrixXd(0, 0);
+  s.Avv_inv = s.nv ? Eigen::MatrixXd((s.Kv + s.ic.mass * s.Mv + s.ic.damping * s.Cv).inverse())
+                   : Eigen::MatrixXd(0, 0);
 
   s.points = veh.contact_points();
   s.nc = s.points.size();
@@ -509,22 +512,13 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.on_rail.assign(s.nc, 0);
   s.on_rail_n = s.on_rail;
   s.Y.assign(s.nc, std::vector<double>(s.n, 0.0));
-  s.H = Eigen::MatrixXd::Zero(nci, nci);
-  for (std::size_t i = 0; i < s.nc; ++i)
-    for (std::size_t j = 0; j < s.nc; ++j)
-      s.H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          s.Avv_inv(static_cast<Eigen::Index>(s.contact_dof[i]), static_cast<Eigen::Index>(s.contact_dof[j]));
-  s.G = Eigen::MatrixXd::Zero(nci, nci);
-  s.S = s.G;
-  s.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nci);
-  for (auto* vec : {&s.lambda, &s.lambda_n, &s.bvec, &s.cvec, &s.kt, &s.fc, &s.delta, &s.w0})
-    *vec = Eigen::VectorXd::Zero(nci);
+  s.coupling.setup(setup_, s.contact_dof, s.Avv_inv);
+  s.lambda_n = Eigen::VectorXd::Zero(nci);
   s.contact_force.assign(s.nc, 0.0);
   s.contact_position.assign(s.nc, 0.0);
   s.contact_rail_w.assign(s.nc, 0.0);
   s.irr.assign(s.nc, 0.0);
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
-  check_contact_irregularity(setup_, s.nc);
 
   s.node_force.assign(s.nodes, 0.0);
   if (ds) {
@@ -589,8 +583,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     s.solver->factor(Mf);
   } else {
     s.A = s.K;
-    s.A.add_scaled(s.mu * s.a0, s.M);
-    s.A.add_scaled(s.a1, s.C);
+    s.A.add_scaled(s.ic.mass, s.M);
+    s.A.add_scaled(s.ic.damping, s.C);
     add_links(s.A, false);
     for (auto d : s.constrained_list) s.A.set_identity_row(d);
     s.solver->factor(s.A);
@@ -605,13 +599,13 @@ double GeneralSimulation::critical_time_step() const { return impl_->dt_critical
 RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> recorders,
                                      const std::function<void(double)>& progress) {
   Impl& s = *impl_;
+  const auto& ic = s.ic;
   const auto& mesh = setup_.track.mesh;
   const auto& rail = setup_.track.rail;
   const double dt = setup_.dt;
   const double speed = setup_.vehicle->speed();
   const auto& opt = setup_.solver;
   const auto nvi = static_cast<Eigen::Index>(s.nv);
-  const auto nci = static_cast<Eigen::Index>(s.nc);
   const bool contact_exact = setup_.contact.kind == contact::ContactKind::linear;
   RunStatistics stats;
   const auto t_start = std::chrono::steady_clock::now();
@@ -656,10 +650,14 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
   const std::size_t progress_every = std::max<std::size_t>(1, setup_.steps / 100);
   auto law_failure = [&](LinkGroup* g, double t1, std::size_t step) {
     const long long idx = g->host.failed_index();
-    std::string msg = "numerical failure at t = " + failure::number("%.6g", t1) + " s (step " +
-                      std::to_string(step) + "): " + g->where + "law '" + g->host.law().law().name() + "'";
-    if (idx >= 0) msg += " failed at element " + std::to_string(g->index[static_cast<std::size_t>(idx)]);
-    throw NumericalFailure(msg + ": " + g->host.message(), t1, step);
+    std::string element;
+    if (idx >= 0) {
+      const std::size_t i = g->index[static_cast<std::size_t>(idx)];
+      element = g->layer < 0 ? failure::support_at("node", i, mesh.node_position(i))
+                             : failure::support_at("sleeper", i, s.sleeper_position[i]);
+    }
+    const double x = s.nc > 0 ? s.points[0].start_position + speed * t1 : 0.0;
+    throw failure::law_failed(g->host, failure::where(t1, step, s.nc > 0, x), g->where, element, t1, step);
   };
 
   for (std::size_t step = 1; step <= setup_.steps; ++step) {
@@ -687,15 +685,15 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
     int it = 1;
 
     if (s.explicit_scheme) {
-      const double ps = step == 1 ? 0.0 : s.psi, ph = step == 1 ? 0.0 : s.phi;
+      const auto& zc = step == 1 ? s.zhai_first : s.zhai_later;
       for (std::size_t i = 0; i < s.n; ++i) {
         if (s.constrained[i]) continue;
-        const double un = s.u[i] + dt * s.v[i] + dt * dt * ((0.5 + ps) * s.a[i] - ps * s.a_prev[i]);
-        s.v[i] += dt * ((1.0 + ph) * s.a[i] - ph * s.a_prev[i]);
+        const double un = s.u[i] + zc.u_v * s.v[i] + zc.u_a * s.a[i] + zc.u_aold * s.a_prev[i];
+        s.v[i] += zc.v_a * s.a[i] + zc.v_aold * s.a_prev[i];
         s.u[i] = un;
       }
-      s.zk = s.z + dt * s.zd + dt * dt * ((0.5 + ps) * s.zdd - ps * s.zdd_prev);
-      s.zd += dt * ((1.0 + ph) * s.zdd - ph * s.zdd_prev);
+      s.zk = s.z + zc.u_v * s.zd + zc.u_a * s.zdd + zc.u_aold * s.zdd_prev;
+      s.zd += zc.v_a * s.zdd + zc.v_aold * s.zdd_prev;
       s.z = s.zk;
       LinkGroup* failed = nullptr;
       ++stats.law_evaluations;
@@ -731,19 +729,19 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
     } else {
       // History: rhs_hist = M hm + C hc - c_f (K u_n + f_n - sum B_n lambda_n).
       for (std::size_t i = 0; i < s.n; ++i) {
-        s.hm[i] = s.mu * (s.a0 * s.u[i] + s.a2 * s.v[i] + s.a3 * s.a[i]) - s.cma * s.a[i];
-        s.hc[i] = s.a1 * s.u[i] + (s.a4 - s.cf) * s.v[i] + s.a5 * s.a[i];
-        s.vbase[i] = -(s.a1 * s.u[i] + s.a4 * s.v[i] + s.a5 * s.a[i]);
-        s.w[i] = -s.cf * s.u[i];
-        s.uk[i] = s.constrained[i] ? 0.0 : s.u[i] + dt * s.v[i] + 0.5 * dt * dt * s.a[i];
+        s.hm[i] = ic.m_u * s.u[i] + ic.m_v * s.v[i] + ic.m_a * s.a[i];
+        s.hc[i] = ic.c_u * s.u[i] + ic.c_v * s.v[i] + ic.c_a * s.a[i];
+        s.vbase[i] = ic.trial_velocity(0.0, s.u[i], s.v[i], s.a[i]);  // v_trial = damping u_new + vbase
+        s.w[i] = -ic.c_f * s.u[i];
+        s.uk[i] = s.constrained[i] ? 0.0 : ic.predict(s.u[i], s.v[i], s.a[i]);
       }
-      if (s.cf != 0.0) {
+      if (ic.c_f != 0.0) {
         solver::BandOperator::multiply3(s.Mop, s.hm, s.Cop, s.hc, s.Kop, s.w, s.rhs);
-        for (std::size_t i = 0; i < s.n; ++i) s.rhs[i] -= s.cf * s.fn[i];
+        for (std::size_t i = 0; i < s.n; ++i) s.rhs[i] -= ic.c_f * s.fn[i];
         for (std::size_t j = 0; j < s.nc; ++j)
           if (s.on_rail_n[j])
             for (std::size_t q = 0; q < 4; ++q)
-              s.rhs[s.bidx_n[j][q]] += s.cf * s.shape_n[j][q] * s.lambda_n[static_cast<Eigen::Index>(j)];
+              s.rhs[s.bidx_n[j][q]] += ic.c_f * s.shape_n[j][q] * s.lambda_n[static_cast<Eigen::Index>(j)];
       } else {
         solver::BandOperator::multiply2(s.Mop, s.hm, s.Cop, s.hc, s.rhs);
       }
@@ -751,21 +749,21 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       for (std::size_t k = 0; k < s.force_value.size(); ++k)
         for (std::size_t q = 0; q < 4; ++q) {
           s.rhs[s.force_point[k].dof[q]] += s.force_point[k].shape[q] * s.force_value[k];
-          s.rhs[s.force_point_n[k].dof[q]] += s.cf * s.force_point_n[k].shape[q] * s.force_value_n[k];
+          s.rhs[s.force_point_n[k].dof[q]] += ic.c_f * s.force_point_n[k].shape[q] * s.force_value_n[k];
         }
-      s.hmv = s.mu * (s.a0 * s.z + s.a2 * s.zd + s.a3 * s.zdd) - s.cma * s.zdd;
-      s.hcv = s.a1 * s.z + (s.a4 - s.cf) * s.zd + s.a5 * s.zdd;
-      s.rv = (factor + s.cf * factor_n) * s.Q;
+      s.hmv = ic.m_u * s.z + ic.m_v * s.zd + ic.m_a * s.zdd;
+      s.hcv = ic.c_u * s.z + ic.c_v * s.zd + ic.c_a * s.zdd;
+      s.rv = (factor + ic.c_f * factor_n) * s.Q;
       s.rv.noalias() += s.Mv * s.hmv;
       s.rv.noalias() += s.Cv * s.hcv;
-      if (s.cf != 0.0) {
-        s.rv.noalias() -= s.cf * (s.Kv * s.z);
+      if (ic.c_f != 0.0) {
+        s.rv.noalias() -= ic.c_f * (s.Kv * s.z);
         for (std::size_t j = 0; j < s.nc; ++j)
           s.rv[static_cast<Eigen::Index>(s.contact_dof[j])] -=
-              s.cf * s.lambda_n[static_cast<Eigen::Index>(j)];
+              ic.c_f * s.lambda_n[static_cast<Eigen::Index>(j)];
       }
       s.zfree.noalias() = s.Avv_inv * s.rv;
-      for (Eigen::Index i = 0; i < nvi; ++i) s.zk[i] = s.z[i] + dt * s.zd[i] + 0.5 * dt * dt * s.zdd[i];
+      for (Eigen::Index i = 0; i < nvi; ++i) s.zk[i] = ic.predict(s.z[i], s.zd[i], s.zdd[i]);
 
       // Y_j = A^{-1} B_j for this step's wheel positions, and G_ij = B_i . Y_j.
       for (std::size_t j = 0; j < s.nc; ++j) {
@@ -776,9 +774,10 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
         s.solver->solve_in_place(y);
         ++stats.linear_solves;
       }
+      auto& G = s.coupling.coupling_matrix();
       for (std::size_t i = 0; i < s.nc; ++i)
         for (std::size_t j = 0; j < s.nc; ++j)
-          s.G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
               s.on_rail[i] ? s.dot_B(i, s.Y[j]) : 0.0;
 
       double uscale = 1e-6;
@@ -798,70 +797,37 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
         for (auto d : s.constrained_list) s.d0[d] = 0.0;
         s.solver->solve_in_place(s.d0);
         ++stats.linear_solves;
+        s.rail_at_contacts(s.uk, s.coupling.rail_at_iterate());
+        s.rail_at_contacts(s.d0, s.coupling.rail_free());
+        s.coupling.solve(setup_.contact, s.zk, s.zfree, s.irr, s.on_rail);
         for (std::size_t j = 0; j < s.nc; ++j) {
-          const auto jj = static_cast<Eigen::Index>(j);
-          if (!s.on_rail[j]) {
-            s.delta[jj] = s.fc[jj] = s.kt[jj] = s.cvec[jj] = s.w0[jj] = 0.0;
-            continue;
-          }
-          s.delta[jj] = s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) - s.irr[j];
-          const auto r = setup_.contact.evaluate(s.delta[jj]);
-          s.fc[jj] = r.force;
-          s.kt[jj] = r.tangent;
-          s.cvec[jj] = r.force - r.tangent * s.delta[jj];
-          s.w0[jj] = s.dot_B(j, s.d0);
-        }
-        for (Eigen::Index i = 0; i < nci; ++i) {
-          const auto d = static_cast<Eigen::Index>(s.contact_dof[static_cast<std::size_t>(i)]);
-          s.bvec[i] = s.cvec[i] + s.kt[i] * (s.zfree[d] - s.w0[i] - s.irr[static_cast<std::size_t>(i)]);
-          for (Eigen::Index j = 0; j < nci; ++j)
-            s.S(i, j) = (i == j ? 1.0 : 0.0) + s.kt[i] * (s.H(i, j) + s.G(i, j));
-        }
-        if (s.nc == 1) {
-          s.lambda[0] = s.bvec[0] / s.S(0, 0);
-        } else if (s.nc > 1) {
-          s.lu.compute(s.S);
-          s.lambda.noalias() = s.lu.solve(s.bvec);
-        }
-        for (std::size_t j = 0; j < s.nc; ++j) {
-          const double l = s.lambda[static_cast<Eigen::Index>(j)];
+          const double l = s.coupling.lambda()[static_cast<Eigen::Index>(j)];
           if (l == 0.0) continue;
           const auto& y = s.Y[j];
           for (std::size_t i = 0; i < s.n; ++i) s.d0[i] += l * y[i];
         }
-        s.z_new = s.zfree;
-        for (std::size_t j = 0; j < s.nc; ++j)
-          s.z_new -= s.lambda[static_cast<Eigen::Index>(j)] *
-                     s.Avv_inv.col(static_cast<Eigen::Index>(s.contact_dof[j]));
+        s.coupling.vehicle_response(s.zfree, s.Avv_inv, s.z_new);
         double du = 0.0;
         for (std::size_t i = 0; i < s.n; ++i) du = std::max(du, std::abs(s.d0[i] - s.uk[i]));
         for (Eigen::Index i = 0; i < nvi; ++i) du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
         if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
-        bool same_set = true;
-        for (std::size_t j = 0; j < s.nc; ++j) {
-          if (!s.on_rail[j]) continue;
-          const double dn =
-              s.z_new[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.d0) - s.irr[j];
-          if ((dn > 0.0) != (s.delta[static_cast<Eigen::Index>(j)] > 0.0)) same_set = false;
-        }
+        s.rail_at_contacts(s.d0, s.coupling.rail_free());
+        const bool same_set = s.coupling.same_set(s.z_new, s.coupling.rail_free(), s.irr, s.on_rail);
         last_correction = du;
-        const bool small = du <= opt.rtol * uscale;
-        if (!s.groups.empty()) {
-          if (small && same_set) {
-            converged = true;  // commit uk, at which the laws were evaluated
-            for (std::size_t j = 0; j < s.nc; ++j) s.contact_force[j] = s.fc[static_cast<Eigen::Index>(j)];
-            break;
-          }
-        } else if (same_set && (contact_exact || small)) {
+        const auto accepted =
+            accept_iteration(!s.groups.empty(), du <= opt.rtol * uscale, same_set, contact_exact);
+        if (accepted == Acceptance::iterate) {
+          converged = true;  // commit uk, at which the laws were evaluated
+          for (std::size_t j = 0; j < s.nc; ++j)
+            s.contact_force[j] = s.coupling.force_at_iterate()[static_cast<Eigen::Index>(j)];
+          break;
+        }
+        if (accepted == Acceptance::solution) {
           s.uk.swap(s.d0);
           s.zk = s.z_new;
-          for (std::size_t j = 0; j < s.nc; ++j)
-            s.contact_force[j] = s.on_rail[j]
-                                     ? setup_.contact
-                                           .evaluate(s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] -
-                                                     s.dot_B(j, s.uk) - s.irr[j])
-                                           .force
-                                     : 0.0;
+          s.rail_at_contacts(s.uk, s.coupling.rail_at_iterate());
+          s.coupling.forces_at(setup_.contact, s.zk, s.coupling.rail_at_iterate(), s.irr, s.on_rail,
+                               s.contact_force);
           converged = true;
           break;
         }
@@ -873,21 +839,21 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       // Commit: Newmark's updates of every member of the family.
       for (std::size_t i = 0; i < s.n; ++i) {
         const double du = s.uk[i] - s.u[i];
-        const double an = s.a0 * du - s.a2 * s.v[i] - s.a3 * s.a[i];
-        s.v[i] = s.a1 * du - s.a4 * s.v[i] - s.a5 * s.a[i];
+        const double an = ic.acc_du * du + ic.acc_v * s.v[i] + ic.acc_a * s.a[i];
+        s.v[i] = ic.vel_du * du + ic.vel_v * s.v[i] + ic.vel_a * s.a[i];
         s.a[i] = an;
         s.u[i] = s.uk[i];
       }
       {
         s.tmp_v = s.zk - s.z;
         const Eigen::VectorXd& dz = s.tmp_v;
-        s.hmv = s.a0 * dz - s.a2 * s.zd - s.a3 * s.zdd;  // a_{n+1}
-        s.zd = s.a1 * dz - s.a4 * s.zd - s.a5 * s.zdd;
+        s.hmv = ic.acc_du * dz + ic.acc_v * s.zd + ic.acc_a * s.zdd;  // a_{n+1}
+        s.zd = ic.vel_du * dz + ic.vel_v * s.zd + ic.vel_a * s.zdd;
         s.zdd = s.hmv;
         s.z = s.zk;
       }
       for (auto& g : s.groups) g.host.commit();
-      if (s.cf != 0.0) {
+      if (ic.c_f != 0.0) {
         std::fill(s.fn.begin(), s.fn.end(), 0.0);
         s.add_link_forces(nullptr, s.fn);
         for (auto& x : s.fn) x = -x;

@@ -15,7 +15,8 @@
 //   A = K + mu a0 M + a1 C + sum_links k_ref,  mu = (1 - alpha_m)/(1 - alpha_f),
 //   rhs = M hm + C hc - c_f (K q_n + f_n - sum_j B_j,n lambda_j,n),  c_f = alpha_f/(1 - alpha_f),
 //   hm = mu (a0 q_n + a2 v_n + a3 a_n) - alpha_m/(1 - alpha_f) a_n,  hc = a1 q_n + (a4 - c_f) v_n + a5 a_n,
-// (a0..a5 Newmark's, integrator/newmark.hpp) and the vehicle likewise. The non-linear solve is the
+// (a0..a5 Newmark's; the coefficients are integrator::ImplicitCoefficients, integrator/schemes.hpp,
+// and Zhai's integrator::ZhaiCoefficients) and the vehicle likewise. The non-linear solve is the
 // fast engine's modified Newton (engine/simulation.hpp): A is factorised once with the links'
 // tangents at rest (k_ref = dF/du + a1 dF/dv, as a 2 x 2 element between p and q), the contacts
 // are solved exactly per iterate through Y_j = A^{-1} B_j. The matrix is banded in the DOF order

@@ -1,5 +1,6 @@
 #include "engine/simulation.hpp"
 
+#include "engine/contact_coupling.hpp"
 #include "engine/flush_denormals.hpp"
 #include "engine/general_simulation.hpp"
 #include "engine/rail_system.hpp"
@@ -49,7 +50,7 @@ struct Simulation::Impl {
   // History r_hat = M hm + C hc, hm = a0 u + a2 v + a3 a, hc = a1 u + a4 v + a5 a (Newmark).
   solver::BandOperator Mop, Cop;
   std::span<double> hm, hc;
-  // The integrator's linear maps as coefficients (probed once; see integrator/newmark.hpp):
+  // Newmark's linear maps as coefficients (from integrator::ImplicitCoefficients, schemes.hpp):
   //   a' = fa[0] u' + fa[1] u + fa[2] v + fa[3] a,  v' = fv[0] u' + ...   (finish)
   //   hm = hm_c[0] u + hm_c[1] v + hm_c[2] a,  hc likewise                 (history)
   //   p = pc[0] u + pc[1] v + pc[2] a (predictor),  vbase = vb_c[0] u + ... (trial velocity)
@@ -58,7 +59,7 @@ struct Simulation::Impl {
   std::vector<char> constrained;
   std::vector<std::size_t> constrained_list;
   std::unique_ptr<solver::SpdSolver> solver;
-  integrator::Newmark newmark{1.0};
+  integrator::ImplicitCoefficients ic;  // Newmark (beta, gamma) of the setup
   // Nodal supports: one law host per stretch of nodes with one law (engine/rail_system.hpp's
   // nodal_partition; a single segment for a uniform foundation), in node order.
   struct Segment {
@@ -77,7 +78,7 @@ struct Simulation::Impl {
   std::span<double> u, v, a, uk, d0, rhs_hist;
   // vehicle
   Eigen::MatrixXd Mv, Cv, Kv, Avv, Avv_inv;
-  Eigen::VectorXd Q, z, zd, zdd, zk, rv, z_new, zfree;
+  Eigen::VectorXd Q, z, zd, zdd, zk, rv, z_new, zfree, zhm, zhc;
   // contacts
   std::vector<vehicle::ContactPoint> points;
   std::vector<std::size_t> contact_dof;
@@ -85,9 +86,7 @@ struct Simulation::Impl {
   std::vector<std::array<double, 4>> shape;  // B_j entries on that element (constraints zeroed)
   std::vector<char> on_rail;
   std::vector<std::vector<double>> Y;  // A^{-1} B_j
-  Eigen::MatrixXd G, H, S;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // of S (several contacts), preallocated
-  Eigen::VectorXd lambda, cvec, bvec, w0, delta, kt, fc;
+  ContactCoupling coupling;            // the lambda solve (engine/contact_coupling.hpp)
   std::vector<double> contact_force, contact_position, contact_rail_w;
   std::vector<double> force_position, force_value;  // the point forces (SimulationSetup::forces) now
   std::vector<double> winkler_k, winkler_c;  // a varying continuous foundation at the nodes (recorders)
@@ -293,7 +292,7 @@ struct Simulation::Impl {
   void set_reference_tangent() {
     for (const auto& sg : seg)
       for (std::size_t k = 0; k < sg.count; ++k)
-        kref[sg.first + k] = std::max(0.0, sg.host.dfdu()[k] + newmark.damping_factor() * sg.host.dfdv()[k]);
+        kref[sg.first + k] = std::max(0.0, sg.host.dfdu()[k] + ic.damping * sg.host.dfdv()[k]);
   }
   /// Every segment's law at its trial point: the failing segment, or -1.
   long evaluate_supports(double dt) {
@@ -399,9 +398,7 @@ struct Simulation::Impl {
         sg.host.v()[k] = v[2 * (sg.first + k)];
       }
       if (sg.host.evaluate(su.dt) != TD_OK)
-        throw NumericalFailure("law '" + sg.host.law().law().name() +
-                                   "' failed at the initial state (t = 0): " + sg.host.message(),
-                               0.0, 0);
+        throw failure::law_failed_at_start(sg.host, "", "at the initial state");
     }
     set_reference_tangent();
     gather_support_forces();
@@ -470,9 +467,14 @@ struct Simulation::Impl {
         y_hi[j] = n;
       }
     }
+    auto& G = coupling.coupling_matrix();
     for (std::size_t i = 0; i < nc; ++i)
       for (std::size_t j = 0; j < nc; ++j)
         G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = on_rail[i] ? dot_B(i, Y[j]) : 0.0;
+  }
+  /// B_j . x for every contact into `out` (0 off the rail: B_j is zero there).
+  void rail_at_contacts(std::span<const double> x, std::span<double> out) const {
+    for (std::size_t j = 0; j < nc; ++j) out[j] = on_rail[j] ? dot_B(j, x) : 0.0;
   }
 };
 
@@ -487,7 +489,12 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   if (!setup_.vehicle) throw std::invalid_argument("simulation: no vehicle");
   s.n = mesh.dofs();
   s.nodes = mesh.nodes();
-  s.newmark = integrator::Newmark(setup_.dt, setup_.newmark_beta, setup_.newmark_gamma);
+  {
+    integrator::SchemeChoice newmark;  // (the fast engine runs Newmark only)
+    newmark.beta = setup_.newmark_beta;
+    newmark.gamma = setup_.newmark_gamma;
+    s.ic = integrator::implicit_coefficients(newmark, setup_.dt);
+  }
 
   auto rail = assemble_rail_system(tm);
   s.K = std::move(rail.K);
@@ -500,32 +507,18 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.Mop = solver::BandOperator(s.M);
   s.Cop = solver::BandOperator(s.C);
   {
-    // Coefficients of the integrator's linear maps, from unit inputs.
-    const auto& nw = s.newmark;
-    for (std::size_t k = 0; k < 4; ++k) {
-      double in[4] = {0, 0, 0, 0};
-      in[k] = 1.0;
-      double v = in[2], a = in[3];
-      nw.finish(std::span<const double>(in, 1), std::span<const double>(in + 1, 1), std::span<double>(&v, 1),
-                std::span<double>(&a, 1));
-      s.fv[k] = v;
-      s.fa[k] = a;
-    }
-    for (std::size_t k = 0; k < 3; ++k) {
-      double in[3] = {0, 0, 0};
-      in[k] = 1.0;
-      double hm = 0.0, hc = 0.0;
-      nw.history(std::span<const double>(in, 1), std::span<const double>(in + 1, 1),
-                 std::span<const double>(in + 2, 1), std::span<double>(&hm, 1), std::span<double>(&hc, 1));
-      s.hm_c[k] = hm;
-      s.hc_c[k] = hc;
-      s.pc[k] = nw.predict(in[0], in[1], in[2]);
-      s.vb_c[k] = nw.trial_velocity(0.0, in[0], in[1], in[2]);
-    }
+    // The step's linear maps (see Impl): a' = acc_du (u' - u) + acc_v v + acc_a a, and so on.
+    const auto& c = s.ic;
+    s.fa = {c.acc_du, -c.acc_du, c.acc_v, c.acc_a};
+    s.fv = {c.vel_du, -c.vel_du, c.vel_v, c.vel_a};
+    s.hm_c = {c.m_u, c.m_v, c.m_a};
+    s.hc_c = {c.c_u, c.c_v, c.c_a};
+    s.pc = {1.0, c.pred_v, c.pred_a};
+    s.vb_c = {-c.vel_du, c.vel_v, c.vel_a};
   }
   s.Khat = s.K;
-  s.Khat.add_scaled(s.newmark.mass_factor(), s.M);
-  s.Khat.add_scaled(s.newmark.damping_factor(), s.C);
+  s.Khat.add_scaled(s.ic.mass, s.M);
+  s.Khat.add_scaled(s.ic.damping, s.C);
 
   s.kref.assign(s.nodes, 0.0);
   for (const auto& g : nodal_partition(tm)) {
@@ -540,9 +533,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     for (auto& sg : s.seg) {
       std::fill(sg.host.u().begin(), sg.host.u().end(), 0.0);
       std::fill(sg.host.v().begin(), sg.host.v().end(), 0.0);
-      if (sg.host.evaluate(setup_.dt) != TD_OK)
-        throw NumericalFailure(
-            "law '" + sg.host.law().law().name() + "' failed at rest (t = 0): " + sg.host.message(), 0.0, 0);
+      if (sg.host.evaluate(setup_.dt) != TD_OK) throw failure::law_failed_at_start(sg.host, "", "at rest");
     }
     s.set_reference_tangent();
     s.vbase.assign(s.nodes, 0.0);
@@ -578,7 +569,7 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.Cv = veh.damping();
   s.Kv = veh.stiffness();
   s.Q = veh.external_force();
-  s.Avv = s.Kv + s.newmark.mass_factor() * s.Mv + s.newmark.damping_factor() * s.Cv;
+  s.Avv = s.Kv + s.ic.mass * s.Mv + s.ic.damping * s.Cv;
   s.Avv_inv = s.nv ? Eigen::MatrixXd(s.Avv.inverse()) : Eigen::MatrixXd(0, 0);
   if (!setup_.load_factor.empty() && setup_.load_factor.size() != setup_.steps + 1)
     throw std::invalid_argument("simulation: load_factor needs steps + 1 samples");
@@ -595,31 +586,22 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.rv = s.z;
   s.z_new = s.z;
   s.zfree = s.z;
+  s.zhm = s.z;
+  s.zhc = s.z;
 
   s.points = veh.contact_points();
   s.nc = s.points.size();
-  const auto nci = static_cast<Eigen::Index>(s.nc);
   s.contact_dof.resize(s.nc);
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_dof[j] = s.points[j].dof;
   s.base.assign(s.nc, 0);
   s.shape.assign(s.nc, {0, 0, 0, 0});
   s.on_rail.assign(s.nc, 0);
   s.Y.assign(s.nc, std::vector<double>(s.n, 0.0));
-  s.G = Eigen::MatrixXd::Zero(nci, nci);
-  s.H = Eigen::MatrixXd::Zero(nci, nci);
-  for (std::size_t i = 0; i < s.nc; ++i)
-    for (std::size_t j = 0; j < s.nc; ++j)
-      s.H(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
-          s.Avv_inv(static_cast<Eigen::Index>(s.contact_dof[i]), static_cast<Eigen::Index>(s.contact_dof[j]));
-  s.S = s.G;
-  s.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(nci);  // sized once: compute() then allocates nothing
-  for (auto* vec : {&s.lambda, &s.cvec, &s.bvec, &s.w0, &s.delta, &s.kt, &s.fc})
-    *vec = Eigen::VectorXd::Zero(nci);
+  s.coupling.setup(setup_, s.contact_dof, s.Avv_inv);
   s.contact_force.assign(s.nc, 0.0);
   s.contact_position.assign(s.nc, 0.0);
   s.contact_rail_w.assign(s.nc, 0.0);
   s.rough.assign(s.nc, 0.0);
-  check_contact_irregularity(setup_, s.nc);
   if (!setup_.contact_irregularity.empty())
     for (std::size_t j = 0; j < s.nc; ++j) s.rough[j] = setup_.contact_irregularity[j][0];
   for (std::size_t j = 0; j < s.nc; ++j) s.contact_position[j] = s.points[j].start_position;
@@ -697,8 +679,9 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   const double speed = setup_.vehicle->speed();
   const auto& opt = setup_.solver;
   const bool nonlinear_supports = !s.seg.empty();
-  const auto& nw = s.newmark;
-  const double a1 = nw.damping_factor();
+  const bool contact_exact = setup_.contact.kind == contact::ContactKind::linear;
+  const auto& ic = s.ic;
+  const double a1 = ic.damping;
   RunStatistics stats;
   const auto t_start = std::chrono::steady_clock::now();
   FlushDenormals flush_denormals;  // engine/flush_denormals.hpp
@@ -732,7 +715,6 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
   for (auto* r : recorders) r->record(view);
   s.commit_and_prepare<false>(a1);
 
-  std::vector<double> zvec(s.nv), zdvec(s.nv), zddvec(s.nv), zhm(s.nv), zhc(s.nv);
   const std::size_t progress_every = std::max<std::size_t>(1, setup_.steps / 100);
   const bool has_rough = !setup_.contact_irregularity.empty();
   const bool has_factor = !setup_.load_factor.empty();
@@ -773,22 +755,15 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         s.d0[pt.dof[q]] += pt.shape[q] * P;
       }
     }
-    for (std::size_t i = 0; i < s.nv; ++i) {
-      zvec[i] = s.z[static_cast<Eigen::Index>(i)];
-      zdvec[i] = s.zd[static_cast<Eigen::Index>(i)];
-      zddvec[i] = s.zdd[static_cast<Eigen::Index>(i)];
-    }
-    nw.history(zvec, zdvec, zddvec, zhm, zhc);
-    {
-      const Eigen::Map<const Eigen::VectorXd> mh(zhm.data(), static_cast<Eigen::Index>(s.nv));
-      const Eigen::Map<const Eigen::VectorXd> ch(zhc.data(), static_cast<Eigen::Index>(s.nv));
-      if (has_factor)
-        s.rv = setup_.load_factor[step] * s.Q;
-      else
-        s.rv = s.Q;  // (noalias products: no temporaries, no allocation in the step loop)
-      s.rv.noalias() += s.Mv * mh;
-      s.rv.noalias() += s.Cv * ch;
-    }
+    // The vehicle's history (hm, hc of the rail's, on z): preallocated, no allocation here.
+    s.zhm = ic.m_u * s.z + ic.m_v * s.zd + ic.m_a * s.zdd;
+    s.zhc = ic.c_u * s.z + ic.c_v * s.zd + ic.c_a * s.zdd;
+    if (has_factor)
+      s.rv = setup_.load_factor[step] * s.Q;
+    else
+      s.rv = s.Q;  // (noalias products: no temporaries, no allocation in the step loop)
+    s.rv.noalias() += s.Mv * s.zhm;
+    s.rv.noalias() += s.Cv * s.zhc;
     s.zfree.noalias() = s.Avv_inv * s.rv;  // vehicle response with no contact force
     const Eigen::VectorXd& zfree = s.zfree;
 
@@ -796,7 +771,7 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
     // set by commit_and_prepare() at the end of the last step.
     for (std::size_t i = 0; i < s.nv; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
-      s.zk[ii] = nw.predict(s.z[ii], s.zd[ii], s.zdd[ii]);
+      s.zk[ii] = ic.predict(s.z[ii], s.zd[ii], s.zdd[ii]);
     }
 
     bool converged = false;
@@ -815,15 +790,10 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
         if (const long g = s.evaluate_supports(dt); g >= 0) {
           const auto& sg = s.seg[static_cast<std::size_t>(g)];
           const long long idx = sg.host.failed_index();
-          const auto& law = sg.host.law().law();
-          std::string msg = "numerical failure " + where() + ": law '" + law.name() + "' (plugin " +
-                            law.plugin().id + " " + law.plugin().version + ")";
-          if (idx >= 0) {
-            const std::size_t node = sg.first + static_cast<std::size_t>(idx);
-            msg += " failed at node " + std::to_string(node) +
-                   " (x = " + failure::number("%.4g", mesh.node_position(node)) + " m)";
-          }
-          throw NumericalFailure(msg + ": " + sg.host.message(), t1, step);
+          const std::size_t node = sg.first + static_cast<std::size_t>(std::max(0LL, idx));
+          throw failure::law_failed(
+              sg.host, where(), "",
+              idx >= 0 ? failure::support_at("node", node, mesh.node_position(node)) : "", t1, step);
         }
         // A-posteriori test without a solve (modified Newton, linear contact): uk solved the step
         // with the forces f_prev of the previous iterate, so its residual lives on the support
@@ -860,12 +830,9 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
           last_correction = bound;
           if (bound <= opt.rtol * uscale) {
             ++stats.bound_accepts;
-            for (std::size_t j = 0; j < s.nc; ++j) {
-              const double dn = s.on_rail[j] ? s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] -
-                                                   s.dot_B(j, s.uk) - s.rough[j]
-                                             : 0.0;
-              s.contact_force[j] = setup_.contact.evaluate(dn).force;
-            }
+            s.rail_at_contacts(s.uk, s.coupling.rail_at_iterate());
+            s.coupling.forces_at(setup_.contact, s.zk, s.coupling.rail_at_iterate(), s.rough, s.on_rail,
+                                 s.contact_force);
             converged = true;
             break;
           }
@@ -891,80 +858,42 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
       ++stats.linear_solves;
       y_ready = true;
 
-      // Contacts: linearise at the iterate, solve the small system for lambda.
-      const auto nci = static_cast<Eigen::Index>(s.nc);
+      // Contacts: linearise at the iterate, solve the small system for lambda
+      // (engine/contact_coupling.hpp), add lambda_j Y_j to the rail and the vehicle's response.
+      s.rail_at_contacts(s.uk, s.coupling.rail_at_iterate());
+      s.rail_at_contacts(s.d0, s.coupling.rail_free());
+      s.coupling.solve(setup_.contact, s.zk, zfree, s.rough, s.on_rail);
       for (std::size_t j = 0; j < s.nc; ++j) {
-        const auto jj = static_cast<Eigen::Index>(j);
-        if (!s.on_rail[j]) {
-          s.delta[jj] = 0.0;
-          s.fc[jj] = s.kt[jj] = s.cvec[jj] = 0.0;
-          s.w0[jj] = 0.0;
-          continue;
-        }
-        s.delta[jj] = s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) - s.rough[j];
-        const auto r = setup_.contact.evaluate(s.delta[jj]);
-        s.fc[jj] = r.force;
-        s.kt[jj] = r.tangent;
-        s.cvec[jj] = r.force - r.tangent * s.delta[jj];
-        s.w0[jj] = s.dot_B(j, s.d0);
-      }
-      for (Eigen::Index i = 0; i < nci; ++i) {
-        s.bvec[i] = s.cvec[i] +
-                    s.kt[i] * (zfree[static_cast<Eigen::Index>(s.contact_dof[static_cast<std::size_t>(i)])] -
-                               s.w0[i] - s.rough[static_cast<std::size_t>(i)]);
-        for (Eigen::Index j = 0; j < nci; ++j)
-          s.S(i, j) = (i == j ? 1.0 : 0.0) + s.kt[i] * (s.H(i, j) + s.G(i, j));
-      }
-      if (s.nc == 1)
-        s.lambda[0] = s.bvec[0] / s.S(0, 0);
-      else if (s.nc > 1) {
-        s.lu.compute(s.S);
-        s.lambda = s.lu.solve(s.bvec);
-      }
-      for (std::size_t j = 0; j < s.nc; ++j) {
-        const double l = s.lambda[static_cast<Eigen::Index>(j)];
+        const double l = s.coupling.lambda()[static_cast<Eigen::Index>(j)];
         if (l == 0.0) continue;
         const auto& y = s.Y[j];
         for (std::size_t i = s.y_lo[j]; i < s.y_hi[j]; ++i) s.d0[i] += l * y[i];
       }
-      s.z_new = zfree;
-      for (std::size_t j = 0; j < s.nc; ++j)
-        s.z_new -= s.lambda[static_cast<Eigen::Index>(j)] *
-                   s.Avv_inv.col(static_cast<Eigen::Index>(s.contact_dof[j]));
+      s.coupling.vehicle_response(zfree, s.Avv_inv, s.z_new);
 
       // Convergence from the size of the correction.
       double du = s.after_solve(a1);
       for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(s.nv); ++i)
         du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
       if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
-      bool same_set = true;
-      for (std::size_t j = 0; j < s.nc; ++j) {
-        if (!s.on_rail[j]) continue;
-        const double dn =
-            s.z_new[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.d0) - s.rough[j];
-        if ((dn > 0.0) != (s.delta[static_cast<Eigen::Index>(j)] > 0.0)) same_set = false;
-      }
-      const bool contact_exact = setup_.contact.kind == contact::ContactKind::linear;
+      s.rail_at_contacts(s.d0, s.coupling.rail_free());
+      const bool same_set = s.coupling.same_set(s.z_new, s.coupling.rail_free(), s.rough, s.on_rail);
       last_correction = du;
-      const bool small = du <= opt.rtol * uscale;
-      if (nonlinear_supports) {
-        if (small && same_set) {
-          converged = true;  // commit the iterate uk, at which the laws were evaluated
-          for (std::size_t j = 0; j < s.nc; ++j) s.contact_force[j] = s.fc[static_cast<Eigen::Index>(j)];
-          break;
-        }
-      } else if (same_set && (contact_exact || small)) {
+      const auto accepted =
+          accept_iteration(nonlinear_supports, du <= opt.rtol * uscale, same_set, contact_exact);
+      if (accepted == Acceptance::iterate) {
+        converged = true;  // commit the iterate uk, at which the laws were evaluated
+        for (std::size_t j = 0; j < s.nc; ++j)
+          s.contact_force[j] = s.coupling.force_at_iterate()[static_cast<Eigen::Index>(j)];
+        break;
+      }
+      if (accepted == Acceptance::solution) {
         // Linear supports: d0 solves the step exactly for this contact linearisation.
         std::swap(s.uk, s.d0);
         s.zk = s.z_new;
-        for (std::size_t j = 0; j < s.nc; ++j) {
-          if (!s.on_rail[j]) {
-            s.contact_force[j] = 0.0;
-            continue;
-          }
-          const double dn = s.zk[static_cast<Eigen::Index>(s.contact_dof[j])] - s.dot_B(j, s.uk) - s.rough[j];
-          s.contact_force[j] = setup_.contact.evaluate(dn).force;
-        }
+        s.rail_at_contacts(s.uk, s.coupling.rail_at_iterate());
+        s.coupling.forces_at(setup_.contact, s.zk, s.coupling.rail_at_iterate(), s.rough, s.on_rail,
+                             s.contact_force);
         converged = true;
         break;
       }
@@ -979,20 +908,12 @@ RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
 
     // Commit (and prepare the next step's predictor and history in the same pass).
     const double umax_rail = s.commit_and_prepare<true>(a1);
-    for (std::size_t i = 0; i < s.nv; ++i) {
-      const auto ii = static_cast<Eigen::Index>(i);
-      zvec[i] = s.zk[ii];
-      zdvec[i] = s.zd[ii];
-      zddvec[i] = s.zdd[ii];
-      zhm[i] = s.z[ii];
-    }
-    nw.finish(zvec, zhm, zdvec, zddvec);
-    for (std::size_t i = 0; i < s.nv; ++i) {
-      const auto ii = static_cast<Eigen::Index>(i);
-      s.z[ii] = zvec[i];
-      s.zd[ii] = zdvec[i];
-      s.zdd[ii] = zddvec[i];
-    }
+    // The vehicle's Newmark update (zhm, zhc as work vectors: du, a_{n+1}).
+    s.zhm = s.zk - s.z;
+    s.zhc = ic.acc_du * s.zhm + ic.acc_v * s.zd + ic.acc_a * s.zdd;
+    s.zd = ic.vel_du * s.zhm + ic.vel_v * s.zd + ic.vel_a * s.zdd;
+    s.zdd = s.zhc;
+    s.z = s.zk;
     if (nonlinear_supports) {
       for (auto& sg : s.seg) sg.host.commit();  // (the view reads the accepted forces in place)
       s.gather_support_forces();

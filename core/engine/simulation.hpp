@@ -24,8 +24,8 @@
 
 #include "contact/contact_law.hpp"
 #include "engine/discrete_supports.hpp"
-#include "integrator/newmark.hpp"
 #include "integrator/scheme.hpp"
+#include "integrator/schemes.hpp"
 #include "plugin/registry.hpp"
 #include "recorder/recorder.hpp"
 #include "solver/spd_solver.hpp"

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "engine/simulation.hpp"
+#include "foundation/law_host.hpp"
 
 #include <cstdio>
 #include <string>
@@ -37,6 +38,35 @@ inline NumericalFailure diverging(const std::string& where, double umax, double 
                               " m exceeds max_deflection = " + number("%.3g", max_deflection) +
                               " m (time step too large or parameters unstable?)",
                           t, step);
+}
+
+/// "law 'NAME' (plugin ID VERSION)": the law and the plugin that provides it.
+inline std::string law_name(const foundation::LawHost& host) {
+  const auto& law = host.law().law();
+  return "law '" + law.name() + "' (plugin " + law.plugin().id + " " + law.plugin().version + ")";
+}
+
+/// A law's update failed during a step: "numerical failure WHERE: PREFIXlaw 'NAME' (plugin ID
+/// VERSION)[ failed at ELEMENT]: MESSAGE". `prefix`: the scenario position of the law's table
+/// ("" when it has none); `element`: the failing support ("node 12 (x = 3.6 m)"), "" if unknown.
+inline NumericalFailure law_failed(const foundation::LawHost& host, const std::string& where,
+                                   const std::string& prefix, const std::string& element, double t,
+                                   std::size_t step) {
+  std::string msg = "numerical failure " + where + ": " + prefix + law_name(host);
+  if (!element.empty()) msg += " failed at " + element;
+  return NumericalFailure(msg + ": " + host.message(), t, step);
+}
+
+/// A law's evaluation failed before the first step: `state` is "at rest" or "at the initial state".
+inline NumericalFailure law_failed_at_start(const foundation::LawHost& host, const std::string& prefix,
+                                            const std::string& state) {
+  return NumericalFailure(prefix + law_name(host) + " failed " + state + " (t = 0): " + host.message(), 0.0,
+                          0);
+}
+
+/// "node N (x = X m)" / "sleeper N (x = X m)": a support for the messages above.
+inline std::string support_at(const char* kind, std::size_t index, double x) {
+  return std::string(kind) + " " + std::to_string(index) + " (x = " + number("%.4g", x) + " m)";
 }
 
 }  // namespace trackdyn::engine::failure

@@ -49,7 +49,7 @@
 // Predictor (first iterate; the zero-acceleration-increment predictor, a_{n+1} = a_n in (N1)):
 //     u_pred = u_n + pred_v v_n + pred_a a_n,  pred_v = dt, pred_a = dt^2 / 2.
 // Start: a_0 from the equation of motion, M a_0 = F_0 - C v_0 - K u_0 - f(u_0, v_0).
-// For am = af = 0 these are exactly the coefficients of integrator::Newmark (newmark.hpp).
+// For am = af = 0 these are Newmark's (beta, gamma) coefficients. Both engines step with these.
 //
 // ---- Zhai's explicit two-step method (Zhai 1996) -----------------------------------------------
 // W.-M. Zhai, "Two simple fast integration methods for large-scale dynamic problems in

@@ -3,7 +3,6 @@
 // accuracy against a closed form, the spectral radius at infinity, and the numerical damping and
 // period measured from free vibration against the amplification matrix's eigenvalues.
 #include "integrator/linear_stepper.hpp"
-#include "integrator/newmark.hpp"
 #include "integrator/schemes.hpp"
 #include "integrator/stability.hpp"
 #include "support/closed_forms.hpp"
@@ -86,22 +85,31 @@ TEST_CASE("integrator: scheme makers follow Hilber 1977 and Chung & Hulbert 1993
 }
 
 TEST_CASE("integrator: with alpha_m = alpha_f = 0 the implicit coefficients are Newmark's") {
-  // The existing integrator::Newmark (the fast engine's) is an independent implementation.
+  // Newmark's method written out here from its defining updates (Bathe, Finite Element Procedures,
+  // 9.2.4): u' = u + dt v + dt^2 ((1/2 - beta) a + beta a'), v' = v + dt ((1 - gamma) a + gamma a').
   const double dt = 1e-3, beta = 0.3025, gamma = 0.6;
-  const integrator::Newmark nm(dt, beta, gamma);
   const integrator::ImplicitCoefficients c =
       integrator::implicit_coefficients(integrator::newmark(beta, gamma), dt);
-  CHECK(c.mass == doctest::Approx(nm.mass_factor()).epsilon(1e-14));
-  CHECK(c.damping == doctest::Approx(nm.damping_factor()).epsilon(1e-14));
+  const double a0 = 1.0 / (beta * dt * dt), a1 = gamma / (beta * dt);
+  CHECK(c.mass == doctest::Approx(a0).epsilon(1e-14));
+  CHECK(c.damping == doctest::Approx(a1).epsilon(1e-14));
   CHECK(c.c_f == 0.0);
   for (const auto& [u, v, a] :
        {std::array{1.0, 0.0, 0.0}, std::array{0.0, 1.0, 0.0}, std::array{0.0, 0.0, 1.0}}) {
-    std::vector<double> U{u}, V{v}, A{a}, hm{0.0}, hc{0.0};
-    nm.history(U, V, A, hm, hc);
-    CHECK(c.m_u * u + c.m_v * v + c.m_a * a == doctest::Approx(hm[0]).epsilon(1e-14));
-    CHECK(c.c_u * u + c.c_v * v + c.c_a * a == doctest::Approx(hc[0]).epsilon(1e-14));
-    CHECK(c.trial_velocity(0.3, u, v, a) == doctest::Approx(nm.trial_velocity(0.3, u, v, a)).epsilon(1e-14));
-    CHECK(c.predict(u, v, a) == doctest::Approx(nm.predict(u, v, a)).epsilon(1e-14));
+    const double u_new = 0.3;
+    // a' from the displacement update, then v' from the velocity update.
+    const double a_new = (u_new - u - dt * v - dt * dt * (0.5 - beta) * a) / (beta * dt * dt);
+    const double v_new = v + dt * ((1.0 - gamma) * a + gamma * a_new);
+    CHECK(c.acceleration(u_new, u, v, a) == doctest::Approx(a_new).epsilon(1e-12));
+    CHECK(c.trial_velocity(u_new, u, v, a) == doctest::Approx(v_new).epsilon(1e-12));
+    // History: K_hat u' = r_hat with r_hat = M hm + C hc is M a' + C v' + K u' = 0 rearranged, so
+    // hm = a0 u' - a' and hc = a1 u' - v' for any u' (differences of terms of size a0 u', a1 u':
+    // rounding relative to those).
+    CHECK(c.m_u * u + c.m_v * v + c.m_a * a ==
+          doctest::Approx(a0 * u_new - a_new).epsilon(1e-14).scale(a0 * u_new));
+    CHECK(c.c_u * u + c.c_v * v + c.c_a * a ==
+          doctest::Approx(a1 * u_new - v_new).epsilon(1e-14).scale(a1 * u_new));
+    CHECK(c.predict(u, v, a) == doctest::Approx(u + dt * v + 0.5 * dt * dt * a).epsilon(1e-14));
   }
 }
 

@@ -1,7 +1,7 @@
-// Newmark on an undamped SDOF oscillator m x'' + k x = 0 through the engine's Integrator
-// interface: average acceleration keeps the amplitude exactly and stretches the period by the
-// theoretical factor (Omega/2)/atan(Omega/2); the error converges with order 2 in dt.
-#include "integrator/newmark.hpp"
+// Newmark on an undamped SDOF oscillator m x'' + k x = 0 through the coefficients the engines
+// run (integrator::ImplicitCoefficients): average acceleration keeps the amplitude exactly and stretches the
+// period by the theoretical factor (Omega/2)/atan(Omega/2); the error converges with order 2 in dt.
+#include "integrator/schemes.hpp"
 #include "support/closed_forms.hpp"
 
 #include <doctest/doctest.h>
@@ -17,19 +17,24 @@ struct Sdof {
 };
 // x(0) = 1, v(0) = 0, a(0) = -omega^2; n steps of size h.
 Sdof integrate(double omega, double h, std::size_t n, double beta = 0.25, double gamma = 0.5) {
-  const integrator::Newmark nm(h, beta, gamma);
+  integrator::SchemeChoice scheme;  // Newmark (beta, gamma)
+  scheme.beta = beta;
+  scheme.gamma = gamma;
+  const auto c = integrator::implicit_coefficients(scheme, h);
   const double m = 1.0, k = omega * omega;
-  std::vector<double> u{1.0}, v{0.0}, a{-k}, un{0.0}, hm{0.0}, hc{0.0};
+  double u = 1.0, v = 0.0, a = -k;
   Sdof out;
   out.t.push_back(0.0);
   out.x.push_back(1.0);
   for (std::size_t i = 1; i <= n; ++i) {
-    nm.history(u, v, a, hm, hc);
-    un[0] = (m * hm[0]) / (k + nm.mass_factor() * m);  // K_hat u = r_hat
-    nm.finish(un, u, v, a);
-    u[0] = un[0];
+    const double hm = c.m_u * u + c.m_v * v + c.m_a * a;
+    const double un = (m * hm) / (k + c.mass * m);  // K_hat u = r_hat
+    const double an = c.acceleration(un, u, v, a);
+    v = c.trial_velocity(un, u, v, a);
+    a = an;
+    u = un;
     out.t.push_back(static_cast<double>(i) * h);
-    out.x.push_back(u[0]);
+    out.x.push_back(u);
   }
   return out;
 }
