@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
     std::size_t dofs = 0;
     for (int k = 0; k < repeats; ++k) {
       engine::Simulation sim(model::build_setup(s));
-      dofs = sim.setup().track.mesh.dofs();
+      dofs = sim.dofs();  // the track's: rail, and sleepers and ballast blocks where there are
       recorder::SummaryRecorder summary(s.length, s.duration, s.dt);
       recorder::Recorder* recs[] = {&summary};
       stats = sim.run(recs);

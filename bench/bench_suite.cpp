@@ -5,6 +5,9 @@
 // Cases (one core each; time loop = bench_passage's in-process timing of Simulation::run):
 //   seed passage, non-linear and linear (h = 0.1 m, 144 000 steps);
 //   the seed passage on every library law (bench/scenarios/seed_laws.toml);
+//   the non-linear seed passage on the general path against the fast path, same model
+//   (bench/scenarios/engine_paths.toml, 25 000 steps), and the Zhai three-layer discrete track's
+//   cost per DOF-step (sleepers and ballast blocks count as DOFs) against the seed's;
 //   mesh scaling h = 0.4 ... 0.025 m (20 000 steps) and step scaling 18 000 ... 144 000 steps;
 //   the full CLI run of the non-linear passage with full-rate recording (wall time, peak RSS);
 //   a virtual lab campaign and the fit of its table (trackdyn lab / trackdyn fit, wall time).
@@ -237,6 +240,32 @@ int main(int argc, char** argv) {
                           fixed(law_time["zener_preload"], 3) + " s)",
                       "<= 1.5x", ratio <= 1.5 ? "met" : "not met"});
     }
+
+    // Both rail paths on the same model, and a discretely supported track (the general path).
+    const std::string paths = (src / "bench/scenarios/engine_paths.toml").string();
+    const std::string path_steps = quick ? "4000" : "25000";
+    const auto fast = suite.passage(paths, "fast", {"--steps", path_steps});
+    const auto general = suite.passage(paths, "general", {"--steps", path_steps});
+    const double path_ratio = general.at("median_s") / fast.at("median_s");
+    rows.push_back({"general path / fast path, seed non-linear passage, " + path_steps + " steps",
+                    bp + " bench/scenarios/engine_paths.toml general|fast R --steps " + path_steps,
+                    fixed(path_ratio, 2) + "x (" + fixed(general.at("median_s"), 3) + " s vs " +
+                        fixed(fast.at("median_s"), 3) + " s; solves/step " +
+                        fixed(general.at("solves_per_step"), 2) + " vs " +
+                        fixed(fast.at("solves_per_step"), 2) + ")",
+                    "<= 1.3x", path_ratio <= 1.3 ? "met" : "not met"});
+    const std::string zhai = (src / "scenarios/discrete_track/zhai_track.toml").string();
+    const auto discrete = suite.passage(zhai, "intact", {"--steps", path_steps});
+    const auto per_dof_step = [](const std::map<std::string, double>& r) {
+      return r.at("median_s") / (r.at("dofs") * r.at("steps"));
+    };
+    const double dof_ratio = per_dof_step(discrete) / per_dof_step(fast);
+    rows.push_back({"Zhai three-layer discrete track / seed, cost per DOF-step",
+                    bp + " scenarios/discrete_track/zhai_track.toml intact R --steps " + path_steps,
+                    fixed(dof_ratio, 2) + "x (" + fixed(per_dof_step(discrete) * 1e9, 1) + " ns vs " +
+                        fixed(per_dof_step(fast) * 1e9, 1) + " ns per DOF-step; " +
+                        fixed(discrete.at("dofs"), 0) + " DOFs)",
+                    "<= 1.3x", dof_ratio <= 1.3 ? "met" : "not met"});
 
     // Mesh scaling (cost per step against DOFs) and step scaling.
     const std::string scaling_steps = quick ? "4000" : "20000";

@@ -19,6 +19,7 @@ add_library(trackdyn_core STATIC
   engine/rail_system.cpp
   engine/static_equilibrium.cpp
   engine/contact_coupling.cpp
+  engine/inverse_columns.cpp
   input/input_error.cpp
   input/reader.cpp
   scenario/scenario.cpp

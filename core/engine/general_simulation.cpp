@@ -2,6 +2,8 @@
 
 #include "engine/contact_coupling.hpp"
 #include "engine/flush_denormals.hpp"
+#include "engine/inverse_columns.hpp"
+#include "engine/lanes.hpp"
 #include "engine/rail_system.hpp"
 #include "engine/static_equilibrium.hpp"
 #include "engine/step_failure.hpp"
@@ -89,6 +91,10 @@ struct GeneralSimulation::Impl {
   // state
   std::vector<double> u, v, a, a_prev, uk, d0, hm, hc, w, rhs, fn, vbase;
   std::vector<double> ur, vr, ar;  // rail DOFs gathered for the recorders
+  double umax_committed = 0.0;     // max |u|, |z| of the committed state (rail and sleepers)
+  // The rail's DOFs are u itself (no sleepers: the numbering is the rail's), and the implicit
+  // step updates u, v, a in place: the recorders then read them without a copy.
+  bool rail_in_place = false;
   // vehicle
   Eigen::MatrixXd Mv, Cv, Kv, Avv_inv, Mv_inv;
   Eigen::VectorXd Q, z, zd, zdd, zdd_prev, zk, z_new, zfree, rv, tmp_v, hmv, hcv;
@@ -100,7 +106,9 @@ struct GeneralSimulation::Impl {
   std::vector<std::array<std::size_t, 4>> bidx, bidx_n;
   std::vector<std::array<double, 4>> shape, shape_n;
   std::vector<char> on_rail, on_rail_n;
-  std::vector<std::vector<double>> Y;
+  std::vector<std::vector<double>> Y;  // A^{-1} B_j, non-zero on [y_lo_j, y_hi_j)
+  std::vector<std::size_t> y_lo, y_hi;
+  InverseColumns columns;  // of A (implicit schemes: A is fixed), engine/inverse_columns.hpp
   std::vector<double> contact_force, contact_position, contact_rail_w, irr;
   // point forces: position and magnitude now, and the rail points of t_n and t_{n+1}
   std::vector<double> force_position, force_value, force_value_n;
@@ -260,11 +268,12 @@ struct GeneralSimulation::Impl {
     a_prev = a;
   }
   void gather_rail() {
-    for (std::size_t k = 0; k < nr; ++k) {
-      ur[k] = u[gdof[k]];
-      vr[k] = v[gdof[k]];
-      ar[k] = a[gdof[k]];
-    }
+    if (!rail_in_place)
+      for (std::size_t k = 0; k < nr; ++k) {
+        ur[k] = u[gdof[k]];
+        vr[k] = v[gdof[k]];
+        ar[k] = a[gdof[k]];
+      }
     std::fill(node_force.begin(), node_force.end(), 0.0);
     for (const auto& g : groups) {
       const auto f = g.host.force();
@@ -455,6 +464,7 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   for (auto* vec : {&s.u, &s.v, &s.a, &s.a_prev, &s.uk, &s.d0, &s.hm, &s.hc, &s.w, &s.rhs, &s.fn, &s.vbase})
     vec->assign(s.n, 0.0);
   for (auto* vec : {&s.ur, &s.vr, &s.ar}) vec->assign(s.nr, 0.0);
+  s.rail_in_place = s.n == s.nr && !s.explicit_scheme;  // (Zhai swaps a with a_prev each step)
 
   // ---- the links' tangents at rest (reference stiffness of the modified Newton matrix) ----
   for (auto& g : s.groups) {
@@ -537,6 +547,8 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
   s.force_value_n = s.force_value;
   s.force_point_n = s.force_point;
   s.initial_state(setup_, s0);
+  // The tolerance's displacement scale at step 1: the state at t = 0 (rest, static or given).
+  s.umax_committed = std::max(lanes::max_abs(s.u), s.nv ? s.z.cwiseAbs().maxCoeff() : 0.0);
 
   s.solver = solver::make_spd_solver(setup_.solver.linear_solver);  // the scenario's linear_solver
   if (s.explicit_scheme) {
@@ -588,7 +600,11 @@ GeneralSimulation::GeneralSimulation(SimulationSetup setup)
     add_links(s.A, false);
     for (auto d : s.constrained_list) s.A.set_identity_row(d);
     s.solver->factor(s.A);
+    // Y_j from stored columns of A^{-1} instead of a solve per wheel and step (no norm needed).
+    if (s.nc > 0) s.columns.build(*s.solver, s.constrained, setup_.solver.column_budget, {});
   }
+  s.y_lo.assign(s.nc, 0);
+  s.y_hi.assign(s.nc, s.columns.kept() ? 0 : s.n);
 }
 
 GeneralSimulation::~GeneralSimulation() = default;
@@ -624,9 +640,9 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
   view.contact_position = s.contact_position;
   view.contact_rail_deflection = s.contact_rail_w;
   view.contact_dof = s.contact_dof;
-  view.u = s.ur;
-  view.v = s.vr;
-  view.a = s.ar;
+  view.u = s.rail_in_place ? s.u : s.ur;
+  view.v = s.rail_in_place ? s.v : s.vr;
+  view.a = s.rail_in_place ? s.a : s.ar;
   view.winkler_stiffness = setup_.track.winkler_stiffness;
   view.winkler_damping = setup_.track.winkler_damping;
   foundation_at_nodes(setup_.track, s.winkler_k, s.winkler_c);
@@ -728,12 +744,27 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       s.zdd.noalias() = s.Mv_inv * s.tmp_v;
     } else {
       // History: rhs_hist = M hm + C hc - c_f (K u_n + f_n - sum B_n lambda_n).
-      for (std::size_t i = 0; i < s.n; ++i) {
-        s.hm[i] = ic.m_u * s.u[i] + ic.m_v * s.v[i] + ic.m_a * s.a[i];
-        s.hc[i] = ic.c_u * s.u[i] + ic.c_v * s.v[i] + ic.c_a * s.a[i];
-        s.vbase[i] = ic.trial_velocity(0.0, s.u[i], s.v[i], s.a[i]);  // v_trial = damping u_new + vbase
-        s.w[i] = -ic.c_f * s.u[i];
-        s.uk[i] = s.constrained[i] ? 0.0 : ic.predict(s.u[i], s.v[i], s.a[i]);
+      {
+        // One pass (restrict pointers: no reload of one vector after a store to another).
+        const double* __restrict U = s.u.data();
+        const double* __restrict V = s.v.data();
+        const double* __restrict Acc = s.a.data();
+        const char* __restrict fixed = s.constrained.data();
+        double* __restrict HM = s.hm.data();
+        double* __restrict HC = s.hc.data();
+        double* __restrict VB = s.vbase.data();
+        double* __restrict W = s.w.data();
+        double* __restrict UK = s.uk.data();
+        const double m_u = ic.m_u, m_v = ic.m_v, m_a = ic.m_a, c_u = ic.c_u, c_v = ic.c_v, c_a = ic.c_a;
+        const double vel_du = ic.vel_du, vel_v = ic.vel_v, vel_a = ic.vel_a, c_f = ic.c_f;
+        const double pred_v = ic.pred_v, pred_a = ic.pred_a;
+        for (std::size_t i = 0; i < s.n; ++i) {
+          HM[i] = m_u * U[i] + m_v * V[i] + m_a * Acc[i];
+          HC[i] = c_u * U[i] + c_v * V[i] + c_a * Acc[i];
+          VB[i] = vel_du * (0.0 - U[i]) + vel_v * V[i] + vel_a * Acc[i];  // v_trial = a1 u_new + vbase
+          W[i] = -c_f * U[i];
+          UK[i] = fixed[i] ? 0.0 : U[i] + pred_v * V[i] + pred_a * Acc[i];
+        }
       }
       if (ic.c_f != 0.0) {
         solver::BandOperator::multiply3(s.Mop, s.hm, s.Cop, s.hc, s.Kop, s.w, s.rhs);
@@ -768,6 +799,16 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       // Y_j = A^{-1} B_j for this step's wheel positions, and G_ij = B_i . Y_j.
       for (std::size_t j = 0; j < s.nc; ++j) {
         auto& y = s.Y[j];
+        if (s.columns.kept()) {
+          for (std::size_t i = s.y_lo[j]; i < s.y_hi[j]; ++i) y[i] = 0.0;
+          s.y_lo[j] = s.n;
+          s.y_hi[j] = 0;
+          if (s.on_rail[j])
+            for (std::size_t q = 0; q < 4; ++q)
+              if (s.shape[j][q] != 0.0) s.columns.add(s.bidx[j][q], s.shape[j][q], y, s.y_lo[j], s.y_hi[j]);
+          if (s.y_lo[j] > s.y_hi[j]) s.y_lo[j] = s.y_hi[j] = 0;
+          continue;
+        }
         std::fill(y.begin(), y.end(), 0.0);
         if (!s.on_rail[j]) continue;
         for (std::size_t q = 0; q < 4; ++q) y[s.bidx[j][q]] += s.shape[j][q];
@@ -780,8 +821,8 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
           G(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
               s.on_rail[i] ? s.dot_B(i, s.Y[j]) : 0.0;
 
-      double uscale = 1e-6;
-      for (std::size_t i = 0; i < s.n; ++i) uscale = std::max(uscale, std::abs(s.u[i]));
+      // (the committed state's max |u|, from the divergence check of the last step)
+      double uscale = std::max(1e-6, s.umax_committed);
       for (Eigen::Index i = 0; i < nvi; ++i)
         uscale = std::max(uscale, std::max(std::abs(s.zk[i]), std::abs(s.z[i])));
       bool converged = false;
@@ -804,11 +845,10 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
           const double l = s.coupling.lambda()[static_cast<Eigen::Index>(j)];
           if (l == 0.0) continue;
           const auto& y = s.Y[j];
-          for (std::size_t i = 0; i < s.n; ++i) s.d0[i] += l * y[i];
+          for (std::size_t i = s.y_lo[j]; i < s.y_hi[j]; ++i) s.d0[i] += l * y[i];
         }
         s.coupling.vehicle_response(s.zfree, s.Avv_inv, s.z_new);
-        double du = 0.0;
-        for (std::size_t i = 0; i < s.n; ++i) du = std::max(du, std::abs(s.d0[i] - s.uk[i]));
+        double du = lanes::max_abs_difference(s.d0, s.uk);  // NaN if any entry is
         for (Eigen::Index i = 0; i < nvi; ++i) du = std::max(du, std::abs(s.z_new[i] - s.zk[i]));
         if (!std::isfinite(du)) throw NumericalFailure("non-finite displacement " + where(), t1, step);
         s.rail_at_contacts(s.d0, s.coupling.rail_free());
@@ -837,12 +877,20 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
       if (!converged)
         throw failure::not_converged(opt.max_iterations, where(), last_correction, opt.rtol, t1, step);
       // Commit: Newmark's updates of every member of the family.
-      for (std::size_t i = 0; i < s.n; ++i) {
-        const double du = s.uk[i] - s.u[i];
-        const double an = ic.acc_du * du + ic.acc_v * s.v[i] + ic.acc_a * s.a[i];
-        s.v[i] = ic.vel_du * du + ic.vel_v * s.v[i] + ic.vel_a * s.a[i];
-        s.a[i] = an;
-        s.u[i] = s.uk[i];
+      {
+        const double* __restrict UK = s.uk.data();
+        double* __restrict U = s.u.data();
+        double* __restrict V = s.v.data();
+        double* __restrict Acc = s.a.data();
+        const double acc_du = ic.acc_du, acc_v = ic.acc_v, acc_a = ic.acc_a;
+        const double vel_du = ic.vel_du, vel_v = ic.vel_v, vel_a = ic.vel_a;
+        for (std::size_t i = 0; i < s.n; ++i) {
+          const double du = UK[i] - U[i];
+          const double an = acc_du * du + acc_v * V[i] + acc_a * Acc[i];
+          V[i] = vel_du * du + vel_v * V[i] + vel_a * Acc[i];
+          Acc[i] = an;
+          U[i] = UK[i];
+        }
       }
       {
         s.tmp_v = s.zk - s.z;
@@ -863,9 +911,9 @@ RunStatistics GeneralSimulation::run(std::span<recorder::Recorder* const> record
     stats.iterations += static_cast<std::size_t>(it);
     stats.max_iterations = std::max(stats.max_iterations, it);
 
-    double umax = 0.0;
-    for (std::size_t i = 0; i < s.n; ++i) umax = std::max(umax, std::abs(s.u[i]));
+    double umax = lanes::max_abs(s.u);  // NaN if any entry is
     for (Eigen::Index i = 0; i < nvi; ++i) umax = std::max(umax, std::abs(s.z[i]));
+    s.umax_committed = umax;
     for (std::size_t j = 0; j < s.nc; ++j) s.contact_rail_w[j] = s.on_rail[j] ? s.dot_B(j, s.u) : 0.0;
     if (!(umax <= opt.max_deflection)) throw failure::diverging(where(), umax, opt.max_deflection, t1, step);
     s.gather_rail();

@@ -3,6 +3,8 @@
 #include "engine/contact_coupling.hpp"
 #include "engine/flush_denormals.hpp"
 #include "engine/general_simulation.hpp"
+#include "engine/inverse_columns.hpp"
+#include "engine/lanes.hpp"
 #include "engine/rail_system.hpp"
 #include "engine/static_equilibrium.hpp"
 #include "engine/step_failure.hpp"
@@ -22,25 +24,12 @@
 
 namespace trackdyn::engine {
 
-namespace {
-// Four doubles as one AVX2 vector (GCC/clang vector extension); unaligned loads and stores by
-// memcpy (an under-aligned vector typedef is GCC-only).
-using v4 = double __attribute__((vector_size(32)));
-inline v4 load4(const double* p) {
-  v4 r;
-  __builtin_memcpy(&r, p, sizeof r);
-  return r;
-}
-inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }
-inline v4 abs4(v4 x) { return x < 0.0 ? -x : x; }
-inline v4 max4(v4 x, v4 y) { return x > y ? x : y; }
-/// The largest lane; NaN if `poison` (sum of |x| * 0 over the values seen) is not zero.
-inline double reduce_max(v4 m, v4 poison) {
-  if (poison[0] + poison[1] + poison[2] + poison[3] != 0.0) return std::numeric_limits<double>::quiet_NaN();
-  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
-}
-
-}  // namespace
+using lanes::abs4;
+using lanes::load4;
+using lanes::max4;
+using lanes::reduce_max;
+using lanes::store4;
+using lanes::v4;
 
 struct Simulation::Impl {
   // sizes
@@ -94,13 +83,9 @@ struct Simulation::Impl {
   // every compression below is z_j - B_j d - r_j.
   std::vector<double> rough;
   std::vector<std::size_t> y_lo, y_hi;  // non-zero window of each Y_j
-  // Columns of A^{-1} (modified Newton): Y_j = sum_q N_q A^{-1} e_{b+q} assembled from them;
-  // each column is kept between its first and last entry above 1e-17 of its largest, a
-  // truncation below rounding (A is dominated by a0 M, whose inverse decays geometrically).
+  // Columns of A^{-1} (modified Newton, engine/inverse_columns.hpp): Y_j = sum_q N_q A^{-1} e_{b+q}.
   bool local_columns = false;
-  std::vector<std::size_t> col_lo, col_off;
-  std::vector<std::size_t> col_len;
-  std::vector<double> col_val;
+  InverseColumns columns;
   // A-posteriori acceptance without a solve (see run()).
   bool bound_test = false;
   double inv_norm_w = 0.0;      // max_i sum_{j in w-DOFs} |A^{-1}_ij|
@@ -241,29 +226,7 @@ struct Simulation::Impl {
   double after_solve(double a1) {
     const double* __restrict D = d0.data();
     const double* __restrict UK = uk.data();
-    const std::size_t size = n;
-    // Two accumulators of each kind: one would chain every iteration on its add's latency.
-    v4 m = {0.0, 0.0, 0.0, 0.0}, poison = m, m2 = m, poison2 = m;
-    std::size_t i = 0;
-    for (; i + 8 <= size; i += 8) {
-      const v4 e = abs4(load4(D + i) - load4(UK + i)), e2 = abs4(load4(D + i + 4) - load4(UK + i + 4));
-      poison += e * 0.0;
-      poison2 += e2 * 0.0;
-      m = max4(m, e);
-      m2 = max4(m2, e2);
-    }
-    m = max4(m, m2);
-    poison += poison2;
-    for (; i + 4 <= size; i += 4) {
-      const v4 e = abs4(load4(D + i) - load4(UK + i));
-      poison += e * 0.0;
-      m = max4(m, e);
-    }
-    for (; i < size; ++i) {
-      const double e = std::abs(D[i] - UK[i]);
-      poison[0] += e * 0.0;
-      m[0] = e > m[0] ? e : m[0];
-    }
+    const double correction = lanes::max_abs_difference(d0, uk);  // NaN if any entry is
     for (auto& sg : seg) {
       const double* __restrict f = sg.host.force().data();
       const double* __restrict vb = vbase.data() + sg.first;
@@ -285,7 +248,7 @@ struct Simulation::Impl {
         hv[k] = a1 * Ds[2 * k] + vb[k];
       }
     }
-    return reduce_max(m, poison);
+    return correction;
   }
 
   /// kref = max(0, dF/du + a1 dF/dv) of the supports' last evaluation, per node.
@@ -442,16 +405,8 @@ struct Simulation::Impl {
           y_lo[j] = 0;
           continue;
         }
-        for (std::size_t q = 0; q < 4; ++q) {
-          const double w = shape[j][q];
-          if (w == 0.0) continue;
-          const std::size_t c = base[j] + q;
-          const double* col = col_val.data() + col_off[c];
-          const std::size_t lo = col_lo[c];
-          for (std::size_t i = 0; i < col_len[c]; ++i) y[lo + i] += w * col[i];
-          y_lo[j] = std::min(y_lo[j], lo);
-          y_hi[j] = std::max(y_hi[j], lo + col_len[c]);
-        }
+        for (std::size_t q = 0; q < 4; ++q)
+          if (shape[j][q] != 0.0) columns.add(base[j] + q, shape[j][q], y, y_lo[j], y_hi[j]);
         if (y_lo[j] > y_hi[j]) y_lo[j] = y_hi[j] = 0;
       }
     } else {
@@ -613,6 +568,8 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
     s.force_value[k] = setup_.forces[k].force[0];
   }
   s.initial_state(setup_, s0);
+  // The tolerance's displacement scale at step 1: the state at t = 0 (rest, static or given).
+  s.umax_committed = std::max(lanes::max_abs(s.u), s.nv ? s.z.cwiseAbs().maxCoeff() : 0.0);
 
   s.A = s.Khat;
   for (std::size_t i = 0; i < s.nodes; ++i) s.A.add(2 * i, 2 * i, s.kref[i]);
@@ -623,40 +580,13 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
   s.y_hi.assign(s.nc, s.n);
 
   if (!setup_.solver.full_newton) {
-    // Columns of A^{-1}: n solves once (A is fixed), kept in their non-negligible windows.
-    s.local_columns = true;
-    s.col_lo.resize(s.n);
-    s.col_off.resize(s.n);
-    s.col_len.resize(s.n);
-    std::vector<double> x(s.n);
-    for (std::size_t c = 0; c < s.n; ++c) {
-      std::fill(x.begin(), x.end(), 0.0);
-      x[c] = 1.0;
-      if (!s.constrained[c]) s.solver->solve_in_place(x);
-      double xmax = 0.0, wsum = 0.0;
-      for (std::size_t i = 0; i < s.n; ++i) {
-        xmax = std::max(xmax, std::abs(x[i]));
-        if (i % 2 == 0 && !s.constrained[i]) wsum += std::abs(x[i]);
-      }
-      // Symmetric A: row sums = column sums. Constrained DOFs carry no residual (R = 0 there).
-      if (!s.constrained[c]) s.inv_norm_w = std::max(s.inv_norm_w, wsum);
-      std::size_t lo = 0, hi = s.n;
-      while (lo < hi && std::abs(x[lo]) <= 1e-17 * xmax) ++lo;
-      while (hi > lo && std::abs(x[hi - 1]) <= 1e-17 * xmax) --hi;
-      if (!s.local_columns) continue;  // over budget: only the norm is still needed
-      // Budget: the columns decay fast when a0 M dominates A (small dt); if they do not, keeping
-      // them would cost O(n^2) memory, so fall back to one extra solve per step for Y.
-      if (s.col_val.size() + (hi - lo) > setup_.solver.column_budget) {
-        s.local_columns = false;
-        std::vector<double>().swap(s.col_val);
-        continue;
-      }
-      s.col_lo[c] = lo;
-      s.col_len[c] = hi - lo;
-      s.col_off[c] = s.col_val.size();
-      s.col_val.insert(s.col_val.end(), x.begin() + static_cast<std::ptrdiff_t>(lo),
-                       x.begin() + static_cast<std::ptrdiff_t>(hi));
-    }
+    // Columns of A^{-1}: n solves once (A is fixed), kept in their non-negligible windows; the
+    // norm over the w DOFs (where the supports' residual lives) for the acceptance bound.
+    std::vector<char> w_rows(s.n, 0);
+    for (std::size_t i = 0; i < s.n; i += 2) w_rows[i] = 1;
+    s.columns.build(*s.solver, s.constrained, setup_.solver.column_budget, w_rows);
+    s.local_columns = s.columns.kept();
+    s.inv_norm_w = s.columns.norm();
     s.y_hi.assign(s.nc, s.local_columns ? 0 : s.n);
     if (!s.seg.empty() && setup_.contact.kind == contact::ContactKind::linear) {
       s.bound_test = true;
@@ -669,6 +599,8 @@ Simulation::Simulation(SimulationSetup setup) : setup_(std::move(setup)), impl_(
 }
 
 Simulation::~Simulation() = default;
+
+std::size_t Simulation::dofs() const { return general_ ? general_->dofs() : impl_->n; }
 
 RunStatistics Simulation::run(std::span<recorder::Recorder* const> recorders,
                               const std::function<void(double)>& progress) {

@@ -175,6 +175,9 @@ class Simulation {
                     const std::function<void(double)>& progress = {});
 
   [[nodiscard]] const SimulationSetup& setup() const { return setup_; }
+  /// The track's DOFs: the rail's (w, theta per node) and, on a discretely supported track, each
+  /// sleeper's and ballast block's (the vehicle's are not counted).
+  [[nodiscard]] std::size_t dofs() const;
 
  private:
   struct Impl;
