@@ -10,10 +10,29 @@ foreach(_f IN LISTS _td_template_files)
 endforeach()
 configure_file(template_files.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/template_files.hpp @ONLY)
 
-add_executable(trackdyn main.cpp plugin_commands.cpp)
-target_include_directories(trackdyn PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(trackdyn PRIVATE trackdyn::core CLI11::CLI11)
+# The application layer, above every core module: the commands (commands/: what each
+# subcommand reads, runs and writes, its report and run.json) and the figure scripts (figures/:
+# gnuplot). main.cpp only parses the command line; the tests link the commands too.
+add_library(trackdyn_app STATIC
+  commands/plugin_commands.cpp
+  commands/fit_command.cpp
+  commands/campaign_command.cpp
+  commands/diagnose_command.cpp
+  commands/sweep_command.cpp
+  commands/sweep_collect.cpp
+  figures/gnuplot.cpp
+  figures/diagnose_figures.cpp)
+add_library(trackdyn::app ALIAS trackdyn_app)
+if(TRACKDYN_UNITY_BUILD)
+  set_target_properties(trackdyn_app PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
+target_include_directories(trackdyn_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(trackdyn_app PUBLIC trackdyn::core)
 # `plugins new --from LAW` in the build tree: the laws' sources (installed: share/trackdyn/examples).
-target_compile_definitions(trackdyn PRIVATE TRACKDYN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plugins"
-                                            TRACKDYN_EXAMPLE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios/laws")
+target_compile_definitions(trackdyn_app PRIVATE TRACKDYN_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/plugins"
+                                                TRACKDYN_EXAMPLE_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios/laws"
+                                                TRACKDYN_VERSION="${PROJECT_VERSION}")
+
+add_executable(trackdyn main.cpp)
+target_link_libraries(trackdyn PRIVATE trackdyn::app CLI11::CLI11)
 install(TARGETS trackdyn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

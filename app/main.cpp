@@ -1,10 +1,12 @@
 // trackdyn command line: run scenarios, list and describe plugins, analyse results.
 #include "analysis/signal.hpp"
-#include "diagnose/campaign_command.hpp"
-#include "diagnose/diagnose_command.hpp"
+#include "commands/campaign_command.hpp"
+#include "commands/diagnose_command.hpp"
+#include "commands/fit_command.hpp"
+#include "commands/plugin_commands.hpp"
+#include "commands/sweep_command.hpp"
 #include "engine/simulation.hpp"
-#include "fit/fit_command.hpp"
-#include "io/csv_reader.hpp"
+#include "input/csv_reader.hpp"
 #include "io/interrupt.hpp"
 #include "io/text.hpp"
 #include "irregularity/irregularity.hpp"
@@ -12,10 +14,8 @@
 #include "lab/measured_histories.hpp"
 #include "lab/protocol.hpp"
 #include "plugin/registry.hpp"
-#include "plugin_commands.hpp"
 #include "runner/run_study.hpp"
 #include "scenario/scenario.hpp"
-#include "sweep/sweep_command.hpp"
 
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
@@ -108,11 +108,11 @@ int cmd_plugins_describe(const plugin::Registry& reg, const std::string& name) {
 
 int cmd_spectrogram(const std::string& file, const std::string& column, double window, double overlap,
                     double fmax, const std::string& out) {
-  io::CsvReader csv(file, "cannot read the signal: the file could not be opened");
-  io::CsvLine line;
+  input::CsvReader csv(file, "cannot read the signal: the file could not be opened");
+  input::CsvLine line;
   if (!csv.header(line)) throw input::InputError(file + ": no header line");
-  const auto col = io::column_index(line.cells, column);
-  const auto time_col = io::column_index(line.cells, "time_s");
+  const auto col = input::column_index(line.cells, column);
+  const auto time_col = input::column_index(line.cells, "time_s");
   if (!col)
     throw input::InputError(csv.at(line.number) + "no column '" + column + "' in header '" + line.text + "'");
   if (!time_col) throw input::InputError(csv.at(line.number) + "no column 'time_s'");
@@ -126,7 +126,7 @@ int cmd_spectrogram(const std::string& file, const std::string& column, double w
           (line.cells.size() > width ? " (a decimal comma? use '.' for decimals)" : " (a truncated line?)"));
     for (const std::size_t c : {*time_col, *col}) {
       const std::string& cell = line.cells[c];
-      const auto v = io::parse_number(cell);
+      const auto v = input::parse_number(cell);
       if (!v)
         throw input::InputError(csv.at(line.number) + "column '" + (c == *col ? column : "time_s") +
                                 "': not a number: '" + cell + "'");

@@ -22,7 +22,7 @@
 // --effects keeps only the cases whose hidden-effect label (as printed: "none", "payne_softening",
 // "frequency_dependence+amplitude_dependence", ...) is listed; the seeds are drawn as without it.
 #include "diagnose/hidden_effect.hpp"
-#include "io/csv_reader.hpp"
+#include "input/csv_reader.hpp"
 #include "io/text.hpp"
 #include "parallel/parallel_for.hpp"
 #include "plugin/registry.hpp"
@@ -46,7 +46,7 @@ namespace {
 std::vector<double> parse_list(const std::string& s) {
   std::vector<double> v;
   for (const auto& item : io::split_csv(s)) {
-    const auto x = io::parse_number(item);
+    const auto x = input::parse_number(item);
     if (!x) throw std::runtime_error("not a number in the list '" + s + "': '" + item + "'");
     v.push_back(*x);
   }

@@ -4,11 +4,12 @@
 #   bash scripts/sanitize.sh [FUZZ_RUNS]     (default 20000 executions per target)
 # Uses build-san/ (separate from build/). Long fuzz runs: see README "Sanitizers and fuzzing".
 #
-# What is instrumented: core (engines, readers, fits), the plugins (the laws and the SDK adapters
-# compiled into them) and the fuzz targets (the command line is not built here: its process tests
-# run in the Release pass). The unit tests are not compiled
+# What is instrumented: every core module (engines, readers, fits), the commands (trackdyn_app,
+# app/commands and app/figures: the unit tests link them), the plugins (the laws and the SDK
+# adapters compiled into them) and the fuzz targets (the trackdyn executable is not built here: its
+# process tests run in the Release pass). The unit tests are not compiled
 # again: the Release build's test objects (build/, scripts/test.sh; brought up to date here) are
-# linked against the instrumented core with the sanitizer runtime, and find the instrumented
+# linked against the instrumented core and commands with the sanitizer runtime, and find the instrumented
 # plugins through TRACKDYN_TEST_BUILTIN_PLUGIN_DIR / TRACKDYN_TEST_PLUGIN_DIR
 # (tests/support/build_paths.hpp). Their own code is not what is checked.
 # Not built: the benchmarks, the validation group and the allocation test.

@@ -84,7 +84,7 @@ function(trackdyn_test_executable name)
     target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE trackdyn::core doctest::doctest)
+  target_link_libraries(${name} PRIVATE trackdyn::app doctest::doctest)
   target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/support/build_paths.hpp)
   target_compile_definitions(${name} PRIVATE
     TRACKDYN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -186,6 +186,37 @@ if(TRACKDYN_BENCHMARK_TESTS AND TRACKDYN_BUILD_VALIDATION)
   set_tests_properties(benchmark_names PROPERTIES LABELS "unit")
   set_tests_properties(benchmarks_report PROPERTIES LABELS "validation_benchmark" FIXTURES_REQUIRED benchmark_results)
 endif()
+
+# The layers are enforced by the build (core/CMakeLists.txt, docs/design.md "Layers"): a probe
+# compiled with a module's own include root and flags compiles with a header of a module it
+# declares and fails ("no such file") with one of a module it does not declare. The probes are
+# built by the test (not by `all`); one at a time, as they run the build tool in this build folder.
+set(TRACKDYN_LAYER_PROBE_DIR ${CMAKE_CURRENT_BINARY_DIR}/layer_probes)
+function(trackdyn_layer_probe module allowed forbidden)
+  foreach(kind allowed forbidden)
+    set(target trackdyn_layer_probe_${module}_${kind})
+    set(src ${TRACKDYN_LAYER_PROBE_DIR}/${target}.cpp)
+    file(CONFIGURE OUTPUT ${src} CONTENT "#include \"${${kind}}\"\n")
+    add_library(${target} OBJECT EXCLUDE_FROM_ALL ${src})
+    # Exactly what the module's own sources compile with: its include root, options, definitions
+    # and its dependencies' usage requirements.
+    target_include_directories(${target} PRIVATE $<TARGET_PROPERTY:trackdyn_${module},INCLUDE_DIRECTORIES>)
+    target_compile_options(${target} PRIVATE $<TARGET_PROPERTY:trackdyn_${module},COMPILE_OPTIONS>)
+    target_compile_definitions(${target} PRIVATE $<TARGET_PROPERTY:trackdyn_${module},COMPILE_DEFINITIONS>)
+    target_link_libraries(${target} PRIVATE $<TARGET_PROPERTY:trackdyn_${module},LINK_LIBRARIES>)
+  endforeach()
+  add_test(NAME "layers: ${module} cannot include ${forbidden}"
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DMODULE=${module} -DALLOWED=${allowed}
+                   -DFORBIDDEN=${forbidden} -DPROBE_DIR=${TRACKDYN_LAYER_PROBE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/probe.cmake)
+  set_tests_properties("layers: ${module} cannot include ${forbidden}" PROPERTIES LABELS "unit;layers"
+                       RESOURCE_LOCK build_tool)
+endfunction()
+# A module above (solver must not see the time loop), and the cycle that was broken: input reads
+# with io's text helpers, so io must not see input.
+trackdyn_layer_probe(track solver/band_matrix.hpp engine/simulation.hpp)
+trackdyn_layer_probe(io io/text.hpp input/input_error.hpp)
+trackdyn_layer_probe(solver solver/band_matrix.hpp engine/simulation.hpp)
 
 # Nothing lost: SIGINT/SIGTERM during every writer command, a full disk, an unwritable output, a
 # plugin whose destructor throws, and a rerun from the scenario copy that run.json names.

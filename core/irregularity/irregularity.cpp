@@ -1,5 +1,5 @@
 #include "irregularity/irregularity.hpp"
-#include "io/csv_reader.hpp"
+#include "input/csv_reader.hpp"
 #include "io/text.hpp"
 #include "random/rng.hpp"
 
@@ -131,9 +131,9 @@ Profile random_profile(const Spectrum& s, const RandomOptions& o) {
 }
 
 Profile read_measured(const std::filesystem::path& file, double lambda_min, double lambda_max) {
-  io::CsvReader csv(file, "cannot read measured irregularity: the file could not be opened");
+  input::CsvReader csv(file, "cannot read measured irregularity: the file could not be opened");
   const std::string& f = csv.file();
-  io::CsvLine line;
+  input::CsvLine line;
   if (!csv.header(line)) throw input::InputError(f + ": empty irregularity file (no header line)");
   if (line.cells != std::vector<std::string>{"x_m", "irregularity_m"})
     throw input::InputError(csv.at(line.number) + "header is '" + line.text +
@@ -146,7 +146,7 @@ Profile read_measured(const std::filesystem::path& file, double lambda_min, doub
     double v[2];
     const char* names[2] = {"x_m", "irregularity_m"};
     for (std::size_t c = 0; c < 2; ++c) {
-      const auto n = io::parse_number(line.cells[c]);
+      const auto n = input::parse_number(line.cells[c]);
       if (!n)
         throw input::InputError(at + "column '" + names[c] + "': '" + line.cells[c] + "' is not a number");
       if (!std::isfinite(*n))

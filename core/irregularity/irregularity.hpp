@@ -111,7 +111,7 @@ struct RandomOptions {
 [[nodiscard]] Profile random_profile(const Spectrum& s, const RandomOptions& o);
 
 /// A measured profile, CSV with header `x_m,irregularity_m`, strictly increasing finite x and
-/// finite values, at least 2 rows; '#' comment and blank lines are skipped (io/csv_reader.hpp).
+/// finite values, at least 2 rows; '#' comment and blank lines are skipped (input/csv_reader.hpp).
 /// Throws input::InputError "FILE:LINE: ..." (LINE: the line in the file).
 /// Resampled by linear interpolation onto a uniform grid of the mean spacing; when
 /// lambda_max > lambda_min > 0 it is band-pass filtered to [lambda_min, lambda_max] (mean

@@ -1,8 +1,8 @@
 #include "lab/measured_histories.hpp"
 
+#include "input/csv_reader.hpp"
 #include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
-#include "io/csv_reader.hpp"
 #include "io/fnv1a.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
@@ -251,11 +251,11 @@ HistoryIndex load_history_index(const fs::path& file) {
 // ---- one history ------------------------------------------------------------------------------
 
 History read_history(const fs::path& file) {
-  io::CsvReader csv(file, "cannot read history: the file could not be opened");
+  input::CsvReader csv(file, "cannot read history: the file could not be opened");
   const std::string& f = csv.file();
   History h;
   h.file = file;
-  io::CsvLine line;
+  input::CsvLine line;
   if (!csv.header(line, true))
     throw InputError(at(f, std::max<std::size_t>(csv.line_number(), 1)) +
                      "empty history (no header line): the first line that is not a '#' comment must be "
@@ -322,7 +322,7 @@ History read_history(const fs::path& file) {
                             : " (a truncated line?)"));
     auto value = [&](std::size_t k) {
       const std::string& s = cells[col[k]];
-      const auto v = io::parse_number(s);
+      const auto v = input::parse_number(s);
       if (!v)
         throw InputError(at(f, row) + "column '" + name[k] + "': '" + s +
                          "' is not a number (plain numbers only, the unit is in the header" +

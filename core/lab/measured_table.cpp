@@ -1,7 +1,7 @@
 #include "lab/measured_table.hpp"
 
+#include "input/csv_reader.hpp"
 #include "input/input_error.hpp"
-#include "io/csv_reader.hpp"
 #include "io/text.hpp"
 #include "lab/measured_columns.hpp"
 
@@ -152,12 +152,12 @@ void add_unique(std::vector<std::string>& list, const std::string& text) {
 }
 
 MeasuredTable read_measured_table(const std::filesystem::path& file, const TableDeclarations& decl) {
-  io::CsvReader csv(file, "cannot read measured table: the file could not be opened");
+  input::CsvReader csv(file, "cannot read measured table: the file could not be opened");
   const std::string& f = csv.file();
   MeasuredTable table;
   table.file = file;
   table.sources = {file};
-  io::CsvLine line;
+  input::CsvLine line;
   std::vector<std::string> header;
   std::size_t header_row = 0;
   if (csv.header(line, true)) {
@@ -170,7 +170,7 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
     const auto eq = t.find('=');
     if (t.find("sample_length_m") != std::string::npos && eq != std::string::npos) {
       const std::string v = io::trim(t.substr(eq + 1));
-      const auto L = io::parse_number(v.substr(0, v.find_first_of(" \t")));  // a unit after it is ignored
+      const auto L = input::parse_number(v.substr(0, v.find_first_of(" \t")));  // a unit after it is ignored
       if (!L || !(*L > 0.0) || !std::isfinite(*L))
         throw InputError(f + ": sample_length_m = '" + v + "' is not a positive length in m");
       table.sample_length = *L;
@@ -192,7 +192,7 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
   if (first_row) {
     const auto cells = unquoted(line.cells);
     bool any_number = false;
-    for (const auto& c : cells) any_number = any_number || io::parse_number(c).has_value();
+    for (const auto& c : cells) any_number = any_number || input::parse_number(c).has_value();
     if (!any_number) {
       unit_row = cells;
       unit_row_line = line.number;
@@ -487,7 +487,7 @@ MeasuredTable read_measured_table(const std::filesystem::path& file, const Table
                        std::to_string(cells.size()) + " (truncated or extra cells?)");
     auto raw = [&](const Column& c) {
       const std::string& s = cells[c.index];
-      const auto number = io::parse_number(s);
+      const auto number = input::parse_number(s);
       if (!number)
         throw InputError(at(row) + "column '" + c.header + "': '" + s + "' is not a number" +
                          (s.find(',') != std::string::npos ? " (a decimal comma? use '.')" : ""));

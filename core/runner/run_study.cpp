@@ -3,8 +3,8 @@
 #include "analysis/signal.hpp"
 #include "engine/general_simulation.hpp"
 #include "engine/simulation.hpp"
+#include "input/csv_reader.hpp"
 #include "io/atomic_dir.hpp"
-#include "io/csv_reader.hpp"
 #include "io/fnv1a.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
@@ -63,15 +63,15 @@ std::string host_name() {
 void write_midspan_spectrogram(const fs::path& dir, const scenario::Scenario& s) {
   const fs::path probe = dir / "probe_midspan.csv";
   if (!fs::exists(probe)) return;
-  io::CsvReader csv(probe, "cannot read the probe's file");
-  io::CsvLine line;
+  input::CsvReader csv(probe, "cannot read the probe's file");
+  input::CsvLine line;
   if (!csv.header(line)) return;
-  const auto col = io::column_index(line.cells, "acceleration_m_per_s2");
+  const auto col = input::column_index(line.cells, "acceleration_m_per_s2");
   if (!col) return;
   std::vector<double> acc;
   acc.reserve(s.steps / s.record_every + 2);
   while (csv.next(line))
-    acc.push_back(*col < line.cells.size() ? io::parse_number(line.cells[*col]).value_or(0.0) : 0.0);
+    acc.push_back(*col < line.cells.size() ? input::parse_number(line.cells[*col]).value_or(0.0) : 0.0);
   const double dt = s.dt * static_cast<double>(s.record_every);
   if (acc.size() < static_cast<std::size_t>(0.2 / dt)) return;
   const auto spec = analysis::spectrogram(acc, dt, 0.0, 0.1, 0.5);

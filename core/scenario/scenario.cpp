@@ -1,9 +1,9 @@
 #include "scenario/scenario.hpp"
 
+#include "input/numeric_csv.hpp"
 #include "input/reader.hpp"
 #include "integrator/schemes.hpp"
 #include "io/fnv1a.hpp"
-#include "io/numeric_csv.hpp"
 #include "io/text.hpp"
 #include "vehicle/half_car.hpp"
 #include "vehicle/static_state.hpp"
@@ -636,7 +636,7 @@ void read_forces(Reader& v, Scenario& s) {
       if (!std::filesystem::is_regular_file(path))
         throw InputError(f.where("file") + "key '" + f.path("file") + "': cannot read '" + path.string() +
                          "' (no such file; the path is relative to the scenario file)");
-      auto cols = io::read_numeric_csv(path, {"time_s", "force_N"}, {}, "force signal");
+      auto cols = input::read_numeric_csv(path, {"time_s", "force_N"}, {}, "force signal");
       sig.time = cols["time_s"];
       sig.force = cols["force_N"];
       sig.scale = f.real("scale", "-", "factor on the measured force", 1.0, -inf, inf);
@@ -1143,8 +1143,8 @@ void read_initial(Reader& root, Scenario& s) {
     if (!std::filesystem::is_regular_file(path))
       throw InputError(t->where("file") + "key 'initial.file': cannot read '" + path.string() +
                        "' (no such file; the path is relative to the scenario file)");
-    auto cols = io::read_numeric_csv(path, {"x_m", "deflection_m"}, {"slope_rad", "velocity_m_per_s"},
-                                     "initial fields", 3);
+    auto cols = input::read_numeric_csv(path, {"x_m", "deflection_m"}, {"slope_rad", "velocity_m_per_s"},
+                                        "initial fields", 3);
     s.initial.x = cols["x_m"];
     s.initial.deflection = cols["deflection_m"];
     if (cols.count("slope_rad")) s.initial.slope = cols["slope_rad"];

@@ -2,8 +2,8 @@
 // statistics, a clean campaign equal to the law's K*, outputs that read back (table, histories,
 // truth.toml), the hidden effects present in the data, and bad input refused with file:line:column
 // and no output folder.
+#include "commands/campaign_command.hpp"
 #include "diagnose/campaign.hpp"
-#include "diagnose/campaign_command.hpp"
 #include "input/reader.hpp"
 #include "lab/measured_histories.hpp"
 #include "lab/measured_table.hpp"

@@ -2,7 +2,7 @@
 // the law's own K*, confidence intervals that cover the truth at their stated rate, a
 // non-identifiable setup reported as such, the bench model, and configuration errors with
 // file:line:column and no result folder.
-#include "fit/fit_command.hpp"
+#include "commands/fit_command.hpp"
 #include "fit/law_fit.hpp"
 #include "lab/measured_table.hpp"
 #include "lab/protocol.hpp"

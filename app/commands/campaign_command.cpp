@@ -1,4 +1,4 @@
-#include "diagnose/campaign_command.hpp"
+#include "commands/campaign_command.hpp"
 
 #include "input/reader.hpp"
 #include "io/fnv1a.hpp"

@@ -1,4 +1,4 @@
-#include "plugin_commands.hpp"
+#include "commands/plugin_commands.hpp"
 
 #include "input/input_error.hpp"
 #include "io/text.hpp"

@@ -1,4 +1,4 @@
-#include "io/gnuplot.hpp"
+#include "figures/gnuplot.hpp"
 
 #include "io/text.hpp"
 
@@ -9,11 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace trackdyn::io {
+namespace trackdyn::figures {
 
 bool render_gnuplot(const std::filesystem::path& dir, const std::string& name, const std::string& script,
                     bool render, bool quiet) {
-  write_text_file(dir / (name + ".gp"), script);
+  io::write_text_file(dir / (name + ".gp"), script);
   if (!render) return false;
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     if (!quiet) spdlog::warn("gnuplot not found; {}.gp written, the figure is not drawn", name);
@@ -31,4 +31,4 @@ bool render_gnuplot(const std::filesystem::path& dir, const std::string& name, c
   return true;
 }
 
-}  // namespace trackdyn::io
+}  // namespace trackdyn::figures

@@ -1,15 +1,15 @@
-#include "diagnose/diagnose_command.hpp"
+#include "commands/diagnose_command.hpp"
 
 #include "diagnose/diagnose.hpp"
-#include "diagnose/diagnose_figures.hpp"
 #include "diagnose/kramers_kronig.hpp"
+#include "figures/diagnose_figures.hpp"
+#include "figures/gnuplot.hpp"
 #include "fit/law_fit.hpp"
+#include "input/csv_reader.hpp"
 #include "input/input_error.hpp"
 #include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
-#include "io/csv_reader.hpp"
 #include "io/csv_writer.hpp"
-#include "io/gnuplot.hpp"
 #include "io/json_file.hpp"
 #include "io/text.hpp"
 #include "lab/harmonic_test.hpp"
@@ -222,7 +222,7 @@ ModelFit for_time_domain(const plugin::Registry& reg, ModelFit m) {
           m.outcome.values[k] =
               static_cast<double>(std::find(words.begin(), words.end(), text) - words.begin());
         } else {
-          const auto v = io::parse_number(text);
+          const auto v = input::parse_number(text);
           if (!v)
             throw std::runtime_error("model " + m.spec.id + ": scenario override " + name + " = '" + text +
                                      "' is neither a number nor one of the choices");
@@ -627,7 +627,7 @@ std::vector<LoopShape> write_loops(const fs::path& dir, const Diagnosis& d, cons
     g << "\n";
   }
   g << "unset multiplot\n";
-  if (!order.empty()) io::render_gnuplot(dir, "loops", g.str(), render, quiet);
+  if (!order.empty()) figures::render_gnuplot(dir, "loops", g.str(), render, quiet);
   return shapes;
 }
 
@@ -995,11 +995,11 @@ DiagnoseSummary run_diagnose(const DiagnoseRequest& rq, const plugin::Registry& 
   write_curves(out, d, table, registry);
   bool figures = false;
   if (rq.figure) {
-    figures = io::render_gnuplot(out, "residual_map", residual_map_script(d), true, rq.quiet);
-    io::render_gnuplot(out, "curves", curves_script(d, table), true, rq.quiet);
+    figures = figures::render_gnuplot(out, "residual_map", residual_map_script(d), true, rq.quiet);
+    figures::render_gnuplot(out, "curves", curves_script(d, table), true, rq.quiet);
   } else {
-    io::render_gnuplot(out, "residual_map", residual_map_script(d), false, true);
-    io::render_gnuplot(out, "curves", curves_script(d, table), false, true);
+    figures::render_gnuplot(out, "residual_map", residual_map_script(d), false, true);
+    figures::render_gnuplot(out, "curves", curves_script(d, table), false, true);
   }
   const std::vector<std::string> data_figures =
       write_data_figures(out, d, table, registry, rq.figure, rq.quiet || !rq.figure);

@@ -13,7 +13,7 @@
 #include <string_view>
 #include <vector>
 
-namespace trackdyn::io {
+namespace trackdyn::input {
 
 /// The number that the whole of `cell` is (strtod: locale "C" as the program runs it, decimal
 /// point '.', exponents, "inf"/"nan"; subnormals are kept, never an exception), or nullopt for an
@@ -31,7 +31,7 @@ struct CsvLine {
 /// Reads `file` line by line (a '\r' before the newline is dropped). Owns its stream; not copyable.
 class CsvReader {
  public:
-  /// Opens `file`; `unreadable` is the message thrown (input::InputError) when it cannot be
+  /// Opens `file`; `unreadable` is the message thrown (InputError) when it cannot be
   /// opened, "FILE: " + unreadable.
   CsvReader(const std::filesystem::path& file, std::string_view unreadable);
   CsvReader(const CsvReader&) = delete;
@@ -66,4 +66,4 @@ class CsvReader {
 [[nodiscard]] std::optional<std::size_t> column_index(const std::vector<std::string>& header,
                                                       std::string_view name);
 
-}  // namespace trackdyn::io
+}  // namespace trackdyn::input

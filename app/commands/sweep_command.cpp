@@ -1,13 +1,13 @@
-#include "sweep/sweep_command.hpp"
+#include "commands/sweep_command.hpp"
 
 #include "io/interrupt.hpp"
 
+#include "commands/sweep_collect.hpp"
 #include "engine/simulation.hpp"
 #include "input/input_error.hpp"
 #include "io/text.hpp"
 #include "parallel/parallel_for.hpp"
 #include "runner/run_study.hpp"
-#include "sweep/collect.hpp"
 #include "sweep/definition.hpp"
 #include "sweep/mpi_world.hpp"
 #include "sweep/schedule.hpp"

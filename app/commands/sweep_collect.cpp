@@ -1,7 +1,7 @@
-#include "sweep/collect.hpp"
+#include "commands/sweep_collect.hpp"
 
-#include "io/csv_reader.hpp"
-#include "io/gnuplot.hpp"
+#include "figures/gnuplot.hpp"
+#include "input/csv_reader.hpp"
 #include "io/text.hpp"
 #include "sweep/store.hpp"
 
@@ -142,7 +142,7 @@ bool metrics_figure(const fs::path& dir, const json& axis, const std::vector<Row
     gp << (g ? ", \\\n     " : "") << "NaN with " << style << " lt " << g + 1 << " title "
        << quoted(order[g]);
   gp << "\nunset multiplot\n";
-  return io::render_gnuplot(dir, name, gp.str(), render, quiet);
+  return figures::render_gnuplot(dir, name, gp.str(), render, quiet);
 }
 
 /// history_<file>_<column>: one time history of the chosen cases, overlaid against time.
@@ -161,8 +161,8 @@ bool history_figure(const fs::path& dir, const fs::path& cases, const json& hist
   std::string header;
   std::size_t data_rows = 0;
   if (fs::exists(first)) {
-    io::CsvReader csv(first, "cannot read the case's file");
-    io::CsvLine line;
+    input::CsvReader csv(first, "cannot read the case's file");
+    input::CsvLine line;
     if (csv.header(line)) {
       names = line.cells;
       header = line.text;
@@ -196,7 +196,7 @@ bool history_figure(const fs::path& dir, const fs::path& cases, const json& hist
        << quoted("case " + std::to_string(r.info["number"].get<std::size_t>()) + ": " + label(r, ""));
   }
   gp << "\n";
-  return io::render_gnuplot(dir, name, gp.str(), render, quiet);
+  return figures::render_gnuplot(dir, name, gp.str(), render, quiet);
 }
 
 }  // namespace

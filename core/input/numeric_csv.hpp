@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-namespace trackdyn::io {
+namespace trackdyn::input {
 
 /// Columns by name. `required` must all be present (the first of them is the increasing key),
 /// `optional` may be; any other column is refused, as are non-numeric or non-finite cells, rows of
 /// the wrong width, a key that does not increase and fewer than `min_rows` rows. Errors are
-/// input::InputError "FILE:LINE: ..." naming the column and the fix; `what` names the file's
+/// InputError "FILE:LINE: ..." naming the column and the fix; `what` names the file's
 /// purpose ("force signal").
 [[nodiscard]] std::map<std::string, std::vector<double>> read_numeric_csv(
     const std::filesystem::path& file, const std::vector<std::string>& required,
     const std::vector<std::string>& optional, const std::string& what, std::size_t min_rows = 2);
 
-}  // namespace trackdyn::io
+}  // namespace trackdyn::input

@@ -1,10 +1,10 @@
-#include "fit/fit_command.hpp"
+#include "commands/fit_command.hpp"
 
+#include "figures/gnuplot.hpp"
 #include "fit/law_fit.hpp"
 #include "input/reader.hpp"
 #include "io/atomic_dir.hpp"
 #include "io/csv_writer.hpp"
-#include "io/gnuplot.hpp"
 #include "io/interrupt.hpp"
 #include "io/json_file.hpp"
 #include "io/text.hpp"
@@ -347,7 +347,7 @@ void write_figure(const fs::path& dir, const lab::MeasuredTable& t, bool curves,
     }
   }
   g << "unset multiplot\n";
-  io::render_gnuplot(dir, "fit", g.str(), run_gnuplot, quiet);
+  figures::render_gnuplot(dir, "fit", g.str(), run_gnuplot, quiet);
 }
 
 void write_fitted_law(const fs::path& dir, const FitSetup& setup, const FitOutcome& r, const FitRequest& rq) {

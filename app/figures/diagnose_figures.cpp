@@ -1,8 +1,8 @@
-#include "diagnose/diagnose_figures.hpp"
+#include "figures/diagnose_figures.hpp"
 
 #include "diagnose/temperature_analysis.hpp"
+#include "figures/gnuplot.hpp"
 #include "io/csv_writer.hpp"
-#include "io/gnuplot.hpp"
 #include "io/text.hpp"
 
 #include <algorithm>
@@ -160,7 +160,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
     g << "\n";
   }
   g << "unset multiplot\n";
-  if (io::render_gnuplot(dir, "data", g.str(), render, quiet) || !render) figures.push_back("data.png");
+  if (figures::render_gnuplot(dir, "data", g.str(), render, quiet) || !render) figures.push_back("data.png");
 
   // Isotherms: free shifts, fitted shift, master curve.
   const VariableLevels* T = nullptr;
@@ -191,7 +191,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
   if (fitted.active())
     gs << ", '' skip 2 using 1:3 with lines lw 2 lc rgb '#2e86c1' title '" << fitted.describe() << "'";
   gs << "\n";
-  if (io::render_gnuplot(dir, "shift_factors", gs.str(), render, quiet) || !render)
+  if (figures::render_gnuplot(dir, "shift_factors", gs.str(), render, quiet) || !render)
     figures.push_back("shift_factors.png");
 
   // Master curve: with the fitted shift (referred to its T_ref) or the free shifts.
@@ -264,7 +264,7 @@ std::vector<std::string> write_data_figures(const fs::path& dir, const Diagnosis
           "k'\", '' skip "
           "2 using 1:3 with lines lw 2 dt 2 lc rgb 'black' title \"model k''\"";
   gm << "\n";
-  if (io::render_gnuplot(dir, "master_curve", gm.str(), render, quiet) || !render)
+  if (figures::render_gnuplot(dir, "master_curve", gm.str(), render, quiet) || !render)
     figures.push_back("master_curve.png");
   return figures;
 }

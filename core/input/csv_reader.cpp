@@ -1,4 +1,4 @@
-#include "io/csv_reader.hpp"
+#include "input/csv_reader.hpp"
 
 #include "input/input_error.hpp"
 #include "io/text.hpp"
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-namespace trackdyn::io {
+namespace trackdyn::input {
 
 std::optional<double> parse_number(std::string_view cell) {
   if (cell.empty()) return std::nullopt;
@@ -19,7 +19,7 @@ std::optional<double> parse_number(std::string_view cell) {
 
 CsvReader::CsvReader(const std::filesystem::path& file, std::string_view unreadable)
     : file_(file.string()), in_(file) {
-  if (!in_) throw input::InputError(file_ + ": " + std::string(unreadable));
+  if (!in_) throw InputError(file_ + ": " + std::string(unreadable));
 }
 
 std::string CsvReader::at(std::size_t line) const { return file_ + ":" + std::to_string(line) + ": "; }
@@ -28,15 +28,15 @@ bool CsvReader::read(CsvLine& line, bool keep_comments) {
   std::string raw;
   while (std::getline(in_, raw)) {
     ++number_;
-    std::string t = trim(raw);
+    std::string t = io::trim(raw);
     if (t.empty()) continue;
     if (t[0] == '#') {
       if (keep_comments) preamble_.push_back({number_, std::move(t), {}});
       continue;
     }
     line.number = number_;
-    line.cells = split(t, separator_);
-    for (auto& c : line.cells) c = trim(c);
+    line.cells = io::split(t, separator_);
+    for (auto& c : line.cells) c = io::trim(c);
     line.text = std::move(t);
     return true;
   }
@@ -49,8 +49,8 @@ bool CsvReader::header(CsvLine& line, bool detect_tab) {
   if (!read(line, true)) return false;
   if (detect_tab && line.text.find('\t') != std::string::npos) {
     separator_ = '\t';
-    line.cells = split(line.text, separator_);
-    for (auto& c : line.cells) c = trim(c);
+    line.cells = io::split(line.text, separator_);
+    for (auto& c : line.cells) c = io::trim(c);
   }
   return true;
 }
@@ -61,4 +61,4 @@ std::optional<std::size_t> column_index(const std::vector<std::string>& header, 
   return static_cast<std::size_t>(it - header.begin());
 }
 
-}  // namespace trackdyn::io
+}  // namespace trackdyn::input

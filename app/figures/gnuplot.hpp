@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-namespace trackdyn::io {
+namespace trackdyn::figures {
 
 /// Write `script` to DIR/NAME.gp and, when `render` is set and gnuplot is installed, run it in
 /// DIR. Returns true when gnuplot ran; false (with a warning unless `quiet`) when it is not
@@ -13,4 +13,4 @@ namespace trackdyn::io {
 bool render_gnuplot(const std::filesystem::path& dir, const std::string& name, const std::string& script,
                     bool render, bool quiet);
 
-}  // namespace trackdyn::io
+}  // namespace trackdyn::figures
