@@ -86,14 +86,15 @@ trackdyn_module(vehicle SOURCES static_state.cpp wheelsets.cpp half_car.cpp spru
 # Input and the pieces every model part is written against.
 trackdyn_module(input SOURCES input_error.cpp reader.cpp csv_reader.cpp numeric_csv.cpp DEPENDS io)
 trackdyn_module(plugin SOURCES registry.cpp DEPENDS io)
-trackdyn_module(integrator SOURCES newmark.cpp schemes.cpp stability.cpp linear_stepper.cpp DEPENDS io)
+trackdyn_module(integrator SOURCES schemes.cpp stability.cpp linear_stepper.cpp DEPENDS io)
 trackdyn_module(track SOURCES beam.cpp DEPENDS solver)
 trackdyn_module(temperature SOURCES shift.cpp shift_keys.cpp DEPENDS input io)
 trackdyn_module(foundation SOURCES law_host.cpp DEPENDS plugin)
 trackdyn_module(recorder SOURCES recorder.cpp standard.cpp sleeper.cpp DEPENDS analysis io track)
 trackdyn_module(irregularity SOURCES irregularity.cpp DEPENDS input io random vehicle)
 # The time loop, the scenario that configures it and the model built from the scenario.
-trackdyn_module(engine SOURCES simulation.cpp general_simulation.cpp rail_system.cpp static_equilibrium.cpp
+trackdyn_module(engine SOURCES simulation.cpp general_simulation.cpp contact_coupling.cpp rail_system.cpp
+                              static_equilibrium.cpp
                 DEPENDS contact foundation integrator plugin recorder solver track vehicle)
 trackdyn_module(scenario SOURCES scenario.cpp
                 DEPENDS contact input integrator io irregularity plugin recorder temperature track vehicle)
