@@ -30,6 +30,8 @@ add_library(trackdyn_core STATIC
   vehicle/sprung_mass.cpp
   vehicle/force_signal.cpp
   io/csv_writer.cpp
+  io/npy.cpp
+  io/buffered_file.cpp
   io/atomic_dir.cpp
   io/interrupt.cpp
   io/fnv1a.cpp
@@ -39,6 +41,8 @@ add_library(trackdyn_core STATIC
   io/gnuplot.cpp
   recorder/standard.cpp
   recorder/sleeper.cpp
+  recorder/anti_alias.cpp
+  recorder/table_output.cpp
   runner/run_study.cpp
   lab/harmonic_test.cpp
   lab/periodic_fit.cpp

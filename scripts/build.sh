@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # Configure and build trackdyn (Release) into build/. Safe to rerun (incremental).
+#   scripts/build.sh               everything: trackdyn, the plugins, the tests, the benchmarks
+#   scripts/build.sh TARGET...     only those CMake targets (and what they need), e.g. the seed
+#                                  study's: trackdyn trackdyn_plugin_zener_preload
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${TRACKDYN_JOBS:-2}"
@@ -10,4 +13,6 @@ if [ ! -f "$root/build/CMakeCache.txt" ]; then
 else
   cmake -S "$root" -B "$root/build" >/dev/null
 fi
-cmake --build "$root/build" -j "$jobs"
+targets=()
+[ "$#" -gt 0 ] && targets=(--target "$@")
+cmake --build "$root/build" -j "$jobs" "${targets[@]}"

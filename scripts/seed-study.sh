@@ -6,7 +6,9 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 out="${1:-$root/results/seed}"
 bash "$root/scripts/install-deps.sh"
-bash "$root/scripts/build.sh"
+# Only what the study runs: the command line and the laws its scenarios load (zener_preload; the
+# FRF's linear reference kelvin_voigt). The tests build in the test command (scripts/test.sh).
+bash "$root/scripts/build.sh" trackdyn trackdyn_plugin_zener_preload trackdyn_plugin_kelvin_voigt
 "$root/build/app/trackdyn" run "$root/scenarios/seed/study.toml" --out "$out"
 # Fig. 5: receptance of 1 m of ERS with the rail mass (time domain + linearised); ~20-60 s.
 "$root/build/app/trackdyn" frf "$root/scenarios/seed/ers_frf.toml" --out "$out/frf" --quiet

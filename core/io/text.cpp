@@ -3,7 +3,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -52,9 +51,15 @@ std::runtime_error write_failed(const std::filesystem::path& file) {
 std::string number_text(double v, int significant_digits) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", significant_digits, v);
-  return b;
+  char b[max_number_chars];
+  return {b, number_chars(b, b + sizeof b, v, significant_digits)};
+}
+
+char* number_chars(char* first, char* last, double v, int significant_digits) {
+  // C++20 [charconv.to.chars]: with a precision, the text is printf's in the "C" locale.
+  const auto r = std::to_chars(first, last, v, std::chars_format::general, significant_digits);
+  if (r.ec != std::errc()) throw std::logic_error("number_chars: the buffer is too small");
+  return r.ptr;
 }
 
 std::string round_trip_text(double v) {

@@ -2,6 +2,7 @@
 // '|'-separated choice lists (a plugin schema's `choices`), writing a whole text file.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,12 @@ void write_text_file(const std::filesystem::path& file, std::string_view text);
 /// Text of a number for CSV, reports and messages: %.<significant_digits>g (nan, inf, -inf).
 /// The one formatter of numbers in text: messages use 4 or 6 digits, files 10.
 [[nodiscard]] std::string number_text(double v, int significant_digits = 10);
+/// The most characters number_chars writes (sign, 17 digits, point, exponent "e-308").
+inline constexpr std::size_t max_number_chars = 32;
+/// The text of printf's %.<significant_digits>g (1 <= significant_digits <= 17) written to
+/// [first, last) by std::to_chars without allocating (NaN as "nan" or "-nan", "inf", "-inf", as
+/// glibc's printf); returns the end of the text. Needs last - first >= max_number_chars.
+char* number_chars(char* first, char* last, double v, int significant_digits);
 /// The shortest text that reads back to the same double (std::to_chars; valid TOML for finite v).
 [[nodiscard]] std::string round_trip_text(double v);
 

@@ -6,14 +6,14 @@
 namespace trackdyn::recorder {
 
 SleeperRecorder::SleeperRecorder(const std::filesystem::path& dir, const std::string& probe, double position,
-                                 std::size_t every)
-    : position_(position), every_(every) {
+                                 const TableOutput& output)
+    : position_(position), every_(output.every) {
   if (!probe.empty())
-    csv_ = std::make_unique<io::CsvWriter>(
-        dir / ("sleeper_" + probe + ".csv"),
-        std::vector<std::string>{"time_s", "sleeper_position_m", "rail_deflection_m",
-                                 "sleeper_displacement_m", "ballast_displacement_m", "pad_force_N",
-                                 "ballast_force_N", "subgrade_force_N"});
+    table_ = open_table(dir, "sleeper_" + probe,
+                        std::vector<std::string>{"time_s", "sleeper_position_m", "rail_deflection_m",
+                                                 "sleeper_displacement_m", "ballast_displacement_m",
+                                                 "pad_force_N", "ballast_force_N", "subgrade_force_N"},
+                        output);
 }
 
 void SleeperRecorder::record(const StepView& v) {
@@ -34,15 +34,15 @@ void SleeperRecorder::record(const StepView& v) {
     max_subgrade_ = std::max(max_subgrade_, v.subgrade_force[i]);
     max_w_ = std::max(max_w_, v.sleeper_displacement[i]);
   }
-  if (!csv_ || v.step % every_ != 0) return;
+  if (!table_ || v.step % every_ != 0) return;
   const std::size_t i = index_;
-  csv_->row({v.time, v.sleeper_position[i], v.rail_field(v.u, v.sleeper_position[i]),
-             v.sleeper_displacement[i], v.ballast_displacement[i], v.pad_force[i], v.ballast_force[i],
-             v.subgrade_force[i]});
+  table_->row({v.time, v.sleeper_position[i], v.rail_field(v.u, v.sleeper_position[i]),
+               v.sleeper_displacement[i], v.ballast_displacement[i], v.pad_force[i], v.ballast_force[i],
+               v.subgrade_force[i]});
 }
 
 void SleeperRecorder::finish() {
-  if (csv_) csv_->close();
+  if (table_) table_->close();
 }
 
 nlohmann::json SleeperRecorder::metrics() const {

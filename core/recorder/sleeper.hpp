@@ -1,5 +1,6 @@
 // Recorders of a discretely supported track (StepView::sleeper_*; nothing for other tracks):
-//   SleeperRecorder  sleeper_<probe>.csv for the sleeper nearest a probe: time_s,
+//   SleeperRecorder  sleeper_<probe>.csv (or .npy: recorder/table_output.hpp) for the sleeper nearest a
+//   probe: time_s,
 //                    sleeper_position_m, rail_deflection_m (at the sleeper), sleeper_displacement_m,
 //                    ballast_displacement_m, pad_force_N, ballast_force_N, subgrade_force_N
 //                    (displacements positive downward, forces positive in compression);
@@ -8,8 +9,9 @@
 //                    max_sleeper_displacement_m, min_ballast_force_N (< 0 never; 0: a sleeper hangs).
 #pragma once
 
-#include "io/csv_writer.hpp"
+#include "io/table_writer.hpp"
 #include "recorder/recorder.hpp"
+#include "recorder/table_output.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -22,7 +24,7 @@ class SleeperRecorder final : public Recorder {
  public:
   /// `probe` empty: no CSV, only the extremes.
   SleeperRecorder(const std::filesystem::path& dir, const std::string& probe, double position,
-                  std::size_t every);
+                  const TableOutput& output);
   void record(const StepView& view) override;
   void finish() override;
   [[nodiscard]] nlohmann::json metrics() const;
@@ -31,7 +33,7 @@ class SleeperRecorder final : public Recorder {
   double position_;
   std::size_t every_, index_ = 0;
   bool located_ = false;
-  std::unique_ptr<io::CsvWriter> csv_;
+  std::unique_ptr<io::TableWriter> table_;
   double max_pad_ = 0.0, max_ballast_ = 0.0, max_subgrade_ = 0.0, max_w_ = 0.0, min_ballast_ = 1e300;
 };
 

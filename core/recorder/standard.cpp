@@ -10,17 +10,20 @@ namespace trackdyn::recorder {
 
 namespace fs = std::filesystem;
 
-ProbeRecorder::ProbeRecorder(const fs::path& dir, std::string name, double position, std::size_t every)
+ProbeRecorder::ProbeRecorder(const fs::path& dir, std::string name, double position,
+                             const TableOutput& output)
     : position_(position),
-      every_(every),
-      csv_(dir / ("probe_" + name + ".csv"),
-           {"time_s", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2", "foundation_force_N"}) {}
+      every_(output.every),
+      table_(open_table(
+          dir, "probe_" + name,
+          {"time_s", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2", "foundation_force_N"},
+          output)) {}
 
 void ProbeRecorder::record(const StepView& v) {
   if (v.step % every_ != 0) return;
   const auto node = static_cast<std::size_t>(std::llround(position_ / v.mesh->h));
-  csv_.row({v.time, v.rail_field(v.u, position_), v.rail_field(v.v, position_), v.rail_field(v.a, position_),
-            v.foundation_force(node)});
+  table_->row({v.time, v.rail_field(v.u, position_), v.rail_field(v.v, position_),
+               v.rail_field(v.a, position_), v.foundation_force(node)});
 }
 
 namespace {
@@ -31,37 +34,39 @@ std::vector<std::string> wheelset_columns(bool irregularity) {
 }
 }  // namespace
 
-WheelsetRecorder::WheelsetRecorder(const fs::path& dir, std::size_t contact, std::size_t every,
+WheelsetRecorder::WheelsetRecorder(const fs::path& dir, std::size_t contact, const TableOutput& output,
                                    bool irregularity)
     : contact_(contact),
-      every_(every),
+      every_(output.every),
       irregularity_(irregularity),
-      csv_(dir / ("wheelset_" + std::to_string(contact) + ".csv"), wheelset_columns(irregularity)) {}
+      table_(open_table(dir, "wheelset_" + std::to_string(contact), wheelset_columns(irregularity), output)) {
+}
 
 void WheelsetRecorder::record(const StepView& v) {
   if (v.step % every_ != 0) return;
   const std::size_t dof = v.contact_dof[contact_];
   if (!irregularity_) {
-    csv_.row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_]});
+    table_->row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_]});
     return;
   }
   const double r = v.contact_irregularity.empty() ? 0.0 : v.contact_irregularity[contact_];
-  csv_.row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_], r});
+  table_->row({v.time, v.contact_position[contact_], v.z[dof], v.zd[dof], v.contact_force[contact_], r});
 }
 
-ForceRecorder::ForceRecorder(const fs::path& dir, std::size_t force, std::size_t every)
+ForceRecorder::ForceRecorder(const fs::path& dir, std::size_t force, const TableOutput& output)
     : force_(force),
-      every_(every),
-      csv_(dir / ("force_" + std::to_string(force) + ".csv"),
-           {"time_s", "position_m", "force_N", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"}) {
-}
+      every_(output.every),
+      table_(open_table(
+          dir, "force_" + std::to_string(force),
+          {"time_s", "position_m", "force_N", "deflection_m", "velocity_m_per_s", "acceleration_m_per_s2"},
+          output)) {}
 
 void ForceRecorder::record(const StepView& v) {
   if (v.step % every_ != 0) return;
   const double x = v.load_position[force_];
   const bool on_rail = x >= 0.0 && x <= v.mesh->length;
-  csv_.row({v.time, x, v.load_force[force_], on_rail ? v.rail_field(v.u, x) : 0.0,
-            on_rail ? v.rail_field(v.v, x) : 0.0, on_rail ? v.rail_field(v.a, x) : 0.0});
+  table_->row({v.time, x, v.load_force[force_], on_rail ? v.rail_field(v.u, x) : 0.0,
+               on_rail ? v.rail_field(v.v, x) : 0.0, on_rail ? v.rail_field(v.a, x) : 0.0});
 }
 
 namespace {
@@ -79,8 +84,10 @@ std::vector<std::string> dof_columns(const std::vector<std::string>& names) {
 }  // namespace
 
 VehicleRecorder::VehicleRecorder(const fs::path& dir, const std::vector<std::string>& dof_names,
-                                 std::size_t every)
-    : every_(every), csv_(dir / "vehicle.csv", dof_columns(dof_names)), row_(1 + 3 * dof_names.size()) {}
+                                 const TableOutput& output)
+    : every_(output.every),
+      table_(open_table(dir, "vehicle", dof_columns(dof_names), output)),
+      row_(1 + 3 * dof_names.size()) {}
 
 void VehicleRecorder::record(const StepView& v) {
   if (v.step % every_ != 0) return;
@@ -91,7 +98,7 @@ void VehicleRecorder::record(const StepView& v) {
     row_[2 + 3 * i] = v.zd[i];
     row_[3 + 3 * i] = v.zdd[i];
   }
-  csv_.row(row_);
+  table_->row(row_);
 }
 
 namespace {
@@ -106,17 +113,17 @@ std::vector<std::string> node_columns(const track::Mesh& mesh) {
 }
 }  // namespace
 
-FoundationRecorder::FoundationRecorder(const fs::path& dir, const track::Mesh& mesh, std::size_t every)
-    : every_(every),
-      csv_holder_(std::make_unique<io::CsvWriter>(dir / "foundation_forces.csv", node_columns(mesh))),
-      csv_(*csv_holder_),
+FoundationRecorder::FoundationRecorder(const fs::path& dir, const track::Mesh& mesh,
+                                       const TableOutput& output)
+    : every_(output.every),
+      table_(open_table(dir, "foundation_forces", node_columns(mesh), output)),
       row_(mesh.nodes() + 1) {}
 
 void FoundationRecorder::record(const StepView& v) {
   if (v.step % every_ != 0) return;
   row_[0] = v.time;
   for (std::size_t i = 0; i < v.mesh->nodes(); ++i) row_[i + 1] = v.foundation_force(i);
-  csv_.row(row_);
+  table_->row(row_);
 }
 
 SummaryRecorder::SummaryRecorder(double rail_length, double duration, double dt,

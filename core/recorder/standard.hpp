@@ -11,12 +11,15 @@
 //                      vehicle DOF by name (see below)
 //   FoundationRecorder foundation_forces.csv: time_s, then one column per node x_<position>_N
 //   SummaryRecorder    the metrics of summary.json (see metrics())
-// All displacements positive downward. CSV recorders stream to disk (bounded memory).
+// All displacements positive downward. The table recorders stream to disk (bounded memory) in the
+// format, at the rate and through the anti-alias filter their TableOutput states
+// (recorder/table_output.hpp: .csv by default, or .npy).
 #pragma once
 
-#include "io/csv_writer.hpp"
+#include "io/table_writer.hpp"
 #include "recorder/recorder.hpp"
 #include "recorder/summary_windows.hpp"
+#include "recorder/table_output.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -28,38 +31,39 @@ namespace trackdyn::recorder {
 
 class ProbeRecorder final : public Recorder {
  public:
-  ProbeRecorder(const std::filesystem::path& dir, std::string name, double position, std::size_t every);
+  ProbeRecorder(const std::filesystem::path& dir, std::string name, double position,
+                const TableOutput& output);
   void record(const StepView& view) override;
-  void finish() override { csv_.close(); }
+  void finish() override { table_->close(); }
 
  private:
   double position_;
   std::size_t every_;
-  io::CsvWriter csv_;
+  std::unique_ptr<io::TableWriter> table_;
 };
 
 class WheelsetRecorder final : public Recorder {
  public:
-  WheelsetRecorder(const std::filesystem::path& dir, std::size_t contact, std::size_t every,
+  WheelsetRecorder(const std::filesystem::path& dir, std::size_t contact, const TableOutput& output,
                    bool irregularity = false);
   void record(const StepView& view) override;
-  void finish() override { csv_.close(); }
+  void finish() override { table_->close(); }
 
  private:
   std::size_t contact_, every_;
   bool irregularity_;
-  io::CsvWriter csv_;
+  std::unique_ptr<io::TableWriter> table_;
 };
 
 class ForceRecorder final : public Recorder {
  public:
-  ForceRecorder(const std::filesystem::path& dir, std::size_t force, std::size_t every);
+  ForceRecorder(const std::filesystem::path& dir, std::size_t force, const TableOutput& output);
   void record(const StepView& view) override;
-  void finish() override { csv_.close(); }
+  void finish() override { table_->close(); }
 
  private:
   std::size_t force_, every_;
-  io::CsvWriter csv_;
+  std::unique_ptr<io::TableWriter> table_;
 };
 
 /// vehicle.csv: time_s, then for every vehicle DOF (Vehicle::dof_names()) its displacement,
@@ -69,26 +73,25 @@ class ForceRecorder final : public Recorder {
 class VehicleRecorder final : public Recorder {
  public:
   VehicleRecorder(const std::filesystem::path& dir, const std::vector<std::string>& dof_names,
-                  std::size_t every);
+                  const TableOutput& output);
   void record(const StepView& view) override;
-  void finish() override { csv_.close(); }
+  void finish() override { table_->close(); }
 
  private:
   std::size_t every_;
-  io::CsvWriter csv_;
+  std::unique_ptr<io::TableWriter> table_;
   std::vector<double> row_;
 };
 
 class FoundationRecorder final : public Recorder {
  public:
-  FoundationRecorder(const std::filesystem::path& dir, const track::Mesh& mesh, std::size_t every);
+  FoundationRecorder(const std::filesystem::path& dir, const track::Mesh& mesh, const TableOutput& output);
   void record(const StepView& view) override;
-  void finish() override { csv_.close(); }
+  void finish() override { table_->close(); }
 
  private:
   std::size_t every_;
-  std::unique_ptr<io::CsvWriter> csv_holder_;
-  io::CsvWriter& csv_;
+  std::unique_ptr<io::TableWriter> table_;
   std::vector<double> row_;
 };
 

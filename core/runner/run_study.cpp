@@ -69,10 +69,10 @@ void write_midspan_spectrogram(const fs::path& dir, const scenario::Scenario& s)
   const auto col = io::column_index(line.cells, "acceleration_m_per_s2");
   if (!col) return;
   std::vector<double> acc;
-  acc.reserve(s.steps / s.record_every + 2);
+  acc.reserve(s.steps / (s.record_every * s.sample_decimation) + 2);
   while (csv.next(line))
     acc.push_back(*col < line.cells.size() ? io::parse_number(line.cells[*col]).value_or(0.0) : 0.0);
-  const double dt = s.dt * static_cast<double>(s.record_every);
+  const double dt = s.dt * static_cast<double>(s.record_every * s.sample_decimation);
   if (acc.size() < static_cast<std::size_t>(0.2 / dt)) return;
   const auto spec = analysis::spectrogram(acc, dt, 0.0, 0.1, 0.5);
   analysis::write_spectrogram_csv(spec, (dir / "spectrogram_midspan.csv").string(), 1000.0);
@@ -87,30 +87,31 @@ nlohmann::json run_one(const scenario::Scenario& s, const fs::path& dir, const R
 
   std::vector<std::unique_ptr<recorder::Recorder>> owned;
   for (const auto& p : s.probes)
-    owned.push_back(std::make_unique<recorder::ProbeRecorder>(dir, p.name, p.position, s.record_every));
+    owned.push_back(std::make_unique<recorder::ProbeRecorder>(dir, p.name, p.position, s.table_output()));
   // One wheelset_<i>.csv per wheel; vehicle.csv (every DOF by name) for the vehicles beyond the seed's.
   const std::size_t wheels = setup.vehicle->contact_points().size();
   for (std::size_t j = 0; j < wheels; ++j)
     owned.push_back(
-        std::make_unique<recorder::WheelsetRecorder>(dir, j, s.record_every, s.irregularity != nullptr));
+        std::make_unique<recorder::WheelsetRecorder>(dir, j, s.table_output(), s.irregularity != nullptr));
   if (s.vehicle_type != vehicle::VehicleType::wheelset && setup.vehicle->dofs() > 0)
     owned.push_back(
-        std::make_unique<recorder::VehicleRecorder>(dir, setup.vehicle->dof_names(), s.record_every));
+        std::make_unique<recorder::VehicleRecorder>(dir, setup.vehicle->dof_names(), s.table_output()));
   for (std::size_t k = 0; k < setup.forces.size(); ++k)  // force_<k>.csv per massless point force
-    owned.push_back(std::make_unique<recorder::ForceRecorder>(dir, k, s.record_every));
+    owned.push_back(std::make_unique<recorder::ForceRecorder>(dir, k, s.table_output()));
   if (s.foundation_forces)
-    owned.push_back(std::make_unique<recorder::FoundationRecorder>(dir, mesh, s.foundation_every));
+    owned.push_back(std::make_unique<recorder::FoundationRecorder>(
+        dir, mesh, recorder::TableOutput(s.output_format, s.foundation_every, 1)));
   std::vector<recorder::SleeperRecorder*> sleepers;  // discrete track: per probe, and the extremes
   if (s.discrete) {
     for (const auto& p : s.probes)
       sleepers.push_back(static_cast<recorder::SleeperRecorder*>(
           owned
               .emplace_back(
-                  std::make_unique<recorder::SleeperRecorder>(dir, p.name, p.position, s.record_every))
+                  std::make_unique<recorder::SleeperRecorder>(dir, p.name, p.position, s.table_output()))
               .get()));
     if (s.probes.empty())
       sleepers.push_back(static_cast<recorder::SleeperRecorder*>(
-          owned.emplace_back(std::make_unique<recorder::SleeperRecorder>(dir, "", 0.0, s.record_every))
+          owned.emplace_back(std::make_unique<recorder::SleeperRecorder>(dir, "", 0.0, s.table_output()))
               .get()));
   }
   auto summary_owned =

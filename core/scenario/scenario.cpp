@@ -869,6 +869,39 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
   root.resolved["integrator"] = r.resolved;
 }
 
+/// [output] format and sample_rate (recorder/table_output.hpp, recorder/anti_alias.hpp), read only
+/// when given: a scenario without them keeps its resolved form and hash.
+void read_output_rate_and_format(Reader& r, Scenario& s) {
+  s.output_format = recorder::FileFormat::csv;
+  if (r.has("format"))
+    s.output_format = r.word("format", "file format of the recorded tables", {"csv", "npy"}, "csv") == "npy"
+                          ? recorder::FileFormat::npy
+                          : recorder::FileFormat::csv;
+  s.sample_rate = 0.0;
+  s.sample_decimation = 1;
+  if (!r.has("sample_rate")) return;
+  const double step_rate = 1.0 / s.dt;
+  constexpr double max_decimation = 1000.0;  // the filter has about 38 x decimation taps
+  const double rate = r.real("sample_rate", "Hz", "rate of the recorded rows, anti-alias filtered",
+                             std::nullopt, step_rate / max_decimation, step_rate);
+  const std::string at = r.where("sample_rate") + "key '" + r.path("sample_rate") + "': ";
+  if (r.has("record_every") && s.record_every != 1)
+    throw InputError(at +
+                     "give either record_every (every n-th step, unfiltered) or sample_rate (anti-alias "
+                     "filtered), not both; remove one of them");
+  const double n = step_rate / rate;
+  const double whole = std::round(n);
+  if (std::abs(n - whole) > 1e-9 * n) {
+    const double below = step_rate / std::ceil(n), above = step_rate / std::floor(n);
+    throw InputError(at + io::number_text(rate, 6) +
+                     " Hz is not the step rate 1/time_step = " + io::number_text(step_rate, 6) +
+                     " Hz divided by a whole number; allowed: " + io::number_text(step_rate, 6) +
+                     "/n Hz, e.g. " + io::number_text(below, 6) + " or " + io::number_text(above, 6) + " Hz");
+  }
+  s.sample_rate = rate;
+  s.sample_decimation = static_cast<std::size_t>(whole);
+}
+
 void read_output(Reader& root, Scenario& s) {
   auto o = root.table("output", false, "recorders");
   static const toml::table empty;
@@ -897,6 +930,7 @@ void read_output(Reader& root, Scenario& s) {
   s.foundation_forces = r.flag("foundation_forces", "write foundation_forces.csv (all nodes)", false);
   s.foundation_every = static_cast<std::size_t>(
       r.integer("foundation_every", "steps between foundation_forces.csv rows", 100, 1, 1000000));
+  read_output_rate_and_format(r, s);
   s.summary_windows = {};
   if (auto w = r.table("summary", false, "the measurement windows of summary.json")) {
     auto& sw = s.summary_windows;
@@ -918,7 +952,8 @@ void read_output(Reader& root, Scenario& s) {
     w->finish({"contact_window", "passage_window", "entry_fraction", "exit_fraction"});
     r.resolved["summary"] = w->resolved;
   }
-  r.finish({"probes", "record_every", "foundation_forces", "foundation_every", "summary"});
+  r.finish({"probes", "record_every", "foundation_forces", "foundation_every", "summary", "format",
+            "sample_rate"});
   root.resolved["output"] = r.resolved;
 }
 
@@ -1477,6 +1512,9 @@ std::string describe_keys() {
               [,velocity_m_per_s] covering [0, length]; continuous or nodal foundations)
 [output]      [[output.probes]] name, position (m); record_every (1); foundation_forces (false);
               foundation_every (100); point forces write force_<i>.csv;
+              format ("csv" | "npy", "csv": FILE.npy float64 + FILE.npy.json with columns and units);
+              sample_rate (Hz, optional: rows at 1/(n time_step) through an anti-alias FIR filter,
+                passband 0.4 sample_rate within 1e-3, >= 60 dB above sample_rate/2; not with record_every)
               [output.summary] the windows of summary.json: contact_window (m, 14), passage_window
               (m, 5.6), entry_fraction (1/3), exit_fraction (2/3) (the seed study's)
 [[variants]]  name (required) + any keys above, overriding the base scenario

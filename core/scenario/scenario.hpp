@@ -11,6 +11,7 @@
 #include "irregularity/irregularity.hpp"
 #include "plugin/registry.hpp"
 #include "recorder/summary_windows.hpp"
+#include "recorder/table_output.hpp"
 #include "temperature/shift_keys.hpp"
 #include "track/beam.hpp"
 #include "vehicle/force_signal.hpp"
@@ -142,6 +143,13 @@ struct Scenario {
   bool foundation_forces = false;  ///< write foundation_forces.csv (all nodes, decimated)
   std::size_t foundation_every = 100;
   recorder::SummaryWindows summary_windows;  ///< [output.summary]; absent: the seed study's windows
+  recorder::FileFormat output_format = recorder::FileFormat::csv;  ///< [output] format ("csv" | "npy")
+  double sample_rate = 0.0;           ///< Hz, [output] sample_rate (0: every record_every-th step)
+  std::size_t sample_decimation = 1;  ///< 1 / (time_step sample_rate), anti-alias filtered (1: none)
+  /// How the per-step recorders write (format, record_every, sample_decimation).
+  [[nodiscard]] recorder::TableOutput table_output() const {
+    return {output_format, record_every, sample_decimation};
+  }
 
   nlohmann::json resolved;                   ///< the scenario with defaults, as read
   std::map<std::string, std::string> units;  ///< unit of every real value read, by key path

@@ -95,9 +95,12 @@ long allocations_in_window(bool nonlinear, bool half_car = false, General genera
   recorder::ProbeRecorder probe(dir, "midspan", 20.0, 1);
   recorder::WheelsetRecorder wheel(dir, 0, 1);
   recorder::VehicleRecorder vehicle_dofs(dir, setup.vehicle->dof_names(), 1);
+  // [output] format = "npy", sample_rate = 1/(10 dt): the anti-alias decimator and the .npy writer.
+  recorder::ProbeRecorder filtered(dir, "filtered", 20.0,
+                                   recorder::TableOutput(recorder::FileFormat::npy, 1, 10));
   recorder::SummaryRecorder summary(40.0, 0.72, 2e-5);
   Window window;
-  recorder::Recorder* recs[] = {&probe, &wheel, &vehicle_dofs, &summary, &window};
+  recorder::Recorder* recs[] = {&probe, &wheel, &vehicle_dofs, &filtered, &summary, &window};
   sim.run(recs);
   std::filesystem::remove_all(dir);
   REQUIRE(window.at_100 >= 0);
