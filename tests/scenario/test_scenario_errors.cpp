@@ -675,3 +675,27 @@ TEST_CASE("scenario: the scenario hash follows the resolved values") {
   CHECK(load_study(b, registry_with_throwing()).runs[0].hash() == ha);  // an explicit default changes nothing
   CHECK(load_study(c, registry_with_throwing()).runs[0].hash() != ha);
 }
+
+TEST_CASE(
+    "scenario: [output] sample_rate decimates by 1/(time_step rate), format selects npy, both absent by "
+    "default") {
+  // 5 kHz at time_step 2e-5 s (50 kHz) is decimation 10; without the keys the resolved [output]
+  // has neither (so the scenario's hash is what it was before the keys existed) and the
+  // recorders write CSV every record_every-th step, unfiltered.
+  Workspace ws;
+  const Study plain = load_study(ws.write("plain.toml", minimal), registry_with_throwing());
+  const auto& p = plain.runs[0];
+  CHECK_FALSE(p.resolved["output"].contains("sample_rate"));
+  CHECK_FALSE(p.resolved["output"].contains("format"));
+  CHECK(p.table_output().format == recorder::FileFormat::csv);
+  CHECK(p.table_output().decimation == 1);
+  const std::string text = std::string(minimal) + "\n[output]\nsample_rate = 5000.0\nformat = \"npy\"\n";
+  const Study rated = load_study(ws.write("rated.toml", text), registry_with_throwing());
+  const auto& s = rated.runs[0];
+  CHECK(s.sample_decimation == 10);
+  CHECK(s.table_output().decimation == 10);
+  CHECK(s.table_output().every == 1);
+  CHECK(s.table_output().format == recorder::FileFormat::npy);
+  CHECK(s.resolved["output"]["sample_rate"].get<double>() == 5000.0);
+  CHECK(s.hash() != p.hash());
+}
