@@ -76,7 +76,8 @@ function(trackdyn_module name)
 endfunction()
 
 # Bottom-up. Foundations without trackdyn dependencies first.
-trackdyn_module(io SOURCES text.cpp csv_writer.cpp atomic_dir.cpp interrupt.cpp fnv1a.cpp json_file.cpp)
+trackdyn_module(io SOURCES text.cpp csv_writer.cpp buffered_file.cpp npy.cpp atomic_dir.cpp interrupt.cpp fnv1a.cpp
+                          json_file.cpp)
 trackdyn_module(solver SOURCES band_matrix.cpp spd_solver.cpp band_eigen.cpp)
 trackdyn_module(random SOURCES rng.cpp)
 trackdyn_module(parallel SOURCES parallel_for.cpp)
@@ -90,7 +91,8 @@ trackdyn_module(integrator SOURCES schemes.cpp stability.cpp linear_stepper.cpp 
 trackdyn_module(track SOURCES beam.cpp DEPENDS solver)
 trackdyn_module(temperature SOURCES shift.cpp shift_keys.cpp DEPENDS input io)
 trackdyn_module(foundation SOURCES law_host.cpp DEPENDS plugin)
-trackdyn_module(recorder SOURCES recorder.cpp standard.cpp sleeper.cpp DEPENDS analysis io track)
+trackdyn_module(recorder SOURCES recorder.cpp standard.cpp sleeper.cpp anti_alias.cpp table_output.cpp
+                DEPENDS analysis io track)
 trackdyn_module(irregularity SOURCES irregularity.cpp DEPENDS input io random vehicle)
 # The time loop, the scenario that configures it and the model built from the scenario.
 trackdyn_module(engine SOURCES simulation.cpp general_simulation.cpp contact_coupling.cpp inverse_columns.cpp rail_system.cpp
