@@ -228,6 +228,8 @@ int main(int argc, char** argv) {
                    "start from the source of a built-in law (e.g. bouc_wen) instead of the template");
 
   auto* keys = app.add_subcommand("scenario-keys", "list every scenario key with its unit and default");
+  bool keys_markdown = false;
+  keys->add_flag("--markdown", keys_markdown, "the keys of every input kind as markdown (docs/keys.md)");
 
   auto* lab = app.add_subcommand("lab", "virtual lab bench: harmonic tests of a law from a TOML protocol");
   std::string lab_file, lab_out;
@@ -355,7 +357,7 @@ int main(int argc, char** argv) {
   try {
     std::vector<fs::path> extra(plugin_dirs.begin(), plugin_dirs.end());
     if (*keys) {
-      std::cout << scenario::describe_keys();
+      std::cout << (keys_markdown ? scenario::keys_page() : scenario::describe_keys());
       return 0;
     }
     if (*newp) {

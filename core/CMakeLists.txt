@@ -70,6 +70,8 @@ add_library(trackdyn_core STATIC
   parallel/parallel_for.cpp
   random/rng.cpp
   solver/band_eigen.cpp
+  input/keys.cpp
+  scenario/scenario_keys.cpp
   ${TRACKDYN_CORE_EXTRA_SOURCES}
   ${TRACKDYN_ANALYSIS_SOURCES})
 add_library(trackdyn::core ALIAS trackdyn_core)

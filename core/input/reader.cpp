@@ -5,6 +5,8 @@
 #include <cmath>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 namespace trackdyn::input {
 
@@ -61,6 +63,176 @@ Reader::Reader(std::vector<const toml::table*> layers, std::string key_path, std
       file_(std::move(file)),
       units_(std::make_shared<std::map<std::string, std::string>>()) {}
 
+Reader::Reader(std::vector<const toml::table*> layers, std::string key_path, std::string file,
+               const Schema& schema, const Table& decl)
+    : Reader(std::move(layers), std::move(key_path), std::move(file)) {
+  schema_ = &schema;
+  decl_ = &decl;
+}
+
+void Reader::undeclared(std::string_view key) const {
+  if (decl_ != nullptr)
+    throw std::logic_error("trackdyn: key '" + path(key) + "' of the declared table '" + decl_->id +
+                           "' is read without its declaration (read it by name only)");
+}
+
+const Key& Reader::declared(std::string_view key, KeyType type) const {
+  const Key* k = decl_ == nullptr ? nullptr : decl_->find(key, variants_);
+  if (k == nullptr)
+    throw std::logic_error("trackdyn: key '" + path(key) + "' is read but not declared" +
+                           (decl_ == nullptr ? std::string(" (the reader has no declaration)")
+                                             : " in table '" + decl_->id + "' of the " + schema_->kind() +
+                                                   " keys (for the selected variants)"));
+  if (k->type != type)
+    throw std::logic_error("trackdyn: key '" + path(key) + "' is read as another type than declared");
+  KeyLedger::record(schema_->kind(), decl_->id, k->ledger_id());
+  return *k;
+}
+
+bool Reader::expected(const std::string& name) const {
+  if (decl_ == nullptr) return std::find(expected_.begin(), expected_.end(), name) != expected_.end();
+  const auto names = decl_->expect_every_variant ? decl_->all_names() : decl_->names(variants_);
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+void Reader::select(const std::string& variant) { variants_.insert(variant); }
+
+std::vector<std::string> Reader::keys_of(const std::string& variant) const {
+  std::vector<std::string> out;
+  if (decl_ == nullptr) return out;
+  for (const auto& k : decl_->keys)
+    if (std::find(k.when.begin(), k.when.end(), variant) != k.when.end() &&
+        std::find(out.begin(), out.end(), k.name) == out.end())
+      out.push_back(k.name);
+  return out;
+}
+
+std::optional<std::pair<std::string, std::string>> Reader::foreign_key(
+    const std::vector<std::string>& variants, const std::vector<std::string>& shared) const {
+  if (decl_ == nullptr) return std::nullopt;
+  for (const auto& v : variants) {
+    if (variants_.count(v)) continue;
+    for (const auto& name : keys_of(v))
+      if (std::find(shared.begin(), shared.end(), name) == shared.end() && has(name) &&
+          decl_->find(name, variants_) == nullptr)
+        return std::pair(v, name);
+  }
+  return std::nullopt;
+}
+
+namespace {
+/// The default of a declared key with the run-time values of `use`.
+template <class T>
+std::optional<T> fallback_of(const Key& k, const Use& use) {
+  if (use.required) return std::nullopt;
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (use.word) return use.word;
+  } else if constexpr (std::is_same_v<T, long long>) {
+    if (use.fallback) return static_cast<long long>(*use.fallback);
+  } else {
+    if (use.fallback) return static_cast<T>(*use.fallback);
+  }
+  if (const T* v = std::get_if<T>(&k.fallback)) return *v;
+  if (!k.computed.empty())
+    throw std::logic_error("trackdyn: key '" + k.name + "' has a computed default (" + k.computed +
+                           ") that the reader did not give");
+  return std::nullopt;
+}
+std::string doc_of(const Key& k, const Use& use) { return use.doc.empty() ? k.doc : use.doc; }
+}  // namespace
+
+double Reader::real_of(const Key& k, const Use& use) {
+  return read_real(k.name, k.unit, doc_of(k, use), fallback_of<double>(k, use), use.lower.value_or(k.lower),
+                   use.upper.value_or(k.upper));
+}
+
+std::string Reader::word_of(const Key& k, const Use& use) {
+  return read_word(k.name, doc_of(k, use), k.words, fallback_of<std::string>(k, use));
+}
+
+std::string Reader::text_of(const Key& k, const Use& use) {
+  return read_text(k.name, doc_of(k, use), fallback_of<std::string>(k, use), k.type == KeyType::identifier);
+}
+
+std::optional<Reader> Reader::table_of(const Key& k, const Use& use) {
+  auto child = read_table(k.name, k.required() || use.required, doc_of(k, use));
+  if (child && decl_ != nullptr && !k.contents.empty()) {
+    child->schema_ = schema_;
+    child->decl_ = &schema_->table(k.contents);
+  }
+  return child;
+}
+
+double Reader::real(std::string_view key, const Use& use) {
+  return real_of(declared(key, KeyType::real), use);
+}
+
+std::vector<double> Reader::reals(std::string_view key, const Use& use) {
+  const Key& k = declared(key, KeyType::reals);
+  return read_reals(key, k.unit, doc_of(k, use), use.lower.value_or(k.lower), use.upper.value_or(k.upper));
+}
+
+long long Reader::integer(std::string_view key, const Use& use) {
+  const Key& k = declared(key, KeyType::integer);
+  return read_integer(key, doc_of(k, use), fallback_of<long long>(k, use),
+                      static_cast<long long>(use.lower.value_or(k.lower)),
+                      static_cast<long long>(use.upper.value_or(k.upper)));
+}
+
+std::string Reader::word(std::string_view key, const Use& use) {
+  return word_of(declared(key, KeyType::word), use);
+}
+
+std::string Reader::text(std::string_view key, const Use& use) {
+  const Key* k = decl_ == nullptr ? nullptr : decl_->find(key, variants_);
+  const bool identifier = k != nullptr && k->type == KeyType::identifier;
+  return text_of(declared(key, identifier ? KeyType::identifier : KeyType::text), use);
+}
+
+bool Reader::flag(std::string_view key, const Use& use) {
+  const Key& k = declared(key, KeyType::flag);
+  return read_flag(key, doc_of(k, use), std::get<bool>(k.fallback));
+}
+
+std::optional<Reader> Reader::table(std::string_view key, const Use& use) {
+  return table_of(declared(key, KeyType::table), use);
+}
+
+Reader Reader::table_or_empty(std::string_view key) {
+  if (auto t = table(key)) return *t;
+  static const toml::table empty;
+  const Key& k = declared(key, KeyType::table);
+  Reader out({&empty}, path(key), file_);
+  out.units_ = units_;
+  if (!k.contents.empty()) {
+    out.schema_ = schema_;
+    out.decl_ = &schema_->table(k.contents);
+  }
+  return out;
+}
+
+double Reader::real(const Key& key, const Use& use) {
+  return real_of(decl_ != nullptr ? declared(key.name, key.type) : key, use);
+}
+std::string Reader::word(const Key& key, const Use& use) {
+  return word_of(decl_ != nullptr ? declared(key.name, key.type) : key, use);
+}
+std::string Reader::text(const Key& key, const Use& use) {
+  return text_of(decl_ != nullptr ? declared(key.name, key.type) : key, use);
+}
+std::optional<Reader> Reader::table(const Key& key, const Use& use) {
+  return table_of(decl_ != nullptr ? declared(key.name, key.type) : key, use);
+}
+
+void Reader::consume(std::string_view key) {
+  if (decl_ != nullptr) {
+    const Key* k = decl_->find(key, variants_);
+    if (k == nullptr) (void)declared(key, KeyType::value);  // throws: not declared
+    KeyLedger::record(schema_->kind(), decl_->id, k->ledger_id());
+  }
+  used_.insert(std::string(key));
+}
+
 std::string Reader::path(std::string_view key) const {
   return key_path_.empty() ? std::string(key) : key_path_ + "." + std::string(key);
 }
@@ -71,7 +243,12 @@ const toml::node* Reader::node(std::string_view key) const {
   return nullptr;
 }
 
-bool Reader::has(std::string_view key) const { return node(key) != nullptr; }
+bool Reader::has(std::string_view key) const {
+  if (decl_ != nullptr && !decl_->declares(key))
+    throw std::logic_error("trackdyn: key '" + path(key) + "' is asked for but not declared in table '" +
+                           decl_->id + "'");
+  return node(key) != nullptr;
+}
 
 std::string Reader::where_table() const {
   for (const auto* t : layers_)
@@ -94,7 +271,7 @@ void Reader::missing(std::string_view key, const std::string& what, const std::s
     for (const auto& [k, v] : *t) {
       const std::string name(k.str());
       if (used_.count(name) || name == key) continue;
-      if (std::find(expected_.begin(), expected_.end(), name) != expected_.end()) continue;
+      if (expected(name)) continue;
       if (!closest(name, {std::string(key)}).empty()) {
         const auto& ks = k.source();
         const std::string at = ks.begin.line > 0
@@ -109,8 +286,8 @@ void Reader::missing(std::string_view key, const std::string& what, const std::s
                    what + ")");
 }
 
-double Reader::real(std::string_view key, std::string_view unit, std::string_view doc,
-                    std::optional<double> fallback, double lower, double upper) {
+double Reader::read_real(std::string_view key, std::string_view unit, std::string_view doc,
+                         std::optional<double> fallback, double lower, double upper) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   double value;
@@ -134,8 +311,8 @@ double Reader::real(std::string_view key, std::string_view unit, std::string_vie
   return value;
 }
 
-std::vector<double> Reader::reals(std::string_view key, std::string_view unit, std::string_view doc,
-                                  double lower, double upper) {
+std::vector<double> Reader::read_reals(std::string_view key, std::string_view unit, std::string_view doc,
+                                       double lower, double upper) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   const std::string range =
@@ -167,8 +344,8 @@ std::vector<double> Reader::reals(std::string_view key, std::string_view unit, s
   return out;
 }
 
-long long Reader::integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
-                          long long lower, long long upper) {
+long long Reader::read_integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
+                               long long lower, long long upper) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   long long value;
@@ -187,8 +364,8 @@ long long Reader::integer(std::string_view key, std::string_view doc, std::optio
   return value;
 }
 
-std::string Reader::word(std::string_view key, std::string_view doc, const std::vector<std::string>& allowed,
-                         std::optional<std::string> fallback) {
+std::string Reader::read_word(std::string_view key, std::string_view doc,
+                              const std::vector<std::string>& allowed, std::optional<std::string> fallback) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   std::string list;
@@ -211,8 +388,8 @@ std::string Reader::word(std::string_view key, std::string_view doc, const std::
   return value;
 }
 
-std::string Reader::text(std::string_view key, std::string_view doc, std::optional<std::string> fallback,
-                         bool identifier) {
+std::string Reader::read_text(std::string_view key, std::string_view doc, std::optional<std::string> fallback,
+                              bool identifier) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   std::string value;
@@ -230,7 +407,7 @@ std::string Reader::text(std::string_view key, std::string_view doc, std::option
   return value;
 }
 
-bool Reader::flag(std::string_view key, std::string_view doc, bool fallback) {
+bool Reader::read_flag(std::string_view key, std::string_view doc, bool fallback) {
   used_.insert(std::string(key));
   const toml::node* n = node(key);
   bool value = fallback;
@@ -244,7 +421,7 @@ bool Reader::flag(std::string_view key, std::string_view doc, bool fallback) {
   return value;
 }
 
-std::optional<Reader> Reader::table(std::string_view key, bool required, std::string_view doc) {
+std::optional<Reader> Reader::read_table(std::string_view key, bool required, std::string_view doc) {
   used_.insert(std::string(key));
   std::vector<const toml::table*> sub;
   for (const auto* t : layers_) {
@@ -267,7 +444,52 @@ std::optional<Reader> Reader::table(std::string_view key, bool required, std::st
   return child;
 }
 
+double Reader::real(std::string_view key, std::string_view unit, std::string_view doc,
+                    std::optional<double> fallback, double lower, double upper) {
+  undeclared(key);
+  return read_real(key, unit, doc, fallback, lower, upper);
+}
+
+std::vector<double> Reader::reals(std::string_view key, std::string_view unit, std::string_view doc,
+                                  double lower, double upper) {
+  undeclared(key);
+  return read_reals(key, unit, doc, lower, upper);
+}
+
+long long Reader::integer(std::string_view key, std::string_view doc, std::optional<long long> fallback,
+                          long long lower, long long upper) {
+  undeclared(key);
+  return read_integer(key, doc, fallback, lower, upper);
+}
+
+std::string Reader::word(std::string_view key, std::string_view doc, const std::vector<std::string>& allowed,
+                         std::optional<std::string> fallback) {
+  undeclared(key);
+  return read_word(key, doc, allowed, std::move(fallback));
+}
+
+std::string Reader::text(std::string_view key, std::string_view doc, std::optional<std::string> fallback,
+                         bool identifier) {
+  undeclared(key);
+  return read_text(key, doc, std::move(fallback), identifier);
+}
+
+bool Reader::flag(std::string_view key, std::string_view doc, bool fallback) {
+  undeclared(key);
+  return read_flag(key, doc, fallback);
+}
+
+std::optional<Reader> Reader::table(std::string_view key, bool required, std::string_view doc) {
+  undeclared(key);
+  return read_table(key, required, doc);
+}
+
 std::vector<Reader> Reader::tables(std::string_view key) {
+  const Table* contents = nullptr;
+  if (decl_ != nullptr) {
+    const Key& k = declared(key, KeyType::tables);
+    if (!k.contents.empty()) contents = &schema_->table(k.contents);
+  }
   used_.insert(std::string(key));
   std::vector<Reader> out;
   const toml::node* n = node(key);
@@ -282,6 +504,10 @@ std::vector<Reader> Reader::tables(std::string_view key) {
     out.emplace_back(std::vector<const toml::table*>{item.as_table()},
                      path(key) + "[" + std::to_string(i) + "]", file_);
     out.back().units_ = units_;
+    if (contents != nullptr) {
+      out.back().schema_ = schema_;
+      out.back().decl_ = contents;
+    }
     ++i;
   }
   return out;
@@ -296,8 +522,12 @@ std::vector<std::string> Reader::keys() const {
 }
 
 void Reader::finish(const std::vector<std::string>& known) {
-  const std::vector<std::string> candidates =
-      known.empty() ? std::vector<std::string>(used_.begin(), used_.end()) : known;
+  if (decl_ != nullptr && !known.empty())
+    throw std::logic_error("trackdyn: the declared table '" + decl_->id + "' lists its own keys");
+  const std::vector<std::string> candidates = decl_ != nullptr ? decl_->names(variants_)
+                                              : known.empty()
+                                                  ? std::vector<std::string>(used_.begin(), used_.end())
+                                                  : known;
   for (const auto* t : layers_) {
     for (const auto& [k, v] : *t) {
       const std::string key(k.str());

@@ -1,4 +1,5 @@
 #include "scenario/scenario.hpp"
+#include "scenario/scenario_keys.hpp"
 
 #include "input/reader.hpp"
 #include "integrator/schemes.hpp"
@@ -33,17 +34,10 @@ track::EndCondition end_condition(const std::string& w) {
   return track::EndCondition::pinned;
 }
 
-// UIC60 (EN 13674-1): A = 76.70 cm^2, I = 3055 cm^4, steel E = 210 GPa, G = 81 GPa, rho = m / A;
-// shear coefficient kappa = 0.4 (Grassie, Gregory, Harrison & Johnson 1982, the usual rail value).
-constexpr double uic60_shear_stiffness = 0.4 * 81e9 * 76.70e-4;      // kappa G A = 2.485e8 N
-constexpr double uic60_rotary_inertia = 60.21 * 3055e-8 / 76.70e-4;  // rho I = 0.2398 kg m
-constexpr double absorbing_default_length = 10.0;                    // m (measured, README)
-constexpr double absorbing_default_damping = 5e5;                    // N s/m^2 (measured, README)
-
 /// [track] beam, shear_stiffness, rotary_inertia (the latter two only for "timoshenko").
 void read_rail_theory(Reader& t, Scenario& s) {
-  const std::string beam =
-      t.word("beam", "rail beam theory", {"euler_bernoulli", "timoshenko"}, "euler_bernoulli");
+  const std::string beam = t.word("beam");
+  t.select(beam);
   if (beam != "timoshenko") {
     for (const char* key : {"shear_stiffness", "rotary_inertia"})
       if (t.has(key))
@@ -53,26 +47,19 @@ void read_rail_theory(Reader& t, Scenario& s) {
     return;
   }
   s.beam = track::BeamTheory::timoshenko;
-  s.shear_stiffness = t.real("shear_stiffness", "N",
-                             "Timoshenko shear stiffness kappa G A (default UIC60: 0.4 x 81e9 x 76.70e-4)",
-                             uic60_shear_stiffness, 1.0, inf);
-  s.rotary_inertia =
-      t.real("rotary_inertia", "kg m",
-             "Timoshenko rotary inertia rho I per length (default UIC60: 60.21 x 3055e-8 / 76.70e-4)",
-             uic60_rotary_inertia, 0.0, inf);
+  s.shear_stiffness = t.real("shear_stiffness");
+  s.rotary_inertia = t.real("rotary_inertia");
 }
 
 /// [track.absorbing]: viscous layers c(s) = damping (s / length)^power at the rail ends.
 void read_absorbing(Reader& t, Scenario& s) {
-  auto a = t.table("absorbing", false, "non-reflecting ends: viscous layers inside the rail ends");
+  auto a = t.table("absorbing");
   if (!a) return;
   track::AbsorbingLayer layer;
-  layer.length = a->real("length", "m", "layer length at each end (inside the rail)",
-                         absorbing_default_length, 1e-3, inf);
-  layer.damping = a->real("damping", "N s/m^2", "damping per unit length at the rail end (c_max)",
-                          absorbing_default_damping, 0.0, inf);
-  layer.power = a->real("power", "-", "ramp exponent p of c = c_max (s/length)^p", 2.0, 0.0, 10.0);
-  const std::string ends = a->word("ends", "which rail ends get a layer", {"both", "left", "right"}, "both");
+  layer.length = a->real("length");
+  layer.damping = a->real("damping");
+  layer.power = a->real("power");
+  const std::string ends = a->word("ends");
   if (ends != "right") s.absorb_left = layer;
   if (ends != "left") s.absorb_right = layer;
   const double total = (ends == "both" ? 2.0 : 1.0) * layer.length;
@@ -82,29 +69,21 @@ void read_absorbing(Reader& t, Scenario& s) {
         (ends == "both" ? "both ends (" + io::number_text(total, 4) + " m)" : std::string("one end")) +
         " is longer than the rail (" + io::number_text(s.length, 4) +
         " m); allowed: a total of at most the rail length");
-  a->finish({"length", "damping", "power", "ends"});
+  a->finish();
   t.resolved["absorbing"] = a->resolved;
 }
 
 void read_track(Reader& root, Scenario& s) {
-  auto t = root.table("track", true, "the rail: length, mesh, properties, ends");
-  t->expect({"length", "element_size", "bending_stiffness", "mass_per_length", "rayleigh_alpha",
-             "rayleigh_beta", "boundary", "boundary_left", "boundary_right", "beam", "shear_stiffness",
-             "rotary_inertia", "absorbing"});
-  s.length = t->real("length", "m", "rail length", std::nullopt, 1e-3, 1e5);
-  s.element_size = t->real("element_size", "m", "target beam element length", 0.1, 1e-4, 100.0);
-  s.bending_stiffness =
-      t->real("bending_stiffness", "N m^2", "rail bending stiffness EI (default UIC60: 210e9 x 30.55e-6)",
-              210e9 * 30.55e-6, 1e-6, inf);
-  s.mass_per_length =
-      t->real("mass_per_length", "kg/m", "rail mass per length (default UIC60)", 60.21, 1e-6, inf);
-  s.rayleigh_alpha = t->real("rayleigh_alpha", "1/s", "Rayleigh damping on the rail mass", 0.0, 0.0, inf);
-  s.rayleigh_beta = t->real("rayleigh_beta", "s", "Rayleigh damping on the rail stiffness", 0.0, 0.0, inf);
-  const std::vector<std::string> ends{"pinned", "clamped", "free"};
-  const std::string both = t->word("boundary", "condition at both rail ends", ends, "pinned");
-  s.left = end_condition(t->word("boundary_left", "condition at x = 0 (overrides boundary)", ends, both));
-  s.right =
-      end_condition(t->word("boundary_right", "condition at x = length (overrides boundary)", ends, both));
+  auto t = root.table("track");
+  s.length = t->real("length");
+  s.element_size = t->real("element_size");
+  s.bending_stiffness = t->real("bending_stiffness");
+  s.mass_per_length = t->real("mass_per_length");
+  s.rayleigh_alpha = t->real("rayleigh_alpha");
+  s.rayleigh_beta = t->real("rayleigh_beta");
+  const std::string both = t->word("boundary");
+  s.left = end_condition(t->word("boundary_left", input::Use().or_word(both)));
+  s.right = end_condition(t->word("boundary_right", input::Use().or_word(both)));
   if (s.element_size > s.length)
     throw InputError(t->where("element_size") +
                      "key 'track.element_size': " + io::number_text(s.element_size, 4) +
@@ -120,8 +99,9 @@ void read_track(Reader& root, Scenario& s) {
 LawChoice read_law(Reader& table, const plugin::Registry& registry, bool with_temperature,
                    const LawChoice* inherit) {
   LawChoice out;
-  out.name = table.text("law", "foundation law plugin name (see `trackdyn plugins`)",
-                        inherit ? std::optional<std::string>(inherit->name) : std::nullopt, true);
+  input::Use name_use;
+  if (inherit) name_use.word = inherit->name;
+  out.name = table.text(law_key(), name_use);
   const bool same = inherit && inherit->name == out.name;
   out.where = table.where("law") + "key '" + table.path("law") + "': ";
   const plugin::Law* law = nullptr;
@@ -138,7 +118,7 @@ LawChoice read_law(Reader& table, const plugin::Registry& registry, bool with_te
     throw InputError(table.where("law") + "key '" + table.path("law") + "': " + msg);
   }
   const auto schema = law->schema();
-  auto p = table.table("parameters", false, "the law's parameters");
+  auto p = table.table(parameters_key());
   static const toml::table empty;
   Reader params = p ? *p : Reader({&empty}, table.path("parameters"), table.file());
   std::vector<std::string> names;
@@ -178,23 +158,22 @@ namespace {
 
 SupportLayerChoice read_support_layer(Reader& t, const plugin::Registry& registry, bool with_gap) {
   SupportLayerChoice out;
+  if (with_gap) t.select("ballast");
   LawChoice law = read_law(t, registry, true);
   out.name = law.name;
   out.where = law.where;
   out.values = law.values;
   out.instance = law.instance;
   out.temperature = law.temperature;
-  out.unilateral = t.flag("unilateral", "the elements carry no tension: they lift off", false);
-  out.length = t.real("length", "m", "length the law is evaluated on (its per-length parameters x length)",
-                      1.0, 1e-6, 1e3);
+  out.unilateral = t.flag("unilateral");
+  out.length = t.real("length");
   if (with_gap) {
-    out.gap = t.real("gap", "m", "free play before the element is compressed (a hanging sleeper; unilateral)",
-                     0.0, 0.0, 0.1);
+    out.gap = t.real("gap");
     if (out.gap > 0.0 && !out.unilateral)
       throw InputError(t.where("gap") + "key '" + t.path("gap") +
                        "': a gap needs unilateral = true (an element with free play cannot pull)");
   }
-  t.finish({"law", "parameters", "temperature", "unilateral", "length", "gap"});
+  t.finish();
   return out;
 }
 
@@ -219,16 +198,12 @@ std::optional<temperature::Setting> zone_temperature(const Reader& zone, const s
 /// [foundation] type = "discrete": sleepers at first_sleeper + k spacing, which must be mesh nodes.
 void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   auto d = std::make_shared<Scenario::DiscreteTrack>();
-  d->spacing = f.real("sleeper_spacing", "m", "distance between sleepers", 0.6, 0.05, 5.0);
-  d->first_sleeper = f.real("first_sleeper", "m", "x of the first sleeper", 0.5 * d->spacing, 0.0, s.length);
-  d->sleeper_mass =
-      f.real("sleeper_mass", "kg", "mass of a (half) sleeper under this rail", 125.5, 1e-3, 1e4);
-  d->ballast_mass = f.real("ballast_mass", "kg",
-                           "mass of a sleeper's ballast block (0: two layers, no subgrade)", 0.0, 0.0, 1e5);
-  d->shear_stiffness = f.real("ballast_shear_stiffness", "N/m",
-                              "shear stiffness between neighbouring ballast blocks", 0.0, 0.0, inf);
-  d->shear_damping = f.real("ballast_shear_damping", "N s/m",
-                            "shear damping between neighbouring ballast blocks", 0.0, 0.0, inf);
+  d->spacing = f.real("sleeper_spacing");
+  d->first_sleeper = f.real("first_sleeper", input::Use().or_else(0.5 * d->spacing).at_most(s.length));
+  d->sleeper_mass = f.real("sleeper_mass");
+  d->ballast_mass = f.real("ballast_mass");
+  d->shear_stiffness = f.real("ballast_shear_stiffness");
+  d->shear_damping = f.real("ballast_shear_damping");
   const double h = element_length(s);
   auto multiple = [&](const char* key, double x) {
     const double r = x / h;
@@ -243,15 +218,14 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   if (d->sleepers(s.length) < 2)
     throw InputError(f.where("sleeper_spacing") + "key '" + f.path("sleeper_spacing") +
                      "': fewer than 2 sleepers fit on the rail");
-  auto pad = f.table("pad", true, "rail pad: law between the rail and each sleeper");
+  auto pad = f.table("pad");
   d->pad = read_support_layer(*pad, registry, false);
   f.resolved["pad"] = pad->resolved;
-  auto ballast =
-      f.table("ballast", true, "ballast: law below each sleeper (to the ballast block or the ground)");
+  auto ballast = f.table("ballast");
   d->ballast = read_support_layer(*ballast, registry, true);
   f.resolved["ballast"] = ballast->resolved;
   if (d->ballast_mass > 0.0) {
-    auto sub = f.table("subgrade", true, "subgrade: law below each ballast block (three-layer track)");
+    auto sub = f.table("subgrade", input::Use().needed());
     d->subgrade = read_support_layer(*sub, registry, false);
     f.resolved["subgrade"] = sub->resolved;
   } else if (f.has("subgrade")) {
@@ -261,15 +235,14 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
   nlohmann::json zones = nlohmann::json::array();
   for (auto& z : f.tables("zones")) {
     SupportZone zone;
-    zone.from = z.real("from", "m", "start of the zone", std::nullopt, 0.0, s.length);
-    zone.to = z.real("to", "m", "end of the zone", std::nullopt, zone.from, s.length);
-    if (z.has("sleeper_mass"))
-      zone.sleeper_mass = z.real("sleeper_mass", "kg", "sleeper mass in the zone", 0.0, 1e-3, 1e4);
+    zone.from = z.real("from", input::Use().at_most(s.length));
+    zone.to = z.real("to", input::Use().at_least(zone.from).at_most(s.length));
+    if (z.has("sleeper_mass")) zone.sleeper_mass = z.real("sleeper_mass");
     if (z.has("ballast_mass")) {
       if (!(d->ballast_mass > 0.0))
         throw InputError(z.where("ballast_mass") + "key '" + z.path("ballast_mass") +
                          "': the track has no ballast blocks (set [foundation] ballast_mass > 0)");
-      zone.ballast_mass = z.real("ballast_mass", "kg", "ballast block mass in the zone", 0.0, 1e-3, 1e5);
+      zone.ballast_mass = z.real("ballast_mass");
     }
     // A zone's layer at the foundation's temperature unless it gives its own (zone_temperature).
     const auto layer_temperature = [&](const Reader& t, SupportLayerChoice& layer,
@@ -277,17 +250,17 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
       layer.temperature = zone_temperature(t, layer.name, layer.temperature, base.name, base.temperature,
                                            f.path(name) + ".temperature");
     };
-    if (auto t = z.table("pad", false, "pad law in the zone")) {
+    if (auto t = z.table("pad")) {
       zone.pad = read_support_layer(*t, registry, false);
       layer_temperature(*t, *zone.pad, d->pad, "pad");
       z.resolved["pad"] = t->resolved;
     }
-    if (auto t = z.table("ballast", false, "ballast law in the zone")) {
+    if (auto t = z.table("ballast")) {
       zone.ballast = read_support_layer(*t, registry, true);
       layer_temperature(*t, *zone.ballast, d->ballast, "ballast");
       z.resolved["ballast"] = t->resolved;
     }
-    if (auto t = z.table("subgrade", false, "subgrade law in the zone")) {
+    if (auto t = z.table("subgrade")) {
       if (!(d->ballast_mass > 0.0))
         throw InputError(z.where("subgrade") + "key '" + z.path("subgrade") +
                          "': the track has no ballast blocks (set [foundation] ballast_mass > 0)");
@@ -295,7 +268,7 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
       layer_temperature(*t, *zone.subgrade, *d->subgrade, "subgrade");
       z.resolved["subgrade"] = t->resolved;
     }
-    z.finish({"from", "to", "sleeper_mass", "ballast_mass", "pad", "ballast", "subgrade"});
+    z.finish();
     zones.push_back(z.resolved);
     d->zones.push_back(std::move(zone));
   }
@@ -305,14 +278,12 @@ void read_discrete(Reader& f, Scenario& s, const plugin::Registry& registry) {
 
 /// from, to and taper of a zone of a continuous or nodal foundation (the taper fits in the zone).
 void read_zone_extent(Reader& z, const Scenario& s, double& from, double& to, double& taper) {
-  from = z.real("from", "m", "start of the zone", std::nullopt, 0.0, s.length);
-  to = z.real("to", "m", "end of the zone", std::nullopt, from, s.length);
+  from = z.real("from", input::Use().at_most(s.length));
+  to = z.real("to", input::Use().at_least(from).at_most(s.length));
   if (!(to > from))
     throw InputError(z.where("to") + "key '" + z.path("to") + "': the zone [" + io::number_text(from, 4) +
                      ", " + io::number_text(to, 4) + "] m is empty; allowed: to > from");
-  taper = z.real("taper", "m",
-                 "length over which the values change linearly at each zone edge inside the zone (0: a jump)",
-                 0.0, 0.0, s.length);
+  taper = z.real("taper", input::Use().at_most(s.length));
   const bool both = from > 0.0 && to < s.length;
   if (taper * (both ? 2.0 : 1.0) > to - from + 1e-9 * s.length)
     throw InputError(z.where("taper") + "key '" + z.path("taper") + "': " + io::number_text(taper, 4) +
@@ -328,11 +299,9 @@ void read_continuous_zones(Reader& f, Scenario& s) {
   for (auto& z : f.tables("zones")) {
     track::FoundationZone zone;
     read_zone_extent(z, s, zone.from, zone.to, zone.taper);
-    zone.stiffness =
-        z.real("stiffness", "N/m^2", "foundation stiffness in the zone", s.winkler_stiffness, 0.0, inf);
-    zone.damping =
-        z.real("damping", "N s/m^2", "foundation damping in the zone", s.winkler_damping, 0.0, inf);
-    z.finish({"from", "to", "taper", "stiffness", "damping"});
+    zone.stiffness = z.real("stiffness", input::Use().or_else(s.winkler_stiffness));
+    zone.damping = z.real("damping", input::Use().or_else(s.winkler_damping));
+    z.finish();
     zones.push_back(z.resolved);
     s.winkler_zones.push_back(zone);
   }
@@ -360,7 +329,7 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
     zone.law.temperature = zone_temperature(z, zone.law.name, zone.law.temperature, base.name,
                                             base.temperature, f.path("temperature"));
     zone.where = zone.law.where;
-    z.finish({"from", "to", "taper", "law", "parameters", "temperature"});
+    z.finish();
     resolved.push_back(z.resolved);
     zones.push_back(std::move(zone));
   }
@@ -442,27 +411,19 @@ void read_nodal_zones(Reader& f, Scenario& s, const plugin::Registry& registry, 
 }
 
 void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry) {
-  auto f = root.table("foundation", true,
-                      "the rail support: continuous Kelvin-Voigt, nodal law or discrete sleepers");
-  f->expect({"type", "stiffness", "damping", "law", "parameters", "temperature", "unilateral",
-             "sleeper_spacing", "first_sleeper", "sleeper_mass", "ballast_mass", "ballast_shear_stiffness",
-             "ballast_shear_damping", "pad", "ballast", "subgrade", "zones"});
-  const std::string type = f->word(
-      "type",
-      "continuous Kelvin-Voigt (Winkler) foundation, a law at every node, or sleepers on pads and ballast",
-      {"continuous", "nodal", "discrete"}, std::nullopt);
+  auto f = root.table("foundation");
+  const std::string type = f->word("type");
+  f->select(type);
   if (type == "discrete") {
     s.foundation = FoundationType::discrete;
     read_discrete(*f, s, registry);
-    f->finish({"type", "sleeper_spacing", "first_sleeper", "sleeper_mass", "ballast_mass",
-               "ballast_shear_stiffness", "ballast_shear_damping", "pad", "ballast", "subgrade", "zones"});
+    f->finish();
   } else if (type == "continuous") {
     s.foundation = FoundationType::continuous;
-    s.winkler_stiffness =
-        f->real("stiffness", "N/m^2", "foundation stiffness per unit length", std::nullopt, 0.0, inf);
-    s.winkler_damping = f->real("damping", "N s/m^2", "foundation damping per unit length", 0.0, 0.0, inf);
+    s.winkler_stiffness = f->real("stiffness");
+    s.winkler_damping = f->real("damping");
     read_continuous_zones(*f, s);
-    f->finish({"type", "stiffness", "damping", "zones"});
+    f->finish();
   } else {
     s.foundation = FoundationType::nodal;
     LawChoice choice = read_law(*f, registry, true);
@@ -471,9 +432,9 @@ void read_foundation(Reader& root, Scenario& s, const plugin::Registry& registry
     s.law_instance = choice.instance;
     s.law_where = choice.where;
     s.law_temperature = choice.temperature;
-    s.unilateral = f->flag("unilateral", "supports carry no tension: they lift off the rail", false);
+    s.unilateral = f->flag("unilateral");
     read_nodal_zones(*f, s, registry, choice);
-    f->finish({"type", "law", "parameters", "temperature", "unilateral", "zones"});
+    f->finish();
   }
   root.resolved["foundation"] = f->resolved;
 }
@@ -499,16 +460,17 @@ void check_vehicle_fits(Reader& v, const Scenario& s, double length) {
 
 /// A per-wheel value: `key` for every wheel, or `list_key` with one value per wheel (not both).
 std::vector<double> per_wheel(Reader& v, const std::string& key, const std::string& list_key,
-                              std::string_view unit, std::string_view doc, std::optional<double> fallback,
-                              double lower, std::size_t wheels) {
+                              const input::Use& use, std::size_t wheels) {
   if (v.has(key) && v.has(list_key))
     throw InputError(v.where(list_key) + "keys 'vehicle." + key + "', 'vehicle." + list_key +
                      "': give either one value for every wheel or one list, not both");
   if (!v.has(list_key)) {
-    const double x = v.real(key, unit, doc, fallback, lower, inf);
+    const double x = v.real(key, use);
     return std::vector<double>(wheels, x);
   }
-  std::vector<double> xs = v.reals(list_key, unit, std::string(doc) + ", one per wheel", lower, inf);
+  input::Use list_use;
+  if (!use.doc.empty()) list_use.doc = use.doc + ", one per wheel";
+  std::vector<double> xs = v.reals(list_key, list_use);
   if (xs.size() != wheels)
     throw InputError(v.where(list_key) + "key 'vehicle." + list_key + "': " + std::to_string(xs.size()) +
                      " values for " + std::to_string(wheels) +
@@ -517,8 +479,7 @@ std::vector<double> per_wheel(Reader& v, const std::string& key, const std::stri
 }
 
 void read_wheelsets(Reader& v, Scenario& s) {
-  std::vector<double> spacings =
-      v.reals("spacings", "m", "distance of each further wheel behind the first (wheel 0)", 1e-6, inf);
+  std::vector<double> spacings = v.reals("spacings");
   for (std::size_t i = 1; i < spacings.size(); ++i)
     if (!(spacings[i] > spacings[i - 1]))
       throw InputError(v.where("spacings") + "key 'vehicle.spacings': " + io::number_text(spacings[i], 4) +
@@ -527,13 +488,16 @@ void read_wheelsets(Reader& v, Scenario& s) {
   const std::size_t n = spacings.size() + 1;
   s.wheel_offsets = {0.0};
   s.wheel_offsets.insert(s.wheel_offsets.end(), spacings.begin(), spacings.end());
-  s.wheel_masses =
-      per_wheel(v, "mass", "masses", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, n);
-  const bool gravity = v.flag("gravity", "loads from gravity: static load = m g + static_load", false);
-  s.wheel_loads = per_wheel(v, "static_load", "static_loads", "N",
-                            gravity ? "load carried besides the wheelset's own weight m g (downward)"
-                                    : "constant vertical load on the wheel (downward)",
-                            gravity ? std::optional<double>(0.0) : std::nullopt, 0.0, n);
+  s.wheel_masses = per_wheel(v, "mass", "masses", {}, n);
+  const bool gravity = v.flag("gravity");
+  input::Use load;
+  if (gravity) {
+    load.fallback = 0.0;
+    load.doc = "load carried besides the wheelset's own weight m g (downward)";
+  } else {
+    load.required = true;
+  }
+  s.wheel_loads = per_wheel(v, "static_load", "static_loads", load, n);
   if (gravity)
     for (std::size_t i = 0; i < n; ++i) s.wheel_loads[i] += s.wheel_masses[i] * vehicle::gravity;
   check_vehicle_fits(v, s, s.wheel_offsets.back());
@@ -543,30 +507,18 @@ void read_wheelsets(Reader& v, Scenario& s) {
 
 void read_half_car(Reader& v, Scenario& s) {
   vehicle::HalfCarParameters& p = s.half_car;
-  const vehicle::HalfCarParameters d;
-  p.body_mass =
-      v.real("body_mass", "kg", "car body mass carried by this rail (half the body)", d.body_mass, 1e-3, inf);
-  p.body_pitch_inertia = v.real("body_pitch_inertia", "kg m^2", "car body pitch inertia (half)",
-                                d.body_pitch_inertia, 1e-3, inf);
-  p.bogie_mass = v.real("bogie_mass", "kg", "mass of each bogie (half)", d.bogie_mass, 1e-3, inf);
-  p.bogie_pitch_inertia = v.real("bogie_pitch_inertia", "kg m^2", "pitch inertia of each bogie (half)",
-                                 d.bogie_pitch_inertia, 1e-3, inf);
-  p.wheelset_mass = v.real("wheelset_mass", "kg", "mass of each wheelset (half)", d.wheelset_mass, 1e-3, inf);
-  p.primary_stiffness = v.real("primary_stiffness", "N/m", "primary suspension stiffness per wheel",
-                               d.primary_stiffness, 1.0, inf);
-  p.primary_damping =
-      v.real("primary_damping", "N s/m", "primary suspension damping per wheel", d.primary_damping, 0.0, inf);
-  p.secondary_stiffness = v.real("secondary_stiffness", "N/m", "secondary suspension stiffness per bogie",
-                                 d.secondary_stiffness, 1.0, inf);
-  p.secondary_damping = v.real("secondary_damping", "N s/m", "secondary suspension damping per bogie",
-                               d.secondary_damping, 0.0, inf);
-  p.half_bogie_spacing = v.real("half_bogie_spacing", "m", "l_c: the bogie centres are 2 l_c apart",
-                                d.half_bogie_spacing, 1e-3, 1e3);
-  p.half_wheelbase = v.real("half_wheelbase", "m", "l_t: the wheels of a bogie are 2 l_t apart",
-                            d.half_wheelbase, 1e-3, 1e3);
-  p.body_cg_offset =
-      v.real("body_cg_offset", "m", "car body centre of gravity ahead of the middle between the bogies",
-             d.body_cg_offset, -1e3, 1e3);
+  p.body_mass = v.real("body_mass");
+  p.body_pitch_inertia = v.real("body_pitch_inertia");
+  p.bogie_mass = v.real("bogie_mass");
+  p.bogie_pitch_inertia = v.real("bogie_pitch_inertia");
+  p.wheelset_mass = v.real("wheelset_mass");
+  p.primary_stiffness = v.real("primary_stiffness");
+  p.primary_damping = v.real("primary_damping");
+  p.secondary_stiffness = v.real("secondary_stiffness");
+  p.secondary_damping = v.real("secondary_damping");
+  p.half_bogie_spacing = v.real("half_bogie_spacing");
+  p.half_wheelbase = v.real("half_wheelbase");
+  p.body_cg_offset = v.real("body_cg_offset");
   if (!(std::abs(p.body_cg_offset) < p.half_bogie_spacing))
     throw InputError(v.where("body_cg_offset") +
                      "key 'vehicle.body_cg_offset': " + io::number_text(p.body_cg_offset, 4) +
@@ -587,51 +539,39 @@ void read_half_car(Reader& v, Scenario& s) {
 
 void read_sprung_mass(Reader& v, Scenario& s) {
   vehicle::SprungMassParameters& p = s.sprung_mass;
-  p.mass = v.real("mass", "kg", "sprung mass carried by this rail", std::nullopt, 1e-6, inf);
-  p.stiffness = v.real("stiffness", "N/m", "suspension stiffness", std::nullopt, 1e-6, inf);
-  p.damping = v.real("damping", "N s/m", "suspension damping", 0.0, 0.0, inf);
-  p.wheel_mass = v.real("wheel_mass", "kg", "mass of the wheel under the spring (default: mass / 100)",
-                        p.mass / 100.0, 1e-6, inf);
+  p.mass = v.real("mass");
+  p.stiffness = v.real("stiffness");
+  p.damping = v.real("damping");
+  p.wheel_mass = v.real("wheel_mass", input::Use().or_else(p.mass / 100.0));
   s.vehicle_mass = p.wheel_mass;
   s.static_load = (p.mass + p.wheel_mass) * vehicle::gravity;
 }
 
 /// [vehicle] ramp (s): only read (and recorded) when given, so scenarios without it keep their hash.
 void read_ramp(Reader& v, Scenario& s) {
-  if (v.has("ramp"))
-    s.ramp = v.real("ramp", "s", "every load rises smoothly from 0 over this time ((1 - cos(pi t / T)) / 2)",
-                    0.0, 0.0, 1e6);
+  if (v.has("ramp")) s.ramp = v.real("ramp", input::Use().or_else(0.0));
 }
 
 /// [[vehicle.forces]] of a moving_force vehicle, each with its time function (vehicle/force_signal.hpp).
 void read_forces(Reader& v, Scenario& s) {
   nlohmann::json resolved = nlohmann::json::array();
-  const std::vector<std::pair<std::string, std::vector<std::string>>> own = {
-      {"constant", {}},
-      {"harmonic", {"amplitude", "frequency", "phase"}},
-      {"step", {"start"}},
-      {"half_sine", {"start", "duration"}},
-      {"file", {"file", "scale"}}};
   for (auto& f : v.tables("forces")) {
     ForceChoice c;
-    c.offset = f.real("offset", "m", "distance behind the vehicle's position (start_position at t = 0)", 0.0,
-                      -inf, inf);
-    const std::string kind = f.word("signal", "time function of the force",
-                                    {"constant", "harmonic", "step", "half_sine", "file"}, "constant");
+    c.offset = f.real("offset");
+    const std::string kind = f.word("signal");
+    f.select(kind);
     auto& sig = c.signal;
-    auto refuse_others = [&](const std::vector<std::string>& mine) {
-      for (const auto& [name, keys] : own)
-        for (const auto& k : keys)
-          if (f.has(k) && std::find(mine.begin(), mine.end(), k) == mine.end())
-            throw InputError(f.where(k) + "key '" + f.path(k) + "' belongs to signal = \"" + name +
-                             "\", not to signal = \"" + kind + "\"; remove it or change the signal");
+    // A key of another signal (magnitude is every signal's but the file's: the finish refuses it).
+    auto refuse_others = [&]() {
+      if (const auto other = f.foreign_key({"harmonic", "step", "half_sine", "file"}, {"magnitude"}))
+        throw InputError(f.where(other->second) + "key '" + f.path(other->second) +
+                         "' belongs to signal = \"" + other->first + "\", not to signal = \"" + kind +
+                         "\"; remove it or change the signal");
     };
     if (kind == "file") {
-      refuse_others({"file", "scale"});
+      refuse_others();
       sig.kind = vehicle::ForceSignal::Kind::samples;
-      const std::string name =
-          f.text("file", "measured force signal CSV (time_s,force_N), relative to the scenario file",
-                 std::nullopt, false);
+      const std::string name = f.text("file");
       const auto path = s.file.parent_path() / name;
       if (!std::filesystem::is_regular_file(path))
         throw InputError(f.where("file") + "key '" + f.path("file") + "': cannot read '" + path.string() +
@@ -639,34 +579,31 @@ void read_forces(Reader& v, Scenario& s) {
       auto cols = io::read_numeric_csv(path, {"time_s", "force_N"}, {}, "force signal");
       sig.time = cols["time_s"];
       sig.force = cols["force_N"];
-      sig.scale = f.real("scale", "-", "factor on the measured force", 1.0, -inf, inf);
+      sig.scale = f.real("scale");
       f.resolved["file_hash"] = io::fnv1a64_file_hex(path);
     } else {
-      sig.magnitude = f.real("magnitude", "N", "force P (downward)",
-                             kind == "harmonic" ? std::optional<double>(0.0) : std::nullopt, -inf, inf);
+      sig.magnitude = f.real("magnitude");
       if (kind == "constant") {
-        refuse_others({});
+        refuse_others();
         sig.kind = vehicle::ForceSignal::Kind::constant;
       } else if (kind == "harmonic") {
-        refuse_others({"amplitude", "frequency", "phase"});
+        refuse_others();
         sig.kind = vehicle::ForceSignal::Kind::harmonic;
-        sig.amplitude = f.real("amplitude", "N", "harmonic amplitude dP of P + dP sin(2 pi f t + phase)",
-                               std::nullopt, -inf, inf);
-        sig.frequency = f.real("frequency", "Hz", "frequency f of the harmonic part", std::nullopt, 0.0, 1e6);
-        sig.phase = f.real("phase", "rad", "phase of the harmonic part", 0.0, -inf, inf);
+        sig.amplitude = f.real("amplitude");
+        sig.frequency = f.real("frequency");
+        sig.phase = f.real("phase");
       } else if (kind == "step") {
-        refuse_others({"start"});
+        refuse_others();
         sig.kind = vehicle::ForceSignal::Kind::step;
-        sig.start = f.real("start", "s", "time the force is applied (0 before)", 0.0, 0.0, inf);
+        sig.start = f.real("start");
       } else {
-        refuse_others({"start", "duration"});
+        refuse_others();
         sig.kind = vehicle::ForceSignal::Kind::half_sine;
-        sig.start = f.real("start", "s", "time the blow begins", 0.0, 0.0, inf);
-        sig.duration = f.real("duration", "s", "duration of the half sine", std::nullopt, 1e-9, inf);
+        sig.start = f.real("start");
+        sig.duration = f.real("duration");
       }
     }
-    f.finish({"offset", "signal", "magnitude", "amplitude", "frequency", "phase", "start", "duration", "file",
-              "scale"});
+    f.finish();
     resolved.push_back(f.resolved);
     s.forces.push_back(std::move(c));
   }
@@ -683,55 +620,37 @@ void read_vehicle(Reader& root, Scenario& s) {
     s.vehicle_type = vehicle::VehicleType::none;  // a free vibration ([initial] must give the state)
     return;
   }
-  auto v = root.table("vehicle", true, "the moving wheelset");
-  const std::string type =
-      v->word("type", "vehicle model", {"wheelset", "wheelsets", "half_car", "sprung_mass", "moving_force"},
-              "wheelset");
+  auto v = root.table("vehicle", input::Use().needed());
+  const std::string type = v->word("type");
+  v->select(type);
   if (type == "wheelset") {
     // The seed's wheelset: keys and their order unchanged (the resolved scenario and its hash too).
-    v->expect({"type", "mass", "static_load", "speed", "start_position", "ramp"});
     s.vehicle_type = vehicle::VehicleType::wheelset;
-    s.vehicle_mass = v->real("mass", "kg", "wheelset mass carried by this rail", std::nullopt, 1e-6, inf);
-    s.static_load =
-        v->real("static_load", "N", "constant vertical load on the wheel (downward)", std::nullopt, 0.0, inf);
-    s.speed = v->real("speed", "m/s", "constant speed along +x (0: standing)", std::nullopt, 0.0, 300.0);
-    s.start_position = v->real("start_position", "m", "wheel position at t = 0", 0.0, -inf, inf);
+    s.vehicle_mass = v->real("mass");
+    s.static_load = v->real("static_load");
+    s.speed = v->real("speed");
+    s.start_position = v->real("start_position");
     check_start_position(*v, s);
     read_ramp(*v, s);
-    v->finish({"type", "mass", "static_load", "speed", "start_position", "ramp"});
+    v->finish();
     root.resolved["vehicle"] = v->resolved;
     return;
   }
   if (type == "moving_force") {
-    v->expect({"type", "speed", "start_position", "ramp", "forces"});
     s.vehicle_type = vehicle::VehicleType::moving_force;
-    s.speed = v->real("speed", "m/s", "constant speed of the forces along +x (0: standing)", std::nullopt,
-                      0.0, 300.0);
-    s.start_position =
-        v->real("start_position", "m",
-                "position of the forces' reference at t = 0 (each force offset behind it)", 0.0, -inf, inf);
+    s.speed = v->real("speed");
+    s.start_position = v->real("start_position");
     read_ramp(*v, s);
     read_forces(*v, s);
-    v->finish({"type", "speed", "start_position", "ramp", "forces"});
+    v->finish();
     root.resolved["vehicle"] = v->resolved;
     return;
   }
-  std::vector<std::string> keys{"type", "speed", "start_position", "ramp"};
-  if (type == "wheelsets") {
-    s.vehicle_type = vehicle::VehicleType::wheelsets;
-    keys.insert(keys.end(), {"spacings", "mass", "masses", "static_load", "static_loads", "gravity"});
-  } else if (type == "half_car") {
-    s.vehicle_type = vehicle::VehicleType::half_car;
-    keys.insert(keys.end(), {"body_mass", "body_pitch_inertia", "bogie_mass", "bogie_pitch_inertia",
-                             "wheelset_mass", "primary_stiffness", "primary_damping", "secondary_stiffness",
-                             "secondary_damping", "half_bogie_spacing", "half_wheelbase", "body_cg_offset"});
-  } else {
-    s.vehicle_type = vehicle::VehicleType::sprung_mass;
-    keys.insert(keys.end(), {"mass", "stiffness", "damping", "wheel_mass"});
-  }
-  v->expect(keys);
-  s.speed = v->real("speed", "m/s", "constant speed along +x (0: standing)", std::nullopt, 0.0, 300.0);
-  s.start_position = v->real("start_position", "m", "position of the leading wheel at t = 0", 0.0, -inf, inf);
+  s.vehicle_type = type == "wheelsets"  ? vehicle::VehicleType::wheelsets
+                   : type == "half_car" ? vehicle::VehicleType::half_car
+                                        : vehicle::VehicleType::sprung_mass;
+  s.speed = v->real("speed");
+  s.start_position = v->real("start_position");
   check_start_position(*v, s);
   read_ramp(*v, s);
   if (s.vehicle_type == vehicle::VehicleType::wheelsets)
@@ -740,46 +659,38 @@ void read_vehicle(Reader& root, Scenario& s) {
     read_half_car(*v, s);
   else
     read_sprung_mass(*v, s);
-  v->finish(keys);
+  v->finish();
   root.resolved["vehicle"] = v->resolved;
 }
 
 void read_contact(Reader& root, Scenario& s) {
-  auto c = root.table("contact", false, "wheel-rail contact law");
-  static const toml::table empty;
-  Reader r = c ? *c : Reader({&empty}, "contact", root.file());
-  const std::string law = r.word("law", "contact law", {"linear", "hertz"}, "linear");
+  Reader r = root.table_or_empty("contact");
+  const std::string law = r.word("law");
+  r.select(law);
   if (law == "linear") {
     s.contact.kind = contact::ContactKind::linear;
-    s.contact.coefficient = r.real("stiffness", "N/m", "contact spring stiffness", 1e9, 1.0, inf);
-    r.finish({"law", "stiffness"});
+    s.contact.coefficient = r.real("stiffness");
   } else {
     s.contact.kind = contact::ContactKind::hertz;
-    s.contact.coefficient =
-        r.real("coefficient", "N/m^1.5", "Hertz constant C in F = C delta^1.5", std::nullopt, 1.0, inf);
-    r.finish({"law", "coefficient"});
+    s.contact.coefficient = r.real("coefficient");
   }
+  r.finish();
   root.resolved["contact"] = r.resolved;
 }
 
 // [integrator] scheme and its own parameters; a parameter of another scheme is refused.
 void read_scheme(Reader& r, Scenario& s) {
-  const std::string scheme =
-      r.word("scheme", "time integrator", {"newmark", "hht", "generalized_alpha", "zhai"}, "newmark");
-  const std::vector<std::pair<std::string, std::vector<std::string>>> own = {
-      {"newmark", {"beta", "gamma"}},
-      {"hht", {"alpha"}},
-      {"generalized_alpha", {"rho_inf"}},
-      {"zhai", {"zhai_psi", "zhai_phi"}}};
-  for (const auto& [name, keys] : own)
-    for (const std::string& k : keys)
-      if (name != scheme && r.has(k))
-        throw InputError(r.where(k) + "key 'integrator." + k + "' belongs to scheme = \"" + name +
-                         "\", not to the chosen scheme = \"" + scheme + "\"; remove it or set scheme = \"" +
-                         name + "\"");
+  const std::string scheme = r.word("scheme");
+  r.select(scheme);
+  if (const auto other = r.foreign_key({"newmark", "hht", "generalized_alpha", "zhai"})) {
+    const auto& [name, k] = *other;
+    throw InputError(r.where(k) + "key 'integrator." + k + "' belongs to scheme = \"" + name +
+                     "\", not to the chosen scheme = \"" + scheme + "\"; remove it or set scheme = \"" +
+                     name + "\"");
+  }
   if (scheme == "newmark") {
-    s.beta = r.real("beta", "-", "Newmark beta", 0.25, 1e-6, 1.0);
-    s.gamma = r.real("gamma", "-", "Newmark gamma", 0.5, 0.0, 1.5);
+    s.beta = r.real("beta");
+    s.gamma = r.real("gamma");
     if (!(s.gamma >= 0.5 && 2.0 * s.beta >= s.gamma))
       throw InputError(
           r.where("beta") + "keys 'integrator.beta', 'integrator.gamma': beta = " +
@@ -787,14 +698,12 @@ void read_scheme(Reader& r, Scenario& s) {
           " is only conditionally stable; trackdyn needs 2 beta >= gamma >= 1/2 (e.g. 0.25, 0.5)");
     s.scheme = integrator::newmark(s.beta, s.gamma);
   } else if (scheme == "hht") {
-    s.scheme = integrator::hht(
-        r.real("alpha", "-", "HHT-alpha: Hilber's alpha (0: average acceleration)", -0.05, -1.0 / 3.0, 0.0));
+    s.scheme = integrator::hht(r.real("alpha"));
   } else if (scheme == "generalized_alpha") {
-    s.scheme = integrator::generalized_alpha(
-        r.real("rho_inf", "-", "generalised-alpha: spectral radius at infinite omega dt", 0.8, 0.0, 1.0));
+    s.scheme = integrator::generalized_alpha(r.real("rho_inf"));
   } else {
-    const double psi = r.real("zhai_psi", "-", "Zhai's psi (displacement)", 0.5, 0.0, 1.0);
-    const double phi = r.real("zhai_phi", "-", "Zhai's phi (velocity)", 0.5, 0.5, 1.0);
+    const double psi = r.real("zhai_psi");
+    const double phi = r.real("zhai_phi");
     try {
       s.scheme = integrator::zhai(psi, phi);
     } catch (const std::invalid_argument&) {
@@ -809,31 +718,26 @@ void read_scheme(Reader& r, Scenario& s) {
 }
 
 void read_integrator(Reader& root, Scenario& s, double cut_on) {
-  auto c = root.table("integrator", false, "time integration and nonlinear solve");
-  static const toml::table empty;
-  Reader r = c ? *c : Reader({&empty}, "integrator", root.file());
+  Reader r = root.table_or_empty("integrator");
   read_scheme(r, s);
-  s.dt = r.real("time_step", "s", "time step", 2e-5, 1e-9, 1.0);
+  s.dt = r.real("time_step");
   s.time_step_where = r.where("time_step") + "key 'integrator.time_step': ";
   // Wheels stay on the rail (the run ends when the leading one reaches the end); point forces may
   // leave it. Standing loads and free vibrations have no travel time: their duration is required.
   const bool wheels = has_wheels(s);
   const bool travels = s.speed > 0.0 && s.start_position < s.length;
   const double travel = travels ? (s.length - s.start_position) / s.speed : inf;
-  s.duration =
-      r.real("duration", "s",
-             travels ? "simulated time (default: until the leading wheel or force reaches the rail end)"
-                     : "simulated time (required: the loads do not travel to the rail end)",
-             travels ? std::optional<double>(travel) : std::nullopt, 1e-9, 1e6);
-  s.rtol =
-      r.real("tolerance", "-", "relative tolerance of the nonlinear iteration on the displacement correction",
-             1e-9, 1e-15, 1e-2);
-  s.max_iterations =
-      static_cast<int>(r.integer("max_iterations", "nonlinear iterations per step", 30, 1, 1000));
-  s.full_newton = r.word("newton", "modified (fixed matrix) or full (refactorise every iteration)",
-                         {"modified", "full"}, "modified") == "full";
-  s.sparse_solver = r.word("linear_solver", "banded LAPACK or general sparse CHOLMOD", {"banded", "sparse"},
-                           "banded") == "sparse";
+  input::Use duration;
+  if (travels)
+    duration.fallback = travel;
+  else
+    duration =
+        input::Use().needed().described("simulated time (required: the loads do not travel to the rail end)");
+  s.duration = r.real("duration", duration);
+  s.rtol = r.real("tolerance");
+  s.max_iterations = static_cast<int>(r.integer("max_iterations"));
+  s.full_newton = r.word("newton") == "full";
+  s.sparse_solver = r.word("linear_solver") == "sparse";
   // Full Newton (the tangent refactorised every iteration) exists on the fast engine only; the
   // general engine (a discrete track, or a scheme other than Newmark) iterates with its fixed
   // matrix, so the key would do nothing there.
@@ -848,10 +752,8 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
                                                   : std::string("this scheme")) +
         " runs on the general engine, which iterates with a fixed matrix (modified Newton): remove "
         "the key or set \"modified\"");
-  s.max_deflection = r.real("max_deflection", "m",
-                            "displacement beyond which the response counts as diverging", 1.0, 1e-9, inf);
-  r.finish({"scheme", "time_step", "duration", "beta", "gamma", "alpha", "rho_inf", "zhai_psi", "zhai_phi",
-            "tolerance", "max_iterations", "newton", "linear_solver", "max_deflection"});
+  s.max_deflection = r.real("max_deflection");
+  r.finish();
   if (wheels && s.duration > travel * (1.0 + 1e-9))
     throw InputError(r.where("duration") + "key 'integrator.duration': " + io::number_text(s.duration, 4) +
                      " s would run the wheel past the rail end (it arrives at " + io::number_text(travel, 4) +
@@ -870,16 +772,14 @@ void read_integrator(Reader& root, Scenario& s, double cut_on) {
 }
 
 void read_output(Reader& root, Scenario& s) {
-  auto o = root.table("output", false, "recorders");
-  static const toml::table empty;
-  Reader r = o ? *o : Reader({&empty}, "output", root.file());
+  Reader r = root.table_or_empty("output");
   s.probes.clear();
   nlohmann::json probes = nlohmann::json::array();
   std::set<std::string> names;
   for (auto& p : r.tables("probes")) {
     Probe pr;
-    pr.name = p.text("name", "probe name (file probe_<name>.csv)", std::nullopt, true);
-    pr.position = p.real("position", "m", "position along the rail", std::nullopt, -inf, inf);
+    pr.name = p.text("name");
+    pr.position = p.real("position");
     if (pr.position < 0.0 || pr.position > s.length)
       throw InputError(p.where("position") + "key '" + p.path("position") +
                        "': " + io::number_text(pr.position, 4) + " m is outside the rail [0, " +
@@ -887,54 +787,43 @@ void read_output(Reader& root, Scenario& s) {
     if (!names.insert(pr.name).second)
       throw InputError(p.where("name") + "key '" + p.path("name") + "': probe name \"" + pr.name +
                        "\" is used twice");
-    p.finish({"name", "position"});
+    p.finish();
     probes.push_back(p.resolved);
     s.probes.push_back(pr);
   }
   r.resolved["probes"] = probes;
-  s.record_every =
-      static_cast<std::size_t>(r.integer("record_every", "write every n-th step", 1, 1, 1000000));
-  s.foundation_forces = r.flag("foundation_forces", "write foundation_forces.csv (all nodes)", false);
-  s.foundation_every = static_cast<std::size_t>(
-      r.integer("foundation_every", "steps between foundation_forces.csv rows", 100, 1, 1000000));
+  s.record_every = static_cast<std::size_t>(r.integer("record_every"));
+  s.foundation_forces = r.flag("foundation_forces");
+  s.foundation_every = static_cast<std::size_t>(r.integer("foundation_every"));
   s.summary_windows = {};
-  if (auto w = r.table("summary", false, "the measurement windows of summary.json")) {
+  if (auto w = r.table("summary")) {
     auto& sw = s.summary_windows;
-    sw.contact_half_width = w->real("contact_window", "m",
-                                    "mean rail deflection under wheel 0 while it is this close to mid-span",
-                                    sw.contact_half_width, 0.0, inf);
-    sw.passage_half_width = w->real("passage_window", "m",
-                                    "largest mid-span acceleration while wheel 0 is this close to mid-span",
-                                    sw.passage_half_width, 0.0, inf);
-    sw.entry_fraction = w->real("entry_fraction", "-", "entry window [0, entry_fraction x duration]",
-                                sw.entry_fraction, 1e-6, 1.0);
-    sw.exit_fraction = w->real("exit_fraction", "-", "exit window [exit_fraction x duration, duration]",
-                               sw.exit_fraction, 0.0, 1.0 - 1e-6);
+    sw.contact_half_width = w->real("contact_window");
+    sw.passage_half_width = w->real("passage_window");
+    sw.entry_fraction = w->real("entry_fraction");
+    sw.exit_fraction = w->real("exit_fraction");
     if (sw.exit_fraction < sw.entry_fraction)
       throw InputError(w->where("exit_fraction") + "key '" + w->path("exit_fraction") +
                        "': " + io::number_text(sw.exit_fraction, 4) +
                        " starts the exit window before the entry window ends (" +
                        io::number_text(sw.entry_fraction, 4) + "); allowed: exit_fraction >= entry_fraction");
-    w->finish({"contact_window", "passage_window", "entry_fraction", "exit_fraction"});
+    w->finish();
     r.resolved["summary"] = w->resolved;
   }
-  r.finish({"probes", "record_every", "foundation_forces", "foundation_every", "summary"});
+  r.finish();
   root.resolved["output"] = r.resolved;
 }
 
 /// [irregularity]: a random profile from a spectrum, or a measured file, plus defects. Absent:
 /// smooth (nothing is added to the resolved scenario, so smooth runs keep their hash).
 void read_irregularity(Reader& root, Scenario& s) {
-  auto t = root.table("irregularity", false, "wheel and rail irregularities");
+  auto t = root.table("irregularity");
   if (!t) return;
   if (!has_wheels(s))
     throw InputError(
         t->where_table() +
         "key 'irregularity': an irregularity acts at the wheels' contacts, and this vehicle has no "
         "wheels (moving forces ride on the rail); remove [irregularity] or use a wheeled vehicle");
-  const std::vector<std::string> keys{"spectrum", "seed", "wavelength_min", "wavelength_max", "harmonics",
-                                      "scale",    "file", "taper_length",   "defects"};
-  t->expect(keys);
   auto model = std::make_shared<irregularity::Model>();
   const double step_travel = s.speed * s.dt;  // m the wheel moves per time step
   const double path_end = s.start_position + s.speed * s.duration;
@@ -944,20 +833,19 @@ void read_irregularity(Reader& root, Scenario& s) {
                      "profile) or a measured file, not both");
   double band_lo = 0.0;  // shortest wavelength of the profile, m (0: no profile)
   if (t->has("spectrum")) {
-    const auto names = irregularity::spectrum_names();
-    const auto sp = irregularity::spectrum(
-        t->word("spectrum", "one-sided vertical track-irregularity spectrum", names, std::nullopt));
+    t->select("spectrum");
+    const auto sp = irregularity::spectrum(t->word("spectrum"));
     band_lo = sp.lambda_min;
     irregularity::RandomOptions o;
-    o.seed = static_cast<std::uint64_t>(
-        t->integer("seed", "seed of the random phases (std::mt19937_64)", 1, 0, 4611686018427387904LL));
-    o.lambda_min = t->real("wavelength_min", "m", "shortest wavelength of the band (default: the spectrum's)",
-                           sp.lambda_min, sp.lambda_min, sp.lambda_max);
-    o.lambda_max = t->real("wavelength_max", "m", "longest wavelength of the band (default: the spectrum's)",
-                           sp.lambda_max, sp.lambda_min, sp.lambda_max);
-    o.harmonics = static_cast<std::size_t>(
-        t->integer("harmonics", "number of harmonics of the random profile", 2048, 1, 1000000));
-    o.scale = t->real("scale", "-", "factor on the profile (1: the spectrum as published)", 1.0, 0.0, 100.0);
+    o.seed = static_cast<std::uint64_t>(t->integer("seed"));
+    const input::Use band = input::Use().at_least(sp.lambda_min).at_most(sp.lambda_max);
+    input::Use lo = band, hi = band;
+    lo.fallback = sp.lambda_min;
+    hi.fallback = sp.lambda_max;
+    o.lambda_min = t->real("wavelength_min", lo);
+    o.lambda_max = t->real("wavelength_max", hi);
+    o.harmonics = static_cast<std::size_t>(t->integer("harmonics"));
+    o.scale = t->real("scale");
     o.x_start = 0.0;
     o.x_end = s.length;
     if (!(o.lambda_max > o.lambda_min))
@@ -966,16 +854,12 @@ void read_irregularity(Reader& root, Scenario& s) {
                        " m is not longer than wavelength_min = " + io::number_text(o.lambda_min, 4) + " m");
     model->profile = irregularity::random_profile(sp, o);
   } else if (t->has("file")) {
-    const std::string name = t->text("file",
-                                     "measured irregularity CSV (x_m,irregularity_m), relative to "
-                                     "the scenario file",
-                                     std::nullopt, false);
+    t->select("file");
+    const std::string name = t->text("file");
     const std::filesystem::path file = s.file.parent_path() / name;
     const bool filter = t->has("wavelength_min") || t->has("wavelength_max");
-    const double lo = t->real("wavelength_min", "m",
-                              "band-pass: shortest wavelength kept (default: no filter)", 0.0, 0.0, 1e5);
-    const double hi = t->real("wavelength_max", "m",
-                              "band-pass: longest wavelength kept (default: no filter)", 1e5, 0.0, 1e5);
+    const double lo = t->real("wavelength_min");
+    const double hi = t->real("wavelength_max");
     if (filter && !(hi > lo && lo > 0.0))
       throw InputError(
           t->where("wavelength_max") +
@@ -1002,9 +886,7 @@ void read_irregularity(Reader& root, Scenario& s) {
   }
   if (!model->profile.r.empty()) {
     model->taper_start = s.start_position;
-    model->taper_length = t->real(
-        "taper_length", "m", "the profile fades in over this length from the wheel's start (raised cosine)",
-        5.0, 0.0, s.length);
+    model->taper_length = t->real("taper_length", input::Use().at_most(s.length));
   }
   if (band_lo > 0.0 && band_lo < 20.0 * step_travel)
     throw InputError(
@@ -1014,40 +896,33 @@ void read_irregularity(Reader& root, Scenario& s) {
         " m or a smaller time_step");
   nlohmann::json defects = nlohmann::json::array();
   for (auto& d : t->tables("defects")) {
-    const std::string type =
-        d.word("type", "defect shape", {"cosine_dip", "dipped_joint", "wheel_flat"}, std::nullopt);
+    const std::string type = d.word("type");
+    d.select(type);
     irregularity::Defect def;
     std::string length_key = "length";
     if (type == "wheel_flat") {
-      const double radius = d.real("wheel_radius", "m", "wheel rolling radius", 0.46, 0.1, 1.5);
-      const double flat = d.real("length", "m", "flat length (chord)", std::nullopt, 1e-3, 0.5 * radius);
-      const double first =
-          d.real("first_contact", "m",
-                 "distance the wheel has travelled when the flat's centre first meets the rail",
-                 M_PI * radius, 0.0, inf);
-      const auto wheel = static_cast<std::size_t>(
-          d.integer("wheel", "contact index of the wheel carrying the flat", 0, 0, 0));
+      const double radius = d.real("wheel_radius");
+      const double flat = d.real("length", input::Use().at_most(0.5 * radius));
+      const double first = d.real("first_contact", input::Use().or_else(M_PI * radius));
+      const auto wheel = static_cast<std::size_t>(d.integer("wheel"));
       def = irregularity::wheel_flat(flat, radius, first, wheel);
-      d.finish({"type", "length", "wheel_radius", "first_contact", "wheel"});
+      d.finish();
     } else {
       def.type = type == "cosine_dip" ? irregularity::Defect::Type::cosine_dip
                                       : irregularity::Defect::Type::dipped_joint;
-      def.depth = d.real("depth", "m", "depth of the dip (r > 0: the rail surface is lower)", std::nullopt,
-                         1e-7, 0.05);
+      def.depth = d.real("depth");
       if (type == "cosine_dip") {
-        def.length = d.real("length", "m", "length of the cosine dip", std::nullopt, 1e-3, 1000.0);
+        def.length = d.real("length");
       } else {
         length_key = "half_length";
-        def.length = d.real("half_length", "m", "length of the dip on each side of the joint", std::nullopt,
-                            1e-3, 100.0);
+        def.length = d.real("half_length");
       }
-      def.position =
-          d.real("position", "m", "centre of the dip (the joint) along the rail", std::nullopt, -inf, inf);
+      def.position = d.real("position");
       if (def.position < 0.0 || def.position > s.length)
         throw InputError(d.where("position") + "key '" + d.path("position") +
                          "': " + io::number_text(def.position, 4) + " m is not on the rail [0, " +
                          io::number_text(s.length, 4) + "] m");
-      d.finish({"type", "depth", length_key, "position"});
+      d.finish();
     }
     const double resolved_length =
         type == "cosine_dip" ? def.length : (type == "wheel_flat" ? def.length : 2.0 * def.length);
@@ -1061,7 +936,7 @@ void read_irregularity(Reader& root, Scenario& s) {
     defects.push_back(d.resolved);
   }
   t->resolved["defects"] = defects;
-  t->finish(keys);
+  t->finish();
   if (!model->empty()) s.irregularity = model;
   root.resolved["irregularity"] = t->resolved;
 }
@@ -1083,7 +958,7 @@ void read_initial(Reader& root, Scenario& s) {
            : w == "given" ? InitialChoice::State::given
                           : InitialChoice::State::rest;
   };
-  auto t = root.table("initial", false, "the state at t = 0");
+  auto t = root.table("initial");
   if (!t) {
     if (none)
       throw InputError(
@@ -1095,18 +970,15 @@ void read_initial(Reader& root, Scenario& s) {
       root.resolved["initial"] = {{"state", fallback}};
     return;
   }
-  const std::string state = t->word(
-      "state",
-      "rest (undeformed, loads applied at t = 0), static (the static equilibrium under the loads at t = 0) "
-      "or given (rail fields)",
-      {"rest", "static", "given"}, none ? std::optional<std::string>("given") : fallback);
+  const std::string state = t->word("state", input::Use().or_word(none ? std::string("given") : fallback));
   s.initial.state = state_of(state);
   if (state != "given") {
-    for (const char* k : {"shape", "amplitude", "half_waves", "velocity_amplitude", "file"})
-      if (t->has(k))
-        throw InputError(t->where(k) + "key 'initial." + k +
-                         "' gives initial fields; it needs state = \"given\"");
-    t->finish({"state"});
+    for (const char* given : {"sine", "file"})
+      for (const auto& k : t->keys_of(given))
+        if (t->has(k))
+          throw InputError(t->where(k) + "key 'initial." + k +
+                           "' gives initial fields; it needs state = \"given\"");
+    t->finish();
     root.resolved["initial"] = t->resolved;
     return;
   }
@@ -1122,23 +994,16 @@ void read_initial(Reader& root, Scenario& s) {
         "\"sine\" (w = amplitude sin(n pi x / L)) or file = \"FIELDS.csv\" (x_m,deflection_m[,slope_rad]"
         "[,velocity_m_per_s])");
   if (t->has("shape")) {
-    t->word(
-        "shape",
-        "initial rail deflection w = amplitude sin(n pi x / L), velocity velocity_amplitude sin(n pi x / L)",
-        {"sine"}, std::nullopt);
+    t->select("sine");
+    t->word("shape");
     s.initial.sine = true;
-    s.initial.amplitude =
-        t->real("amplitude", "m", "deflection amplitude of the sine shape", std::nullopt, -1.0, 1.0);
-    s.initial.half_waves =
-        static_cast<int>(t->integer("half_waves", "number n of half waves over the rail", 1, 1, 100000));
-    s.initial.velocity_amplitude =
-        t->real("velocity_amplitude", "m/s", "velocity amplitude of the sine shape", 0.0, -1e3, 1e3);
-    t->finish({"state", "shape", "amplitude", "half_waves", "velocity_amplitude"});
+    s.initial.amplitude = t->real("amplitude");
+    s.initial.half_waves = static_cast<int>(t->integer("half_waves"));
+    s.initial.velocity_amplitude = t->real("velocity_amplitude");
+    t->finish();
   } else {
-    const std::string name = t->text(
-        "file",
-        "initial rail fields CSV x_m,deflection_m[,slope_rad][,velocity_m_per_s], relative to the scenario",
-        std::nullopt, false);
+    t->select("file");
+    const std::string name = t->text("file");
     const auto path = s.file.parent_path() / name;
     if (!std::filesystem::is_regular_file(path))
       throw InputError(t->where("file") + "key 'initial.file': cannot read '" + path.string() +
@@ -1157,7 +1022,7 @@ void read_initial(Reader& root, Scenario& s) {
                        " m; the initial fields must cover the whole rail [0, " +
                        io::number_text(s.length, 4) + "] m");
     t->resolved["file_hash"] = io::fnv1a64_file_hex(path);
-    t->finish({"state", "file"});
+    t->finish();
   }
   root.resolved["initial"] = t->resolved;
 }
@@ -1203,7 +1068,7 @@ void check_mesh_passing_at(Reader& root, const Scenario& s, double cut_on) {
   const double h = element_length(s);
   const double fp = s.speed / h;
   if (fp <= mesh_passing_band.lower * cut_on || fp >= mesh_passing_band.upper * cut_on) return;
-  auto t = root.table("track", true, "");
+  auto t = root.table("track");
   throw InputError(
       t->where("element_size") +
       "key 'track.element_size': the mesh-passing frequency v/h = " + io::number_text(fp, 4) + " Hz (speed " +
@@ -1227,8 +1092,11 @@ Scenario read_scenario(Reader& root, const std::filesystem::path& file, const pl
   s.name = variant;
   root.consume("variants");
   root.consume("sweep");
-  if (!variant.empty()) root.consume("name");
-  root.text("description", "free text", "", false);
+  if (!variant.empty()) {
+    root.select("variant");
+    root.consume("name");
+  }
+  root.text("description");
   read_track(root, s);
   read_foundation(root, s, registry);
   read_vehicle(root, s);
@@ -1239,8 +1107,7 @@ Scenario read_scenario(Reader& root, const std::filesystem::path& file, const pl
   read_irregularity(root, s);
   read_initial(root, s);
   read_output(root, s);
-  root.finish({"description", "track", "foundation", "vehicle", "contact", "integrator", "irregularity",
-               "initial", "output", "variants", "sweep"});
+  root.finish();
   s.resolved = root.resolved;
   s.units = root.units();
   return s;
@@ -1345,8 +1212,9 @@ std::vector<std::string> variant_names(const toml::table& doc, const std::filesy
     if (const toml::node* sw = vt->get("sweep"))
       throw InputError(where(*sw, f) + "key '" + key +
                        ".sweep': a [sweep] belongs at the top level of the file, not in a variant");
-    Reader name_reader({vt}, key, f);
-    const std::string name = name_reader.text("name", "variant name", std::nullopt, true);
+    Reader name_reader({vt}, key, f, scenario_keys(), scenario_keys().root());
+    name_reader.select("variant");
+    const std::string name = name_reader.text("name");
     if (std::find(names.begin(), names.end(), name) != names.end())
       throw InputError(where(*nn, f) + "key '" + key + ".name': \"" + name +
                        "\" is used by an earlier variant");
@@ -1368,7 +1236,7 @@ Scenario load_case(const toml::table& doc, const std::filesystem::path& file, co
     throw InputError(file.string() + ": the file has [[variants]]; name the variant of the case");
   }
   layers.push_back(&doc);
-  Reader root(layers, "", file.string());
+  Reader root(layers, "", file.string(), scenario_keys(), scenario_keys().root());
   return read_scenario(root, file, registry, variant);
 }
 
@@ -1383,114 +1251,31 @@ Study load_study(const std::filesystem::path& file, const plugin::Registry& regi
   study.file = file;
   const std::vector<std::string> names = variant_names(doc, file);
   if (names.empty()) {
-    Reader root({&doc}, "", f);
+    Reader root({&doc}, "", f, scenario_keys(), scenario_keys().root());
     study.runs.push_back(read_scenario(root, file, registry, ""));
     return study;
   }
   study.has_variants = true;
   for (std::size_t i = 0; i < names.size(); ++i) {
-    Reader root({&variant_table(doc, i), &doc}, "", f);
+    Reader root({&variant_table(doc, i), &doc}, "", f, scenario_keys(), scenario_keys().root());
     study.runs.push_back(read_scenario(root, file, registry, names[i]));
     study.runs.back().resolved["variant"] = names[i];
   }
   return study;
 }
 
-std::string describe_keys() {
-  return R"(Scenario keys (SI units). Required keys have no default.
-[track]       length (m, required), element_size (m, 0.1), bending_stiffness (N m^2, UIC60 6.4155e6),
-              mass_per_length (kg/m, 60.21), rayleigh_alpha (1/s, 0), rayleigh_beta (s, 0),
-              boundary / boundary_left / boundary_right ("pinned" | "clamped" | "free", "pinned"),
-              beam ("euler_bernoulli" | "timoshenko", "euler_bernoulli"); timoshenko: shear_stiffness
-              (kappa G A, N, UIC60 2.485e8), rotary_inertia (rho I, kg m, UIC60 0.2398)
-[track.absorbing]  (optional: non-reflecting ends, c = damping (s/length)^power inside each end)
-              length (m, 10), damping (N s/m^2, 5e5), power (2, [0, 10]), ends ("both" | "left" | "right")
-[foundation]  type ("continuous" | "nodal" | "discrete", required)
-              continuous: stiffness (N/m^2, required), damping (N s/m^2, 0)
-                [[foundation.zones]] from, to (m, required), stiffness (N/m^2), damping (N s/m^2) (default:
-                  the base values), taper (m, 0: a jump; > 0: linear from the outside value to the zone's
-                  over taper m inside each edge that is not a rail end); a later zone wins
-              nodal: law (plugin name, required), [foundation.parameters] (see `trackdyn plugins describe LAW`)
-                     unilateral (true | false, false: supports lift off instead of carrying tension)
-                [[foundation.zones]] from, to (m, required), law (default: the foundation's),
-                  [parameters] (a zone of the same law inherits the values it does not give), taper
-                  (m, 0; > 0: the parameters blend linearly node by node, the same law on both sides)
-              discrete (sleepers on mesh nodes; the general engine): sleeper_spacing (m, 0.6),
-                first_sleeper (m, spacing / 2), sleeper_mass (kg, 125.5), ballast_mass (kg, 0: two
-                layers; > 0: Zhai's three layers with a subgrade), ballast_shear_stiffness (N/m, 0),
-                ballast_shear_damping (N s/m, 0); [foundation.pad], [foundation.ballast] (required) and
-                [foundation.subgrade] (three layers): law, parameters, length (m, 1: the law's
-                per-length parameters x length per element), unilateral (false), ballast only: gap
-                (m, 0, with unilateral: a void under the sleeper)
-              [[foundation.zones]] from, to (m, required): sleepers there use the zone's sleeper_mass,
-                ballast_mass, [pad], [ballast], [subgrade] where given (a later zone wins)
-[vehicle]     type ("wheelset" | "wheelsets" | "half_car" | "sprung_mass" | "moving_force", "wheelset"),
-              speed (m/s, required, [0, 300]; 0: standing, [integrator] duration then required),
-              start_position (m, 0: the leading wheel; every wheel must start on the rail),
-              ramp (s, 0: every load rises from 0 as (1 - cos(pi t / ramp)) / 2; the vehicle starts
-                unloaded); without [vehicle]: no vehicle (a free vibration: [initial] state = "given")
-              wheelset: mass (kg, required), static_load (N, required)
-              wheelsets: spacings (m, required: each further wheel's distance behind wheel 0,
-                increasing), mass (kg) or masses (one per wheel), static_load (N) or static_loads,
-                gravity (false; true: load = m g + static_load, static_load then 0 by default)
-              half_car (half vehicle on this rail, loads from gravity, g = 9.81 m/s^2; defaults: a
-                CRH-type coach, core/vehicle/half_car.hpp): body_mass (kg, 17250),
-                body_pitch_inertia (kg m^2, 7.802e5), bogie_mass (kg, 1750), bogie_pitch_inertia
-                (kg m^2, 861), wheelset_mass (kg, 1100), primary_stiffness (N/m, 1.173e6) and
-                primary_damping (N s/m, 19.6e3) per wheel, secondary_stiffness (N/m, 0.61e6) and
-                secondary_damping (N s/m, 9.8e3) per bogie, half_bogie_spacing (m, l_c 8.75),
-                half_wheelbase (m, l_t 1.25), body_cg_offset (m, 0, forward)
-              sprung_mass (Biggs; gravity): mass (kg, required), stiffness (N/m, required),
-                damping (N s/m, 0), wheel_mass (kg, mass / 100)
-              moving_force (massless forces, no contact; a force acts while it is on the rail):
-                [[vehicle.forces]] (at least one) offset (m, 0: behind start_position), signal
-                ("constant" | "harmonic" | "step" | "half_sine" | "file", "constant"), magnitude (N,
-                P, required but for harmonic: 0); harmonic: P + amplitude sin(2 pi frequency t + phase)
-                (amplitude N, frequency Hz, required; phase rad, 0); step: P from start (s, 0);
-                half_sine (a hammer): P sin(pi (t - start) / duration) over duration (s, required),
-                start (s, 0); file: time_s,force_N CSV relative to the scenario (0 outside), scale (1)
-[contact]     law ("linear" | "hertz", "linear"); linear: stiffness (N/m, 1e9); hertz: coefficient (N/m^1.5, required)
-[integrator]  scheme ("newmark" | "hht" | "generalized_alpha" | "zhai", "newmark"), time_step (s, 2e-5),
-              duration (s, until the wheel reaches the end), and the scheme's own parameters:
-              newmark: beta (0.25), gamma (0.5), 2 beta >= gamma >= 1/2; hht: alpha (-0.05, [-1/3, 0]);
-              generalized_alpha: rho_inf (0.8, [0, 1]); zhai: zhai_psi (0.5, [0, 1]), zhai_phi (0.5, [0.5, 1])
-              (explicit: time_step <= 2/omega_max for 0.5, 0.5; core/integrator/README.md);
-              tolerance (1e-9), max_iterations (30),
-              newton ("modified" | "full"), linear_solver ("banded" | "sparse"), max_deflection (m, 1)
-[irregularity] (optional; r > 0 opens the wheel-rail gap, compression = z - w - r)
-              spectrum ("fra_class_1" ... "fra_class_6" | "german_low" | "german_high"): a random profile,
-                seed (1), wavelength_min / wavelength_max (m, default the spectrum's valid band:
-                FRA 1.5 ... 300, German 0.5 ... 80), harmonics (2048), scale (1)
-              or file (CSV x_m,irregularity_m, relative to the scenario; covers the wheel's path),
-                wavelength_min / wavelength_max (m: optional band-pass)
-              taper_length (m, 5: the profile fades in from the wheel's start position)
-              [[irregularity.defects]] type = "cosine_dip": depth (m), length (m), position (m, centre)
-                type = "dipped_joint": depth (m), half_length (m), position (m, the joint)
-                type = "wheel_flat": length (m), wheel_radius (m, 0.46), first_contact (m of wheel
-                travel, pi R), wheel (0); depth L^2/(16 R), repeated every 2 pi R of travel
-[initial]     (optional) state ("rest" | "static" | "given"; default "rest", for a moving_force loaded
-              at t = 0 "static"): rest = undeformed, the loads act at t = 0 (wheels uncompressed);
-              static = the static equilibrium of the whole system under the loads at t = 0 (contacts
-              compressed, laws relaxed, zero acceleration); given = rail fields (laws relaxed at them,
-              wheels on the rail, consistent acceleration): shape = "sine" with amplitude (m),
-              half_waves (1), velocity_amplitude (m/s, 0), or file (CSV x_m,deflection_m[,slope_rad]
-              [,velocity_m_per_s] covering [0, length]; continuous or nodal foundations)
-[output]      [[output.probes]] name, position (m); record_every (1); foundation_forces (false);
-              foundation_every (100); point forces write force_<i>.csv;
-              [output.summary] the windows of summary.json: contact_window (m, 14), passage_window
-              (m, 5.6), entry_fraction (1/3), exit_fraction (2/3) (the seed study's)
-[[variants]]  name (required) + any keys above, overriding the base scenario
-[sweep]       (`trackdyn sweep FILE --out DIR`; `trackdyn run` refuses a file with [sweep])
-              mode ("grid" | "zip" | "random", "grid"); random: draws (required), seed (1)
-              history (["wheelset_0.csv:contact_force_N"]: "FILE:COLUMN" time histories overlaid
-              in the figures), history_cases (1-based case numbers, default up to 6 spread cases)
-              [[sweep.axes]] key (key path of any value above, e.g. "vehicle.speed",
-                "foundation.parameters.x", required), then values = [...] (any values) or
-                from, to, steps, scale ("linear" | "log"); random: lower, upper, scale or values;
-                variants (the [[variants]] it applies to, default all)
-              Every variant is crossed with the axes; a case's id is a hash of its resolved
-              scenario (not of axis names or order), so renamed or reordered axes keep results.
-)";
+std::string describe_keys() { return input::keys_text(scenario_keys()); }
+
+std::string keys_page() {
+  return "# Input keys\n\n"
+         "Generated from the key declarations (`core/scenario/scenario_keys.cpp`, `core/input/keys.hpp`) by\n"
+         "`trackdyn scenario-keys --markdown > docs/keys.md`; a test fails when this page is stale. Units "
+         "are SI;\n"
+         "a key without a default is required; \"only for\" names the variants (the value of the table's "
+         "type,\n"
+         "scheme, signal, ... key) a key belongs to. A law's own parameters are declared by its plugin\n"
+         "(`trackdyn plugins describe LAW`).\n\n" +
+         input::keys_markdown(scenario_keys());
 }
 
 }  // namespace trackdyn::scenario

@@ -267,5 +267,7 @@ struct TimeStepLimit {
 
 /// Human-readable list of the scenario keys (for `trackdyn scenario-keys`).
 [[nodiscard]] std::string describe_keys();
+/// docs/keys.md: the declared keys of every input kind as markdown (`trackdyn scenario-keys --markdown`).
+[[nodiscard]] std::string keys_page();
 
 }  // namespace trackdyn::scenario

@@ -4,6 +4,7 @@
 #include "io/fnv1a.hpp"
 #include "io/text.hpp"
 #include "random/rng.hpp"
+#include "scenario/scenario_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,8 +22,7 @@ using input::Reader;
 
 namespace {
 
-constexpr double inf = std::numeric_limits<double>::infinity();
-constexpr std::size_t max_cases = 100000;
+constexpr std::size_t max_cases = scenario::sweep_max_cases;
 
 /// A value with the source position of another node of the parsed file (toml++ copies never
 /// keep positions; a move does): errors about a generated value point at its range in the file.
@@ -110,12 +110,10 @@ ValueSource generated(const std::string& donor, double value, bool integral) {
 }
 
 std::vector<ValueSource> range_values(Reader& ar, const std::string& base) {
-  const double from =
-      ar.real("from", "the key's SI unit", "first value of the range", std::nullopt, -inf, inf);
-  const double to = ar.real("to", "the key's SI unit", "last value of the range", std::nullopt, -inf, inf);
-  const auto steps = static_cast<std::size_t>(
-      ar.integer("steps", "number of values from `from` to `to`, both included", std::nullopt, 2, 100000));
-  const bool log = ar.word("scale", "spacing of the values", {"linear", "log"}, "linear") == "log";
+  const double from = ar.real("from");
+  const double to = ar.real("to");
+  const auto steps = static_cast<std::size_t>(ar.integer("steps"));
+  const bool log = ar.word("scale") == "log";
   if (log && !(from > 0.0 && to > 0.0))
     throw InputError(ar.where("from") + "keys '" + ar.path("from") + "', '" + ar.path("to") +
                      "': scale = \"log\" needs from > 0 and to > 0, found " + io::number_text(from) +
@@ -147,9 +145,9 @@ std::vector<ValueSource> random_values(Reader& ar, const std::string& base, cons
                                   static_cast<std::size_t>(g.unit() * static_cast<double>(list.size())))]);
     return out;
   }
-  const double lower = ar.real("lower", "the key's SI unit", "smallest value drawn", std::nullopt, -inf, inf);
-  const double upper = ar.real("upper", "the key's SI unit", "largest value drawn", std::nullopt, -inf, inf);
-  const bool log = ar.word("scale", "distribution of the draws", {"linear", "log"}, "linear") == "log";
+  const double lower = ar.real("lower");
+  const double upper = ar.real("upper");
+  const bool log = ar.word("scale") == "log";
   if (!(upper > lower) || (log && !(lower > 0.0)))
     throw InputError(ar.where("upper") + "keys '" + ar.path("lower") + "', '" + ar.path("upper") +
                      "': need lower < upper" + (log ? " and lower > 0 (scale = \"log\")" : "") + ", found " +
@@ -168,8 +166,7 @@ AxisValues read_axis(Reader& ar, std::size_t i, Mode mode, std::size_t draws, st
   AxisValues a;
   const std::string base = "sweep.axes[" + std::to_string(i) + "]";
   a.key_node = base + ".key";
-  a.axis.key =
-      ar.text("key", "key path of the scenario value to vary, e.g. \"vehicle.speed\"", std::nullopt, true);
+  a.axis.key = ar.text("key");
   key_parts(ar, a.axis.key);
   a.where_key = ar.where("key");
   if (ar.has("variants")) {
@@ -193,12 +190,13 @@ AxisValues read_axis(Reader& ar, std::size_t i, Mode mode, std::size_t draws, st
       a.axis.variants.push_back(name);
     }
   }
+  ar.select(mode == Mode::random ? "random" : "grid");
   if (mode == Mode::random) {
     if (ar.has("from") || ar.has("steps"))
       throw InputError(ar.where(ar.has("from") ? "from" : "steps") + "key '" + ar.path("from") +
                        "': mode = \"random\" draws values: give lower and upper (or a list of values)");
     a.values = random_values(ar, base, a.axis.key, draws, seed);
-    ar.finish({"key", "variants", "values", "lower", "upper", "scale"});
+    ar.finish();
   } else {
     if (ar.has("lower") || ar.has("upper"))
       throw InputError(ar.where(ar.has("lower") ? "lower" : "upper") + "key '" +
@@ -215,7 +213,7 @@ AxisValues read_axis(Reader& ar, std::size_t i, Mode mode, std::size_t draws, st
       throw InputError(ar.where_table() + "axis '" + a.axis.key + "' (" + ar.path("key") +
                        "): give its values: values = [...] or from, to, steps");
     }
-    ar.finish({"key", "variants", "values", "from", "to", "steps", "scale"});
+    ar.finish();
   }
   return a;
 }
@@ -309,15 +307,16 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
                      ": no [sweep] table: a sweep file is a scenario plus [sweep] with [[sweep.axes]] "
                      "(see `trackdyn scenario-keys`); run a plain scenario with `trackdyn run`");
   if (!sn->is_table()) throw InputError(input::where(*sn, f) + "key 'sweep': expected a table ([sweep])");
-  Reader sw({sn->as_table()}, "sweep", f);
-  const std::string mode = sw.word("mode", "how axes combine", {"grid", "zip", "random"}, "grid");
+  const input::Schema& keys = scenario::scenario_keys();
+  Reader sw({sn->as_table()}, "sweep", f, keys, keys.table("sweep"));
+  const std::string mode = sw.word("mode");
+  sw.select(mode);
   d.mode = mode == "zip" ? Mode::zip : mode == "random" ? Mode::random : Mode::grid;
   std::size_t draws = 0;
   std::int64_t seed = 1;
   if (d.mode == Mode::random) {
-    draws = static_cast<std::size_t>(
-        sw.integer("draws", "number of random cases", std::nullopt, 1, static_cast<long long>(max_cases)));
-    seed = sw.integer("seed", "random generator seed", 1, 0, std::numeric_limits<std::int32_t>::max());
+    draws = static_cast<std::size_t>(sw.integer("draws"));
+    seed = sw.integer("seed");
   }
   std::vector<Reader> axis_readers = sw.tables("axes");
   if (axis_readers.empty())
@@ -366,7 +365,7 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
                        "key 'sweep.history_cases': expected a list of case numbers");
     for (const auto& item : *arr) history_case_nodes.push_back(&item);
   }
-  sw.finish({"mode", "draws", "seed", "axes", "history", "history_cases"});
+  sw.finish();
 
   // The cases: every variant crossed with the axes that apply to it.
   std::vector<std::string> variants = d.variants.empty() ? std::vector<std::string>{""} : d.variants;
@@ -426,10 +425,12 @@ Definition load_definition(const fs::path& file, const plugin::Registry& registr
     if (!loaded) throw InputError(*first_error);
   }
 
-  // Units and CSV columns of the axes, from the first case that reads them.
+  // Units and CSV columns of the axes: the declared unit, else (a law parameter, declared by its
+  // plugin) the unit the first case that reads it reports.
   for (auto& axis : d.axes) {
+    if (const input::Key* k = keys.find_path(axis.key); k != nullptr && !k->unit.empty()) axis.unit = k->unit;
     for (const auto& c : d.cases)
-      if (c.scenario && c.scenario->units.count(axis.key)) {
+      if (axis.unit.empty() && c.scenario && c.scenario->units.count(axis.key)) {
         axis.unit = c.scenario->units.at(axis.key);
         break;
       }

@@ -31,6 +31,11 @@ struct Setting {
   [[nodiscard]] double b() const { return shift.b(value); }
 };
 
+/// The declaration of the `temperature` table (input/keys.hpp; variants: the words of shift and
+/// vertical) and of the key that holds it in a law table.
+[[nodiscard]] const input::Table& keys();
+[[nodiscard]] const input::Key& table_key();
+
 /// Read `law_table`'s optional `temperature` sub-table; nullopt when absent.
 [[nodiscard]] std::optional<Setting> read_setting(input::Reader& law_table);
 
