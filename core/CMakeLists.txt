@@ -85,7 +85,7 @@ trackdyn_module(analysis SOURCES signal.cpp)
 trackdyn_module(contact)
 trackdyn_module(vehicle SOURCES static_state.cpp wheelsets.cpp half_car.cpp sprung_mass.cpp force_signal.cpp)
 # Input and the pieces every model part is written against.
-trackdyn_module(input SOURCES input_error.cpp reader.cpp csv_reader.cpp numeric_csv.cpp DEPENDS io)
+trackdyn_module(input SOURCES input_error.cpp reader.cpp keys.cpp csv_reader.cpp numeric_csv.cpp DEPENDS io)
 trackdyn_module(plugin SOURCES registry.cpp DEPENDS io)
 trackdyn_module(integrator SOURCES schemes.cpp stability.cpp linear_stepper.cpp DEPENDS io)
 trackdyn_module(track SOURCES beam.cpp DEPENDS solver)
@@ -98,7 +98,7 @@ trackdyn_module(irregularity SOURCES irregularity.cpp DEPENDS input io random ve
 trackdyn_module(engine SOURCES simulation.cpp general_simulation.cpp contact_coupling.cpp inverse_columns.cpp rail_system.cpp
                               static_equilibrium.cpp
                 DEPENDS contact foundation integrator plugin recorder solver track vehicle)
-trackdyn_module(scenario SOURCES scenario.cpp
+trackdyn_module(scenario SOURCES scenario.cpp scenario_keys.cpp
                 DEPENDS contact input integrator io irregularity plugin recorder temperature track vehicle)
 trackdyn_module(model SOURCES build.cpp DEPENDS engine scenario vehicle)
 # What runs studies, lab tests, fits, sweeps and diagnoses (the commands are in app/).
