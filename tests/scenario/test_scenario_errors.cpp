@@ -687,7 +687,7 @@ TEST_CASE(
   const auto& p = plain.runs[0];
   CHECK_FALSE(p.resolved["output"].contains("sample_rate"));
   CHECK_FALSE(p.resolved["output"].contains("format"));
-  CHECK(p.table_output().format == recorder::FileFormat::csv);
+  CHECK(p.table_output().format == trackdyn::recorder::FileFormat::csv);
   CHECK(p.table_output().decimation == 1);
   const std::string text = std::string(minimal) + "\n[output]\nsample_rate = 5000.0\nformat = \"npy\"\n";
   const Study rated = load_study(ws.write("rated.toml", text), registry_with_throwing());
@@ -695,7 +695,7 @@ TEST_CASE(
   CHECK(s.sample_decimation == 10);
   CHECK(s.table_output().decimation == 10);
   CHECK(s.table_output().every == 1);
-  CHECK(s.table_output().format == recorder::FileFormat::npy);
+  CHECK(s.table_output().format == trackdyn::recorder::FileFormat::npy);
   CHECK(s.resolved["output"]["sample_rate"].get<double>() == 5000.0);
   CHECK(s.hash() != p.hash());
 }
