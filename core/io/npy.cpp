@@ -33,8 +33,8 @@ std::array<char, npy_header_bytes> npy_header(std::uint64_t rows, std::size_t co
   return h;
 }
 
-/// Little-endian bytes of v.
-void npy_store_le(double v, unsigned char* out) {
+/// Little-endian bytes of v (used on big-endian hosts only: clang sees it unused elsewhere).
+[[maybe_unused]] void npy_store_le(double v, unsigned char* out) {
   auto bits = std::bit_cast<std::uint64_t>(v);
   for (int b = 0; b < 8; ++b) {
     out[b] = static_cast<unsigned char>(bits & 0xff);
