@@ -69,7 +69,10 @@ vehicle::ForceSignal harmonic(double P, double dP, double f) {
 
 TEST_CASE("point forces: two moving forces on a linear track superpose") {
   // Linear track: the response to two forces (a constant one and a harmonic one, 3 m apart) is
-  // the sum of the responses to each, to rounding.
+  // the sum of the responses to each, to rounding. Rounding here is that of a banded solve per step
+  // (about cond(A) eps relative) carried through the recursion: measured 0.96e-12 of the peak with
+  // GCC -O3 and 1.01e-12 with clang -O1 (the sanitizer build); 4e-12 bounds both, far below the
+  // response to either force alone (each is a sizeable part of the peak).
   auto s = forces_only(false, 0.1);
   const auto f1 = force(10.0, 55.0, constant(50e3), 0.0, s.dt, s.steps);
   const auto f2 = force(7.0, 55.0, harmonic(20e3, 5e3, 80.0), 0.0, s.dt, s.steps);
@@ -84,7 +87,7 @@ TEST_CASE("point forces: two moving forces on a linear track superpose") {
     d = std::max(d, std::abs(ab.w[i] - a.w[i] - b.w[i]));
     m = std::max(m, std::abs(ab.w[i]));
   }
-  CHECK(d < 1e-12 * m);
+  CHECK(d < 4e-12 * m);
 }
 
 TEST_CASE("point forces: a standing force on a long ramp settles at the static deflection") {
